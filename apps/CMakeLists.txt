@@ -1,0 +1,13 @@
+# Desktop tools and the controller node. Apps may allocate and throw; the core may not.
+find_package(CLI11 REQUIRED)
+
+add_library(motionflow_apps_common STATIC common/demos_csv.cpp)
+target_include_directories(motionflow_apps_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(motionflow_apps_common PUBLIC motionflow::core Eigen3::Eigen)
+target_compile_options(motionflow_apps_common PRIVATE ${MF_WARNINGS})
+
+foreach(sub synth mip train eval node bench)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
+    add_subdirectory(${sub})
+  endif()
+endforeach()

@@ -1,0 +1,49 @@
+// The demonstrations CSV format (docs/data-format.md), read and written by every desktop tool.
+//
+// Long format, one file holding many demos: header `demo,label,t,hx,hy,hz,rx,ry,rz` in any column
+// order; `label` optional; extra columns ignored; rows of one demo contiguous with t strictly
+// increasing. Apps only: allocates and throws mf::apps::DataError with file, line, column and what
+// was expected.
+#pragma once
+
+#include <Eigen/Core>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace mf::apps {
+
+struct DataError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct Demo {
+  std::string id;
+  std::string label;                  ///< empty when the file has no label column
+  std::vector<double> t;              ///< seconds, strictly increasing
+  std::vector<Eigen::Vector3d> h;     ///< human hand position (m)
+  std::vector<Eigen::Vector3d> r;     ///< robot / partner end-effector position (m); empty if absent
+  double duration() const { return t.empty() ? 0.0 : t.back() - t.front(); }
+};
+
+struct DemoSet {
+  std::vector<Demo> demos;
+  bool has_labels = false;
+  bool has_robot = false;
+  std::string path;
+};
+
+struct ReadOptions {
+  bool require_robot = true;  ///< rx,ry,rz columns must exist
+  std::size_t min_samples = 2;
+};
+
+/// Reads a demonstrations CSV. Throws DataError naming file:line:column and the problem.
+DemoSet read_demos_csv(const std::string& path, const ReadOptions& opt = {});
+/// Parses CSV text (path used in messages only).
+DemoSet parse_demos_csv(const std::string& text, const std::string& path, const ReadOptions& opt = {});
+/// Writes demos in the canonical column order with 9 significant digits (%.9g).
+void write_demos_csv(const std::string& path, const std::vector<Demo>& demos);
+std::string format_demos_csv(const std::vector<Demo>& demos);
+
+}  // namespace mf::apps

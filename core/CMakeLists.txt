@@ -1,0 +1,18 @@
+# motionflow::core - the numerics. No OS, no heap, no exceptions, no RTTI, no iostream.
+file(GLOB MF_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(motionflow_core STATIC ${MF_CORE_SOURCES})
+add_library(motionflow::core ALIAS motionflow_core)
+set_target_properties(motionflow_core PROPERTIES OUTPUT_NAME motionflow_core EXPORT_NAME core)
+target_include_directories(motionflow_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(motionflow_core PUBLIC Eigen3::Eigen)
+target_compile_features(motionflow_core PUBLIC cxx_std_17)
+# Eigen must never allocate behind our back in the core; fixed-size types only.
+target_compile_definitions(motionflow_core PUBLIC EIGEN_MPL2_ONLY)
+target_compile_options(motionflow_core PRIVATE ${MF_WARNINGS} -fno-exceptions -fno-rtti)
+if(MF_WERROR)
+  target_compile_options(motionflow_core PRIVATE -Werror)
+endif()
+# The random number generator gives the same bits on every platform: no FMA contraction there.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/rng.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
