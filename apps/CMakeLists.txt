@@ -6,8 +6,11 @@ target_include_directories(motionflow_apps_common PUBLIC ${CMAKE_CURRENT_SOURCE_
 target_link_libraries(motionflow_apps_common PUBLIC motionflow::core Eigen3::Eigen)
 target_compile_options(motionflow_apps_common PRIVATE ${MF_WARNINGS})
 
-foreach(sub synth mip train eval node bench)
+# Subcommand libraries (mf_cmd_<name>) and other app parts; `motionflow` itself comes last so
+# that it sees every mf_cmd_* target.
+foreach(sub synth mip train eval replay node bench)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
     add_subdirectory(${sub})
   endif()
 endforeach()
+add_subdirectory(motionflow)
