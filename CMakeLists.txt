@@ -34,14 +34,15 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 add_subdirectory(core)
 
 if(MF_BARE_METAL)
+  enable_testing()  # toolchains/mcu adds the QEMU run as a ctest test
   add_subdirectory(toolchains/mcu)
   return()
 endif()
 
 add_subdirectory(port)
-if(MF_BUILD_APPS)
-  add_subdirectory(apps)
-endif()
+# apps/ always builds its libraries (CSV, trainer, MIP: used by the tests on every target);
+# MF_BUILD_APPS adds the executables and their CLI.
+add_subdirectory(apps)
 if(MF_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

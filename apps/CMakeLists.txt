@@ -1,5 +1,9 @@
 # Desktop tools and the controller node. Apps may allocate and throw; the core may not.
-find_package(CLI11 REQUIRED)
+# Libraries here are built on every hosted target (the tests use them, also in cross builds);
+# executables and subcommand libraries (mf_cmd_*, which need CLI11) only with MF_BUILD_APPS.
+if(MF_BUILD_APPS)
+  find_package(CLI11 REQUIRED)
+endif()
 
 add_library(motionflow_apps_common STATIC common/demos_csv.cpp)
 target_include_directories(motionflow_apps_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -13,4 +17,6 @@ foreach(sub synth mip train eval replay node bench)
     add_subdirectory(${sub})
   endif()
 endforeach()
-add_subdirectory(motionflow)
+if(MF_BUILD_APPS)
+  add_subdirectory(motionflow)
+endif()

@@ -1,0 +1,355 @@
+#include "train/model_writer.hpp"
+
+#include <Eigen/Cholesky>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+#include "motionflow/math.hpp"
+
+namespace mf::apps {
+
+Capacities preset_capacities(const std::string& name) {
+  if (name == "sbc") return Capacities::of<SbcDouble>("sbc");
+  if (name == "mcu") return Capacities::of<McuFloat>("mcu");
+  throw ModelError("unknown preset '" + name + "' (expected sbc or mcu)");
+}
+
+GpData fit_gp(const Eigen::MatrixXd& X, const Eigen::MatrixXd& Y, double len, double sf2, double sw2) {
+  const Eigen::Index n = X.rows();
+  Eigen::MatrixXd K(n, n);
+  const double inv = 1.0 / (2.0 * len * len);
+  for (Eigen::Index i = 0; i < n; ++i)
+    for (Eigen::Index j = 0; j <= i; ++j) {
+      const double v = sf2 * std::exp(-(X.row(i) - X.row(j)).squaredNorm() * inv);
+      K(i, j) = v;
+      K(j, i) = v;
+    }
+  K.diagonal().array() += sw2;
+  Eigen::LLT<Eigen::MatrixXd> llt(K);
+  if (llt.info() != Eigen::Success) throw ModelError("GP kernel matrix is not positive definite (noise variance too small?)");
+  GpData g;
+  g.X = X;
+  g.L = llt.matrixL();
+  g.alpha = llt.solve(Y);
+  return g;
+}
+
+namespace {
+
+class Writer {
+ public:
+  explicit Writer(int scalar_bytes) : sb_(scalar_bytes) {}
+
+  void begin(format::SectionId id, std::uint32_t elem) {
+    pad_to(format::kAlign);
+    cur_.id = static_cast<std::uint32_t>(id);
+    cur_.elem = elem;
+    cur_.offset = payload_.size();
+  }
+  void end() {
+    cur_.size = payload_.size() - cur_.offset;
+    sections_.push_back(cur_);
+  }
+  void u32(std::uint32_t v) {
+    for (int i = 0; i < 4; ++i) payload_.push_back(static_cast<unsigned char>(v >> (8 * i)));
+  }
+  void u64(std::uint64_t v) {
+    for (int i = 0; i < 8; ++i) payload_.push_back(static_cast<unsigned char>(v >> (8 * i)));
+  }
+  void f64(double v) {
+    std::uint64_t b;
+    std::memcpy(&b, &v, 8);
+    u64(b);
+  }
+  void scalar(double v) {
+    if (!std::isfinite(v)) throw ModelError("model value is not finite");
+    if (sb_ == 8) {
+      f64(v);
+    } else {
+      const float f = static_cast<float>(v);
+      std::uint32_t b;
+      std::memcpy(&b, &f, 4);
+      u32(b);
+    }
+  }
+  void zeros(std::size_t n_scalars) {
+    for (std::size_t i = 0; i < n_scalars; ++i) scalar(0.0);
+  }
+  void byte(unsigned char c) { payload_.push_back(c); }
+
+  std::vector<unsigned char> finish(const Capacities& caps) {
+    // Layout: header, table, then payload shifted so every section offset is 64-aligned.
+    const std::uint64_t table_end = format::kHeaderSize + sections_.size() * format::kEntrySize;
+    const std::uint64_t base = (table_end + format::kAlign - 1) / format::kAlign * format::kAlign;
+    std::vector<unsigned char> out(base, 0);
+    std::memcpy(out.data(), format::kMagic, 8);
+    auto put32 = [&](std::size_t off, std::uint32_t v) {
+      for (int i = 0; i < 4; ++i) out[off + static_cast<std::size_t>(i)] = static_cast<unsigned char>(v >> (8 * i));
+    };
+    auto put64 = [&](std::size_t off, std::uint64_t v) {
+      for (int i = 0; i < 8; ++i) out[off + static_cast<std::size_t>(i)] = static_cast<unsigned char>(v >> (8 * i));
+    };
+    put32(format::kOffVersion, format::kVersion);
+    put32(format::kOffScalarBytes, static_cast<std::uint32_t>(sb_));
+    put32(format::kOffHeaderSize, format::kHeaderSize);
+    put32(format::kOffSectionCount, static_cast<std::uint32_t>(sections_.size()));
+    for (int i = 0; i < kCapacityFieldCount; ++i) put32(format::kOffCapacities + 4u * static_cast<unsigned>(i), caps[i]);
+    for (std::size_t i = 0; i < sections_.size(); ++i) {
+      const std::size_t e = format::kHeaderSize + i * format::kEntrySize;
+      put32(e, sections_[i].id);
+      put32(e + 4, sections_[i].elem);
+      put64(e + 8, base + sections_[i].offset);
+      put64(e + 16, sections_[i].size);
+    }
+    out.insert(out.end(), payload_.begin(), payload_.end());
+    put64(format::kOffFileSize, out.size());
+    // Model id: FNV-1a 64 of everything but the id and CRC fields (both zero now).
+    std::uint64_t h = 1469598103934665603ull;
+    for (unsigned char c : out) h = (h ^ c) * 1099511628211ull;
+    put64(format::kOffModelId, h);
+    put32(format::kOffCrc, format::crc32(out.data(), out.size()));
+    return out;
+  }
+
+ private:
+  struct Sec {
+    std::uint32_t id = 0, elem = 0;
+    std::uint64_t offset = 0, size = 0;
+  };
+  void pad_to(std::size_t a) {
+    while (payload_.size() % a) payload_.push_back(0);
+  }
+  int sb_;
+  std::vector<unsigned char> payload_;
+  std::vector<Sec> sections_;
+  Sec cur_;
+};
+
+void check_cap(bool ok, const std::string& what) {
+  if (!ok) throw ModelError(what);
+}
+
+void write_gp_block(Writer& w, const GpData& g, int cap) {
+  const int n = g.n();
+  for (int i = 0; i < cap; ++i)
+    for (int c = 0; c < 3; ++c) w.scalar(i < n ? g.X(i, c) : 0.0);
+  for (int i = 0; i < cap; ++i)
+    for (int c = 0; c < 3; ++c) w.scalar(i < n ? g.alpha(i, c) : 0.0);
+  for (int i = 0; i < cap; ++i)
+    for (int j = 0; j <= i; ++j) w.scalar(i < n ? g.L(i, j) : (i == j ? 1.0 : 0.0));
+}
+
+}  // namespace
+
+std::vector<unsigned char> serialize_model(const TrainedModel& m, const Capacities& caps, int sb) {
+  using namespace format;
+  if (sb != 4 && sb != 8) throw ModelError("scalar size must be 4 (float) or 8 (double)");
+  const int K = caps.clusters(), N = caps.cluster_points(), M = caps.demos(), ND = caps.demo_points(),
+            W = caps.vel_window(), S = caps.steps(), F = caps.features(), NU = caps.inducing(), NF = caps.frames();
+  const int nk = static_cast<int>(m.clusters.size()), nd = static_cast<int>(m.demos.size());
+  const std::string pre = "preset '" + caps.name + "' cannot hold this model: ";
+  check_cap(nk >= 1, "model has no clusters");
+  check_cap(nk <= K, pre + std::to_string(nk) + " clusters > capacity " + std::to_string(K));
+  check_cap(nd >= 1, "model has no training demos");
+  check_cap(nd <= M, pre + std::to_string(nd) + " training demos > capacity " + std::to_string(M));
+  const int w = static_cast<int>(m.vel_fir.rows());
+  check_cap(w >= 2 && w <= W && m.vel_fir.cols() == w,
+            pre + "velocity window " + std::to_string(w) + " not in [2, " + std::to_string(W) + "]");
+  for (int k = 0; k < nk; ++k)
+    check_cap(m.clusters[static_cast<std::size_t>(k)].n() <= N,
+              pre + "cluster " + std::to_string(k) + " has " + std::to_string(m.clusters[static_cast<std::size_t>(k)].n()) +
+                  " GP points > capacity " + std::to_string(N));
+  for (int i = 0; i < nd; ++i)
+    check_cap(m.demos[static_cast<std::size_t>(i)].n() <= ND,
+              pre + "demo " + std::to_string(i) + " has " + std::to_string(m.demos[static_cast<std::size_t>(i)].n()) +
+                  " GP points > capacity " + std::to_string(ND));
+  check_cap(m.demo_cluster.size() == static_cast<std::size_t>(nd) && m.demo_robot_path.size() == static_cast<std::size_t>(nd) &&
+                m.demo_final_pos.size() == static_cast<std::size_t>(nd) && m.demo_final_vel.size() == static_cast<std::size_t>(nd),
+            "model demo arrays differ in length");
+  for (const auto& p : m.demo_robot_path)
+    check_cap(p.rows() == S && p.cols() == 3, pre + "robot demo paths must have " + std::to_string(S) + " steps");
+
+  Writer wr(sb);
+  // Counts.
+  std::uint32_t counts[kCountFields] = {};
+  counts[kNumClusters] = static_cast<std::uint32_t>(nk);
+  counts[kNumDemos] = static_cast<std::uint32_t>(nd);
+  counts[kVelWindowUsed] = static_cast<std::uint32_t>(w);
+  int joints = 0;
+  if (m.has_planning) {
+    const int nu = static_cast<int>(m.reward_inducing.rows());
+    check_cap(nu >= 1 && nu <= NU, pre + std::to_string(nu) + " reward inducing points > capacity " + std::to_string(NU));
+    check_cap(m.reward_inducing.cols() == F && m.reward_min.size() == F && m.reward_max.size() == F &&
+                  m.reward_alpha.size() == nu,
+              pre + "reward features must be clusters capacity + 3 = " + std::to_string(F));
+    const int nf = static_cast<int>(m.chain.size());
+    check_cap(nf >= 1 && nf <= NF, pre + "robot chain has " + std::to_string(nf) + " frames > capacity " + std::to_string(NF));
+    for (const auto& f : m.chain)
+      if (f.type != FrameType::kFixed) ++joints;
+    check_cap(joints <= caps.joints(), pre + "robot has " + std::to_string(joints) + " joints > capacity " +
+                                           std::to_string(caps.joints()));
+    check_cap(m.grp_mean_weights.rows() == S && m.grp_mean_weights.cols() == 3 && m.grp_cov_factor.rows() == S &&
+                  m.grp_cov_factor.cols() == S,
+              pre + "GRP matrices must have " + std::to_string(S) + " steps");
+    counts[kNumInducing] = static_cast<std::uint32_t>(nu);
+    counts[kNumFrames] = static_cast<std::uint32_t>(nf);
+    counts[kNumJoints] = static_cast<std::uint32_t>(joints);
+    counts[kArmKind] = static_cast<std::uint32_t>(m.arm);
+    for (int p = 0; p < 4; ++p) counts[kFrameHand + p] = static_cast<std::uint32_t>(m.arm_points[static_cast<std::size_t>(p)]);
+    counts[kIkIterations] = static_cast<std::uint32_t>(m.ik_iterations);
+    counts[kHasPlanning] = 1;
+  }
+  wr.begin(SectionId::kCounts, 4);
+  for (std::uint32_t c : counts) wr.u32(c);
+  wr.end();
+
+  double params[kParamFields] = {};
+  params[kRate] = m.rate;
+  params[kGpLengthscale] = m.gp_lengthscale;
+  params[kGpSignalVar] = m.gp_signal_var;
+  params[kGpNoiseVar] = m.gp_noise_var;
+  params[kDemoGpLengthscale] = m.demo_gp_lengthscale;
+  params[kDemoGpSignalVar] = m.demo_gp_signal_var;
+  params[kDemoGpNoiseVar] = m.demo_gp_noise_var;
+  params[kDcosEps] = m.dcos_eps;
+  params[kVelLengthscale] = m.vel_lengthscale;
+  params[kVelNoiseVar] = m.vel_noise_var;
+  params[kRewardLenPhi] = m.reward_len_phi;
+  params[kRewardLenX] = m.reward_len_x;
+  params[kRewardLambda] = m.reward_lambda;
+  params[kRewardBeta] = m.reward_beta;
+  params[kGrpEps] = m.grp_eps;
+  params[kGrpLengthscale] = m.grp_lengthscale;
+  params[kGrpNoiseVar] = m.grp_noise_var;
+  params[kObsAlpha] = m.obs_alpha;
+  params[kObsBeta] = m.obs_beta;
+  params[kObsGamma] = m.obs_gamma;
+  params[kObsEpsilon] = m.obs_epsilon;
+  params[kEssFraction] = m.ess_fraction;
+  params[kIkDamping] = m.ik_damping;
+  params[kDataToRobotScale] = m.data_to_robot_scale;
+  for (int i = 0; i < 9; ++i) params[kDataToRobotR + i] = m.data_to_robot_R(i / 3, i % 3);
+  for (int i = 0; i < 3; ++i) params[kDataToRobotT + i] = m.data_to_robot_t(i);
+  params[kMeanDuration] = m.mean_duration;
+  params[kDemoWeightTemp] = m.demo_weight_temp;
+  for (double p : params)
+    if (!std::isfinite(p)) throw ModelError("model parameter is not finite");
+  wr.begin(SectionId::kParams, 8);
+  for (double p : params) wr.f64(p);
+  wr.end();
+
+  const auto usb = static_cast<std::uint32_t>(sb);
+  wr.begin(SectionId::kVelocityFir, usb);
+  for (int r = 0; r < W; ++r)
+    for (int c = 0; c < W; ++c) wr.scalar(r < w && c < w ? m.vel_fir(r, c) : 0.0);
+  wr.end();
+
+  wr.begin(SectionId::kClusterSizes, 4);
+  for (int k = 0; k < K; ++k) wr.u32(k < nk ? static_cast<std::uint32_t>(m.clusters[static_cast<std::size_t>(k)].n()) : 0u);
+  wr.end();
+  wr.begin(SectionId::kClusterGp, usb);
+  GpData empty;
+  for (int k = 0; k < K; ++k) write_gp_block(wr, k < nk ? m.clusters[static_cast<std::size_t>(k)] : empty, N);
+  wr.end();
+  wr.begin(SectionId::kDemoSizes, 4);
+  for (int i = 0; i < M; ++i) wr.u32(i < nd ? static_cast<std::uint32_t>(m.demos[static_cast<std::size_t>(i)].n()) : 0u);
+  wr.end();
+  wr.begin(SectionId::kDemoGp, usb);
+  for (int i = 0; i < M; ++i) write_gp_block(wr, i < nd ? m.demos[static_cast<std::size_t>(i)] : empty, ND);
+  wr.end();
+  wr.begin(SectionId::kDemoRobot, usb);
+  for (int i = 0; i < M; ++i) {
+    if (i < nd) {
+      const auto& p = m.demo_robot_path[static_cast<std::size_t>(i)];
+      for (int t = 0; t < S; ++t)
+        for (int c = 0; c < 3; ++c) wr.scalar(p(t, c));
+      for (int c = 0; c < 3; ++c) wr.scalar(m.demo_final_pos[static_cast<std::size_t>(i)](c));
+      for (int c = 0; c < 3; ++c) wr.scalar(m.demo_final_vel[static_cast<std::size_t>(i)](c));
+    } else {
+      wr.zeros(static_cast<std::size_t>(3 * S + 6));
+    }
+  }
+  wr.end();
+  wr.begin(SectionId::kDemoCluster, 4);
+  for (int i = 0; i < M; ++i) {
+    const int c = i < nd ? m.demo_cluster[static_cast<std::size_t>(i)] : 0;
+    check_cap(c >= 0 && c < nk, "demo cluster index out of range");
+    wr.u32(static_cast<std::uint32_t>(c));
+  }
+  wr.end();
+  wr.begin(SectionId::kClusterLabels, 1);
+  for (int k = 0; k < K; ++k) {
+    std::string s = k < static_cast<int>(m.cluster_labels.size()) ? m.cluster_labels[static_cast<std::size_t>(k)] : "";
+    if (s.size() > static_cast<std::size_t>(kLabelBytes - 1)) s.resize(kLabelBytes - 1);
+    for (int i = 0; i < kLabelBytes; ++i) wr.byte(i < static_cast<int>(s.size()) ? static_cast<unsigned char>(s[static_cast<std::size_t>(i)]) : 0);
+  }
+  wr.end();
+
+  if (m.has_planning) {
+    const int nu = static_cast<int>(m.reward_inducing.rows());
+    wr.begin(SectionId::kRewardScale, usb);
+    for (int f = 0; f < F; ++f) wr.scalar(m.reward_min(f));
+    for (int f = 0; f < F; ++f) wr.scalar(m.reward_max(f));
+    wr.end();
+    wr.begin(SectionId::kRewardInducing, usb);
+    for (int u = 0; u < NU; ++u)
+      for (int f = 0; f < F; ++f) wr.scalar(u < nu ? m.reward_inducing(u, f) : 0.0);
+    wr.end();
+    wr.begin(SectionId::kRewardAlpha, usb);
+    for (int u = 0; u < NU; ++u) wr.scalar(u < nu ? m.reward_alpha(u) : 0.0);
+    wr.end();
+    wr.begin(SectionId::kGrpMeanWeights, usb);
+    for (int t = 0; t < S; ++t)
+      for (int a = 0; a < 3; ++a) wr.scalar(m.grp_mean_weights(t, a));
+    wr.end();
+    wr.begin(SectionId::kGrpCovFactor, usb);
+    for (int i = 0; i < S; ++i)
+      for (int j = 0; j <= i; ++j) wr.scalar(m.grp_cov_factor(i, j));
+    wr.end();
+    wr.begin(SectionId::kChainTypes, 4);
+    for (int f = 0; f < NF; ++f)
+      wr.u32(f < static_cast<int>(m.chain.size()) ? static_cast<std::uint32_t>(m.chain[static_cast<std::size_t>(f)].type) : 0u);
+    wr.end();
+    wr.begin(SectionId::kChainData, usb);
+    for (int f = 0; f < NF; ++f) {
+      ChainFrame fr;
+      if (f < static_cast<int>(m.chain.size())) fr = m.chain[static_cast<std::size_t>(f)];
+      double v[kChainStride] = {};
+      for (int i = 0; i < 9; ++i) v[kChainR + i] = fr.R(i / 3, i % 3);
+      for (int i = 0; i < 3; ++i) v[kChainP + i] = fr.p(i);
+      for (int i = 0; i < 3; ++i) v[kChainAxis + i] = fr.axis(i);
+      v[kChainLower] = fr.lower;
+      v[kChainUpper] = fr.upper;
+      v[kChainRest] = fr.rest;
+      v[kChainGain] = fr.gain;
+      for (double x : v) wr.scalar(x);
+    }
+    wr.end();
+  }
+  return wr.finish(caps);
+}
+
+void write_file(const std::string& path, const std::vector<unsigned char>& bytes) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+    if (!f) throw ModelError(path + ": cannot create file");
+    f.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+    if (!f) throw ModelError(path + ": write failed");
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) throw ModelError(path + ": cannot rename " + tmp + " into place");
+}
+
+std::vector<unsigned char> read_file(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw ModelError(path + ": cannot open file");
+  std::ostringstream ss;
+  ss << f.rdbuf();
+  const std::string s = ss.str();
+  return std::vector<unsigned char>(s.begin(), s.end());
+}
+
+}  // namespace mf::apps

@@ -1,0 +1,65 @@
+// Small allocation-free numeric helpers shared by the core (no state, no OS).
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+namespace mf {
+
+template <typename T>
+constexpr T sqr(T v) noexcept {
+  return v * v;
+}
+
+template <typename T>
+inline bool is_finite(T v) noexcept {
+  return std::isfinite(v);
+}
+
+template <typename T>
+inline bool all_finite(const T* v, int n) noexcept {
+  for (int i = 0; i < n; ++i)
+    if (!std::isfinite(v[i])) return false;
+  return true;
+}
+
+template <typename T>
+constexpr T clamp(T v, T lo, T hi) noexcept {
+  return v < lo ? lo : (v > hi ? hi : v);
+}
+
+/// Softmax of logits[0..n) into out, computed stably (max subtracted). Returns log-sum-exp.
+/// Non-finite logits equal to -inf get weight 0; if all are -inf the result is uniform.
+template <typename T>
+inline T softmax(const T* logits, int n, T* out) noexcept {
+  T m = -std::numeric_limits<T>::infinity();
+  for (int i = 0; i < n; ++i)
+    if (logits[i] > m) m = logits[i];
+  if (!(m > -std::numeric_limits<T>::infinity())) {
+    for (int i = 0; i < n; ++i) out[i] = T(1) / static_cast<T>(n);
+    return m;
+  }
+  T s = 0;
+  for (int i = 0; i < n; ++i) {
+    out[i] = std::exp(logits[i] - m);
+    s += out[i];
+  }
+  for (int i = 0; i < n; ++i) out[i] /= s;
+  return m + std::log(s);
+}
+
+/// Index of the largest element (first on ties); -1 for n <= 0.
+template <typename T>
+inline int argmax(const T* v, int n) noexcept {
+  int best = n > 0 ? 0 : -1;
+  for (int i = 1; i < n; ++i)
+    if (v[i] > v[best]) best = i;
+  return best;
+}
+
+/// Packed lower-triangular storage (row-major): element (i, j), j <= i, at i(i+1)/2 + j.
+constexpr int packed_index(int i, int j) noexcept { return i * (i + 1) / 2 + j; }
+constexpr int packed_size(int n) noexcept { return n * (n + 1) / 2; }
+
+}  // namespace mf

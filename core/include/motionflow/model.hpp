@@ -1,0 +1,378 @@
+// A trained model as a const view over the bytes of a model file (docs/model-format.md).
+//
+// load_model() validates the bytes completely and then fills a Model<Cfg> whose pointers point
+// into those bytes: nothing is copied and nothing is allocated, so a file read or mapped into
+// memory at boot, or an array linked into flash, is used in place. The bytes must stay alive and
+// unchanged while the Model is used, and must be aligned to 8 bytes (64 recommended).
+//
+// Cost: one pass over the file (CRC-32 and a finiteness check of every value) plus a check of
+// every Cholesky diagonal: O(file size). On failure *out is left untouched and the returned
+// status names the first check that failed; LoadDiagnostics (optional) says where.
+#pragma once
+
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+
+#include "motionflow/config.hpp"
+#include "motionflow/gp.hpp"
+#include "motionflow/model_format.hpp"
+#include "motionflow/status.hpp"
+
+namespace mf {
+
+/// Where a load failed (for messages). Fields that do not apply are -1 / 0.
+struct LoadDiagnostics {
+  int capacity_field = -1;     ///< index into Config::capacity() for kModelCapacityMismatch
+  std::uint32_t section = 0;   ///< section id for section errors
+  int index = -1;              ///< element / cluster / demo / frame index where it applies
+  std::uint64_t expected = 0;  ///< expected value (size, capacity, ...)
+  std::uint64_t found = 0;     ///< value found in the file
+};
+
+template <class Cfg>
+struct Model {
+  using T = typename Cfg::Scalar;
+  static constexpr int D = Cfg::kDim;
+  static constexpr int K = Cfg::kClusters;
+  static constexpr int M = Cfg::kDemos;
+  static constexpr int W = Cfg::kVelWindow;
+  static constexpr int Steps = Cfg::kSteps;
+  static constexpr int F = Cfg::kFeatures;
+  static constexpr int NF = Cfg::kFrames;
+  static constexpr int kDemoRobotStride = 3 * Steps + 6;
+
+  bool valid = false;
+  std::uint64_t id = 0;
+  const std::uint32_t* counts = nullptr;  ///< format::CountField
+  const double* params = nullptr;         ///< format::ParamField
+
+  // Recognition.
+  double rate = 0, dt = 0;
+  int num_clusters = 0;
+  int num_demos = 0;
+  int vel_window = 0;
+  T dcos_eps = T(0);
+  const T* vel_fir = nullptr;  ///< W x W
+  GpView<T, D> cluster[K];
+  GpView<T, D> demo[M];
+  const T* demo_robot = nullptr;  ///< M x kDemoRobotStride (robot frame)
+  const std::uint32_t* demo_cluster = nullptr;
+  const char* labels = nullptr;  ///< K x kLabelBytes
+
+  // Planning (has_planning == false: the planner returns kModelNoPlanning).
+  bool has_planning = false;
+  int num_inducing = 0;
+  const T* reward_min = nullptr;  ///< F
+  const T* reward_max = nullptr;  ///< F
+  const T* reward_u = nullptr;    ///< NU x F (scaled)
+  const T* reward_alpha = nullptr;
+  T reward_inv2l2_phi = T(0), reward_inv2l2_x = T(0);
+  const T* grp_mean_w = nullptr;  ///< Steps x 3
+  const T* grp_cov_l = nullptr;   ///< packed Steps x Steps
+  T grp_eps = T(0);
+  int num_frames = 0, num_joints = 0;
+  format::ArmKind arm = format::ArmKind::kCartesian;
+  const std::uint32_t* frame_types = nullptr;
+  const T* chain = nullptr;  ///< NF x format::kChainStride
+  int arm_points[4] = {0, 0, 0, 0};  ///< hand, wrist, elbow, shoulder frame indices
+  int ik_iterations = 0;
+  T ik_damping = T(0);
+  T obs_alpha = T(0), obs_beta = T(0), obs_gamma = T(0), obs_epsilon = T(0);
+  T ess_fraction = T(0);
+
+  /// Majority label of cluster k ("" if none); never null.
+  const char* cluster_label(int k) const noexcept {
+    return (labels && k >= 0 && k < num_clusters) ? labels + k * format::kLabelBytes : "";
+  }
+  double param(int field) const noexcept { return params ? params[field] : 0.0; }
+};
+
+namespace detail {
+
+struct SectionRef {
+  std::uint64_t offset = 0;
+  std::uint64_t size = 0;
+  std::uint32_t elem = 0;
+  bool present = false;
+};
+
+inline Status fail(LoadDiagnostics* d, Status s, std::uint32_t section = 0, int index = -1, std::uint64_t expected = 0,
+                   std::uint64_t found = 0) noexcept {
+  if (d) {
+    d->section = section;
+    d->index = index;
+    d->expected = expected;
+    d->found = found;
+  }
+  return s;
+}
+
+/// Checks the header, CRC and section table common to every Config; fills the section refs.
+Status check_container(const unsigned char* b, std::size_t size, std::uint32_t scalar_bytes,
+                       const std::uint32_t* capacities, SectionRef* refs /* [kSectionIdMax + 1] */,
+                       LoadDiagnostics* diag) noexcept;
+
+}  // namespace detail
+
+/// Validates `bytes` as a model for Cfg and fills *out with views into them. See file comment.
+template <class Cfg>
+Status load_model(const void* bytes, std::size_t size, Model<Cfg>* out, LoadDiagnostics* diag = nullptr) noexcept {
+  using T = typename Cfg::Scalar;
+  using namespace format;
+  constexpr int D = Cfg::kDim, K = Cfg::kClusters, N = Cfg::kClusterPoints, M = Cfg::kDemos, ND = Cfg::kDemoPoints,
+                W = Cfg::kVelWindow, S = Cfg::kSteps, F = Cfg::kFeatures, NU = Cfg::kInducing, NF = Cfg::kFrames;
+  if (diag) *diag = LoadDiagnostics{};
+  if (out == nullptr || bytes == nullptr) return Status::kInvalidArgument;
+  if (reinterpret_cast<std::uintptr_t>(bytes) % 8 != 0) return Status::kModelUnaligned;
+  const auto* b = static_cast<const unsigned char*>(bytes);
+
+  std::uint32_t caps[kCapacitySlots] = {};
+  for (int i = 0; i < kCapacityFieldCount; ++i) caps[i] = Cfg::capacity(i);
+  detail::SectionRef sec[kSectionIdMax + 1];
+  Status st = detail::check_container(b, size, static_cast<std::uint32_t>(sizeof(T)), caps, sec, diag);
+  if (st != Status::kOk) return st;
+
+  // Expected element types and counts per section for this Cfg.
+  struct Expect {
+    SectionId id;
+    std::uint32_t elem;
+    std::uint64_t count;
+    bool planning;
+  };
+  const std::uint32_t sb = static_cast<std::uint32_t>(sizeof(T));
+  const Expect expect[] = {
+      {SectionId::kCounts, 4, kCountFields, false},
+      {SectionId::kParams, 8, kParamFields, false},
+      {SectionId::kVelocityFir, sb, static_cast<std::uint64_t>(W) * W, false},
+      {SectionId::kClusterSizes, 4, K, false},
+      {SectionId::kClusterGp, sb, K * gp_block(N, D), false},
+      {SectionId::kDemoSizes, 4, M, false},
+      {SectionId::kDemoGp, sb, M * gp_block(ND, D), false},
+      {SectionId::kDemoRobot, sb, static_cast<std::uint64_t>(M) * (3 * S + 6), false},
+      {SectionId::kDemoCluster, 4, M, false},
+      {SectionId::kClusterLabels, 1, static_cast<std::uint64_t>(K) * kLabelBytes, false},
+      {SectionId::kRewardScale, sb, 2 * F, true},
+      {SectionId::kRewardInducing, sb, static_cast<std::uint64_t>(NU) * F, true},
+      {SectionId::kRewardAlpha, sb, NU, true},
+      {SectionId::kGrpMeanWeights, sb, static_cast<std::uint64_t>(S) * 3, true},
+      {SectionId::kGrpCovFactor, sb, static_cast<std::uint64_t>(S) * (S + 1) / 2, true},
+      {SectionId::kChainTypes, 4, NF, true},
+      {SectionId::kChainData, sb, static_cast<std::uint64_t>(NF) * kChainStride, true},
+  };
+  auto ref = [&](SectionId id) -> const detail::SectionRef& { return sec[static_cast<int>(id)]; };
+  if (!ref(SectionId::kCounts).present)
+    return detail::fail(diag, Status::kModelSectionMissing, static_cast<std::uint32_t>(SectionId::kCounts));
+  {
+    const auto& c = ref(SectionId::kCounts);
+    if (c.elem != 4 || c.size != 4ull * kCountFields)
+      return detail::fail(diag, Status::kModelSectionSize, static_cast<std::uint32_t>(SectionId::kCounts), -1,
+                          4ull * kCountFields, c.size);
+  }
+  const auto* counts = reinterpret_cast<const std::uint32_t*>(b + ref(SectionId::kCounts).offset);
+  const bool planning = counts[kHasPlanning] != 0;
+  if (counts[kHasPlanning] > 1)
+    return detail::fail(diag, Status::kModelBadCounts, static_cast<std::uint32_t>(SectionId::kCounts), kHasPlanning, 1,
+                        counts[kHasPlanning]);
+  for (const Expect& e : expect) {
+    const auto& r = ref(e.id);
+    const auto sid = static_cast<std::uint32_t>(e.id);
+    if (!r.present) {
+      if (e.planning && !planning) continue;
+      return detail::fail(diag, Status::kModelSectionMissing, sid);
+    }
+    if (r.elem != e.elem || r.size != e.count * e.elem)
+      return detail::fail(diag, Status::kModelSectionSize, sid, -1, e.count * e.elem, r.size);
+  }
+  auto sptr = [&](SectionId id) { return reinterpret_cast<const T*>(b + ref(id).offset); };
+  auto uptr = [&](SectionId id) { return reinterpret_cast<const std::uint32_t*>(b + ref(id).offset); };
+  const auto* params = reinterpret_cast<const double*>(b + ref(SectionId::kParams).offset);
+
+  // Every stored value finite.
+  for (int i = 0; i < kParamFields; ++i)
+    if (!std::isfinite(params[i]))
+      return detail::fail(diag, Status::kModelNonFinite, static_cast<std::uint32_t>(SectionId::kParams), i);
+  for (const Expect& e : expect) {
+    if (e.elem != sb || !ref(e.id).present) continue;
+    const T* p = sptr(e.id);
+    for (std::uint64_t i = 0; i < e.count; ++i)
+      if (!std::isfinite(p[i]))
+        return detail::fail(diag, Status::kModelNonFinite, static_cast<std::uint32_t>(e.id), static_cast<int>(i));
+  }
+
+  // Counts within capacity.
+  const auto cs = static_cast<std::uint32_t>(SectionId::kCounts);
+  auto bad_count = [&](int field, std::uint64_t lo, std::uint64_t hi) {
+    return counts[field] < lo || counts[field] > hi;
+  };
+  if (bad_count(kNumClusters, 1, K)) return detail::fail(diag, Status::kModelBadCounts, cs, kNumClusters, K, counts[kNumClusters]);
+  if (bad_count(kNumDemos, 1, M)) return detail::fail(diag, Status::kModelBadCounts, cs, kNumDemos, M, counts[kNumDemos]);
+  if (bad_count(kVelWindowUsed, 2, W))
+    return detail::fail(diag, Status::kModelBadCounts, cs, kVelWindowUsed, W, counts[kVelWindowUsed]);
+  const int nk = static_cast<int>(counts[kNumClusters]);
+  const int nd = static_cast<int>(counts[kNumDemos]);
+  const std::uint32_t* csz = uptr(SectionId::kClusterSizes);
+  const std::uint32_t* dsz = uptr(SectionId::kDemoSizes);
+  const std::uint32_t* dcl = uptr(SectionId::kDemoCluster);
+  for (int k = 0; k < nk; ++k)
+    if (csz[k] < 1 || csz[k] > static_cast<std::uint32_t>(N))
+      return detail::fail(diag, Status::kModelBadCounts, static_cast<std::uint32_t>(SectionId::kClusterSizes), k, N, csz[k]);
+  for (int i = 0; i < nd; ++i) {
+    if (dsz[i] < 1 || dsz[i] > static_cast<std::uint32_t>(ND))
+      return detail::fail(diag, Status::kModelBadCounts, static_cast<std::uint32_t>(SectionId::kDemoSizes), i, ND, dsz[i]);
+    if (dcl[i] >= static_cast<std::uint32_t>(nk))
+      return detail::fail(diag, Status::kModelBadCounts, static_cast<std::uint32_t>(SectionId::kDemoCluster), i, nk, dcl[i]);
+  }
+  const char* labels = reinterpret_cast<const char*>(b + ref(SectionId::kClusterLabels).offset);
+  for (int k = 0; k < K; ++k)
+    if (labels[k * kLabelBytes + kLabelBytes - 1] != '\0')
+      return detail::fail(diag, Status::kModelBadParameter, static_cast<std::uint32_t>(SectionId::kClusterLabels), k);
+
+  // Parameters in range.
+  const auto ps = static_cast<std::uint32_t>(SectionId::kParams);
+  const int positive[] = {kRate, kGpLengthscale, kGpSignalVar, kDemoGpLengthscale, kDemoGpSignalVar, kDcosEps};
+  for (int f : positive)
+    if (!(params[f] > 0.0)) return detail::fail(diag, Status::kModelBadParameter, ps, f);
+  if (params[kGpNoiseVar] < 0.0) return detail::fail(diag, Status::kModelBadParameter, ps, kGpNoiseVar);
+  if (params[kDemoGpNoiseVar] < 0.0) return detail::fail(diag, Status::kModelBadParameter, ps, kDemoGpNoiseVar);
+
+  // Cholesky diagonals of every used GP block.
+  constexpr std::size_t cblock = gp_block(N, D), dblock = gp_block(ND, D);
+  const T* cgp = sptr(SectionId::kClusterGp);
+  const T* dgp = sptr(SectionId::kDemoGp);
+  for (int k = 0; k < nk; ++k) {
+    const T* L = cgp + k * cblock + 2 * N * D;
+    for (int i = 0; i < static_cast<int>(csz[k]); ++i)
+      if (!(L[packed_index(i, i)] > T(0)))
+        return detail::fail(diag, Status::kModelBadCholesky, static_cast<std::uint32_t>(SectionId::kClusterGp), k);
+  }
+  for (int m = 0; m < nd; ++m) {
+    const T* L = dgp + m * dblock + 2 * ND * D;
+    for (int i = 0; i < static_cast<int>(dsz[m]); ++i)
+      if (!(L[packed_index(i, i)] > T(0)))
+        return detail::fail(diag, Status::kModelBadCholesky, static_cast<std::uint32_t>(SectionId::kDemoGp), m);
+  }
+
+  // Planning group.
+  if (planning) {
+    if (bad_count(kNumInducing, 1, NU))
+      return detail::fail(diag, Status::kModelBadCounts, cs, kNumInducing, NU, counts[kNumInducing]);
+    if (bad_count(kNumFrames, 1, NF)) return detail::fail(diag, Status::kModelBadChain, cs, kNumFrames, NF, counts[kNumFrames]);
+    if (bad_count(kIkIterations, 1, 1000))
+      return detail::fail(diag, Status::kModelBadCounts, cs, kIkIterations, 1000, counts[kIkIterations]);
+    if (counts[kArmKind] > static_cast<std::uint32_t>(ArmKind::kUrdf))
+      return detail::fail(diag, Status::kModelBadChain, cs, kArmKind, 3, counts[kArmKind]);
+    const int nf = static_cast<int>(counts[kNumFrames]);
+    const std::uint32_t* types = uptr(SectionId::kChainTypes);
+    const T* chain = sptr(SectionId::kChainData);
+    int joints = 0;
+    for (int f = 0; f < nf; ++f) {
+      if (types[f] > static_cast<std::uint32_t>(FrameType::kPrismatic))
+        return detail::fail(diag, Status::kModelBadChain, static_cast<std::uint32_t>(SectionId::kChainTypes), f);
+      const T* c = chain + f * kChainStride;
+      // Origin rotation must be orthonormal (to 1e-4, float files included).
+      for (int r = 0; r < 3; ++r)
+        for (int q = 0; q < 3; ++q) {
+          T dot = T(0);
+          for (int j = 0; j < 3; ++j) dot += c[kChainR + r * 3 + j] * c[kChainR + q * 3 + j];
+          const T want = r == q ? T(1) : T(0);
+          if (std::fabs(dot - want) > T(1e-4))
+            return detail::fail(diag, Status::kModelBadChain, static_cast<std::uint32_t>(SectionId::kChainData), f);
+        }
+      if (types[f] != static_cast<std::uint32_t>(FrameType::kFixed)) {
+        ++joints;
+        const T an = std::sqrt(c[kChainAxis] * c[kChainAxis] + c[kChainAxis + 1] * c[kChainAxis + 1] +
+                               c[kChainAxis + 2] * c[kChainAxis + 2]);
+        if (std::fabs(an - T(1)) > T(1e-4) || !(c[kChainLower] < c[kChainUpper]) || c[kChainRest] < c[kChainLower] ||
+            c[kChainRest] > c[kChainUpper] || c[kChainGain] < T(0))
+          return detail::fail(diag, Status::kModelBadChain, static_cast<std::uint32_t>(SectionId::kChainData), f);
+      }
+    }
+    if (joints < 1 || joints > Cfg::kJoints || counts[kNumJoints] != static_cast<std::uint32_t>(joints))
+      return detail::fail(diag, Status::kModelBadChain, cs, kNumJoints, static_cast<std::uint64_t>(joints), counts[kNumJoints]);
+    for (int p = 0; p < 4; ++p)
+      if (counts[kFrameHand + p] >= static_cast<std::uint32_t>(nf))
+        return detail::fail(diag, Status::kModelBadChain, cs, kFrameHand + p, static_cast<std::uint64_t>(nf),
+                            counts[kFrameHand + p]);
+    const int pos_params[] = {kRewardLenPhi, kRewardLenX, kObsGamma, kObsEpsilon, kEssFraction, kIkDamping,
+                              kDataToRobotScale};
+    for (int f : pos_params)
+      if (!(params[f] > 0.0)) return detail::fail(diag, Status::kModelBadParameter, ps, f);
+    if (!(params[kGrpEps] > 0.0 && params[kGrpEps] < 0.5)) return detail::fail(diag, Status::kModelBadParameter, ps, kGrpEps);
+    if (params[kEssFraction] > 1.0) return detail::fail(diag, Status::kModelBadParameter, ps, kEssFraction);
+    const T* covl = sptr(SectionId::kGrpCovFactor);
+    for (int i = 0; i < S; ++i)
+      if (!(covl[packed_index(i, i)] > T(0)))
+        return detail::fail(diag, Status::kModelBadCholesky, static_cast<std::uint32_t>(SectionId::kGrpCovFactor), i);
+  }
+
+  // ---- everything checked: fill the view (cannot fail from here on) ----
+  Model<Cfg>& m = *out;
+  m = Model<Cfg>{};
+  m.valid = true;
+  m.id = read_u64(b + kOffModelId);
+  m.counts = counts;
+  m.params = params;
+  m.rate = params[kRate];
+  m.dt = 1.0 / m.rate;
+  m.num_clusters = nk;
+  m.num_demos = nd;
+  m.vel_window = static_cast<int>(counts[kVelWindowUsed]);
+  m.dcos_eps = static_cast<T>(params[kDcosEps]);
+  m.vel_fir = sptr(SectionId::kVelocityFir);
+  const T c_inv = static_cast<T>(1.0 / (2.0 * params[kGpLengthscale] * params[kGpLengthscale]));
+  const T d_inv = static_cast<T>(1.0 / (2.0 * params[kDemoGpLengthscale] * params[kDemoGpLengthscale]));
+  for (int k = 0; k < nk; ++k) {
+    GpView<T, D>& g = m.cluster[k];
+    const T* base = cgp + k * cblock;
+    g.n = static_cast<int>(csz[k]);
+    g.inv_two_l2 = c_inv;
+    g.sf2 = static_cast<T>(params[kGpSignalVar]);
+    g.X = base;
+    g.alpha = base + N * D;
+    g.L = base + 2 * N * D;
+  }
+  for (int i = 0; i < nd; ++i) {
+    GpView<T, D>& g = m.demo[i];
+    const T* base = dgp + i * dblock;
+    g.n = static_cast<int>(dsz[i]);
+    g.inv_two_l2 = d_inv;
+    g.sf2 = static_cast<T>(params[kDemoGpSignalVar]);
+    g.X = base;
+    g.alpha = base + ND * D;
+    g.L = base + 2 * ND * D;
+  }
+  m.demo_robot = sptr(SectionId::kDemoRobot);
+  m.demo_cluster = dcl;
+  m.labels = labels;
+  if (planning) {
+    m.has_planning = true;
+    m.num_inducing = static_cast<int>(counts[kNumInducing]);
+    m.reward_min = sptr(SectionId::kRewardScale);
+    m.reward_max = m.reward_min + F;
+    m.reward_u = sptr(SectionId::kRewardInducing);
+    m.reward_alpha = sptr(SectionId::kRewardAlpha);
+    m.reward_inv2l2_phi = static_cast<T>(1.0 / (2.0 * params[kRewardLenPhi] * params[kRewardLenPhi]));
+    m.reward_inv2l2_x = static_cast<T>(1.0 / (2.0 * params[kRewardLenX] * params[kRewardLenX]));
+    m.grp_mean_w = sptr(SectionId::kGrpMeanWeights);
+    m.grp_cov_l = sptr(SectionId::kGrpCovFactor);
+    m.grp_eps = static_cast<T>(params[kGrpEps]);
+    m.num_frames = static_cast<int>(counts[kNumFrames]);
+    m.num_joints = static_cast<int>(counts[kNumJoints]);
+    m.arm = static_cast<ArmKind>(counts[kArmKind]);
+    m.frame_types = uptr(SectionId::kChainTypes);
+    m.chain = sptr(SectionId::kChainData);
+    for (int p = 0; p < 4; ++p) m.arm_points[p] = static_cast<int>(counts[kFrameHand + p]);
+    m.ik_iterations = static_cast<int>(counts[kIkIterations]);
+    m.ik_damping = static_cast<T>(params[kIkDamping]);
+    m.obs_alpha = static_cast<T>(params[kObsAlpha]);
+    m.obs_beta = static_cast<T>(params[kObsBeta]);
+    m.obs_gamma = static_cast<T>(params[kObsGamma]);
+    m.obs_epsilon = static_cast<T>(params[kObsEpsilon]);
+    m.ess_fraction = static_cast<T>(params[kEssFraction]);
+  }
+  return Status::kOk;
+}
+
+}  // namespace mf

@@ -1,0 +1,146 @@
+// The binary model file: layout constants shared by the writer (trainer) and the loader (core).
+// The full description is docs/model-format.md; keep the two in step.
+//
+//   [0, 128)            header (little-endian)
+//   [128, 128 + 24 n)   section table: n entries {u32 id, u32 elem_bytes, u64 offset, u64 size}
+//   sections            each at an offset that is a multiple of 64, in increasing offset order
+//
+// Header fields (byte offset: type name):
+//   0: char[8] magic "MFLOWMDL"    8: u32 format_version      12: u32 scalar_bytes (4 | 8)
+//  16: u32 header_size (128)       20: u32 section_count      24: u64 file_size
+//  32: u32 crc32 (IEEE, over the whole file with these 4 bytes read as zero)
+//  36: u32 flags (0)               40: u32 capacities[16] (Config::capacity order, rest 0)
+// 104: u64 model_id                112: 16 bytes zero
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+namespace mf::format {
+
+constexpr char kMagic[8] = {'M', 'F', 'L', 'O', 'W', 'M', 'D', 'L'};
+constexpr std::uint32_t kVersion = 1;
+constexpr std::uint32_t kHeaderSize = 128;
+constexpr std::uint32_t kEntrySize = 24;
+constexpr std::uint32_t kAlign = 64;
+constexpr std::uint32_t kMaxSections = 32;
+constexpr int kCapacitySlots = 16;
+
+enum HeaderOffset : std::uint32_t {
+  kOffMagic = 0,
+  kOffVersion = 8,
+  kOffScalarBytes = 12,
+  kOffHeaderSize = 16,
+  kOffSectionCount = 20,
+  kOffFileSize = 24,
+  kOffCrc = 32,
+  kOffFlags = 36,
+  kOffCapacities = 40,
+  kOffModelId = 104,
+};
+
+/// Section ids. Element type: u32, f64 or S (the file's scalar type). Sizes in elements.
+enum class SectionId : std::uint32_t {
+  kCounts = 1,           ///< u32[kCountFields]
+  kParams = 2,           ///< f64[kParamFields]
+  kVelocityFir = 3,      ///< S[W * W]                 FIR table, row n-1 = n weights
+  kClusterSizes = 4,     ///< u32[K]                   points used per cluster model
+  kClusterGp = 5,        ///< S[K * gp_block(N)]
+  kDemoSizes = 6,        ///< u32[M]
+  kDemoGp = 7,           ///< S[M * gp_block(Nd)]
+  kDemoRobot = 8,        ///< S[M * (3 T + 6)]         robot path at T normalised times, final pos, final vel
+  kDemoCluster = 9,      ///< u32[M]                   cluster of each training demo
+  kClusterLabels = 10,   ///< u8[K * 32]               NUL-padded majority label per cluster (may be empty)
+  // Planning (optional as a group):
+  kRewardScale = 11,     ///< S[2 F]                   feature min[F], max[F]  (F = K + 3)
+  kRewardInducing = 12,  ///< S[NU * F]                scaled inducing features
+  kRewardAlpha = 13,     ///< S[NU]
+  kGrpMeanWeights = 14,  ///< S[T * 3]                 GRP posterior-mean weights on the 3 anchors
+  kGrpCovFactor = 15,    ///< S[T (T + 1) / 2]         packed lower Cholesky of the GRP covariance
+  kChainTypes = 16,      ///< u32[kFrames]             0 fixed, 1 revolute, 2 prismatic
+  kChainData = 17,       ///< S[kFrames * kChainStride]
+};
+constexpr int kSectionIdMax = 17;
+
+/// Fields of the counts section (u32).
+enum CountField : int {
+  kNumClusters = 0,
+  kNumDemos = 1,
+  kVelWindowUsed = 2,
+  kNumInducing = 3,
+  kNumFrames = 4,
+  kNumJoints = 5,
+  kArmKind = 6,        ///< ArmKind
+  kFrameHand = 7,      ///< frame indices of the four arm points (obstacle test)
+  kFrameWrist = 8,
+  kFrameElbow = 9,
+  kFrameShoulder = 10,
+  kIkIterations = 11,
+  kHasPlanning = 12,   ///< 1 when the planning sections are present
+  kCountFields = 32,
+};
+
+/// Fields of the params section (f64).
+enum ParamField : int {
+  kRate = 0,               ///< model rate (Hz)
+  kGpLengthscale = 1,      ///< shared by every cluster model
+  kGpSignalVar = 2,
+  kGpNoiseVar = 3,
+  kDemoGpLengthscale = 4,  ///< shared by every per-demo model
+  kDemoGpSignalVar = 5,
+  kDemoGpNoiseVar = 6,
+  kDcosEps = 7,            ///< velocity scale (units/s) of the dcos zero-velocity guard
+  kVelLengthscale = 8,     ///< GP-derivative estimator: time lengthscale (s), informational
+  kVelNoiseVar = 9,        ///< informational
+  kRewardLenPhi = 10,      ///< reward kernel lengthscales on scaled features
+  kRewardLenX = 11,
+  kRewardLambda = 12,
+  kRewardBeta = 13,
+  kGrpEps = 14,
+  kGrpLengthscale = 15,    ///< informational (weights are precomputed)
+  kGrpNoiseVar = 16,       ///< informational
+  kObsAlpha = 17,          ///< barrier constants (mm)
+  kObsBeta = 18,
+  kObsGamma = 19,
+  kObsEpsilon = 20,
+  kEssFraction = 21,       ///< target effective sample size / S for the softmax temperature
+  kIkDamping = 22,
+  kDataToRobotScale = 23,  ///< p_robot = s R p_data + t
+  kDataToRobotR = 24,      ///< 9 values, row-major, [24, 33)
+  kDataToRobotT = 33,      ///< 3 values, [33, 36)
+  kMeanDuration = 36,      ///< mean training demo duration (s)
+  kDemoWeightTemp = 37,    ///< informational
+  kParamFields = 64,
+};
+
+enum class ArmKind : std::uint32_t { kCartesian = 0, kBaxter = 1, kManipulatorX = 2, kUrdf = 3 };
+
+enum class FrameType : std::uint32_t { kFixed = 0, kRevolute = 1, kPrismatic = 2 };
+
+/// Per-frame chain data: origin rotation (9, row-major), origin translation (3), joint axis (3),
+/// lower, upper, rest, sampling gain (4), pad (1).
+constexpr int kChainStride = 20;
+enum ChainField : int { kChainR = 0, kChainP = 9, kChainAxis = 12, kChainLower = 15, kChainUpper = 16, kChainRest = 17, kChainGain = 18 };
+
+constexpr int kLabelBytes = 32;
+
+/// Scalars in one GP block of capacity n: X (n D), alpha (n D), packed L (n (n+1) / 2).
+constexpr std::size_t gp_block(int n, int d) {
+  return static_cast<std::size_t>(n) * static_cast<std::size_t>(2 * d) +
+         static_cast<std::size_t>(n) * static_cast<std::size_t>(n + 1) / 2;
+}
+
+/// CRC-32 (IEEE 802.3, reflected, init and final xor 0xFFFFFFFF) of data, continuing from crc
+/// (pass 0 to start). Table-driven, 1 KiB of constant table.
+std::uint32_t crc32(const void* data, std::size_t size, std::uint32_t crc = 0) noexcept;
+
+/// Little-endian readers (the only supported host byte order; checked at load).
+inline std::uint32_t read_u32(const unsigned char* p) noexcept {
+  return static_cast<std::uint32_t>(p[0]) | (static_cast<std::uint32_t>(p[1]) << 8) |
+         (static_cast<std::uint32_t>(p[2]) << 16) | (static_cast<std::uint32_t>(p[3]) << 24);
+}
+inline std::uint64_t read_u64(const unsigned char* p) noexcept {
+  return static_cast<std::uint64_t>(read_u32(p)) | (static_cast<std::uint64_t>(read_u32(p + 4)) << 32);
+}
+
+}  // namespace mf::format

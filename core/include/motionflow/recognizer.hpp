@@ -1,0 +1,198 @@
+// Streaming recognition: push one hand sample (time, position) at a time; read the motion
+// descriptor p, the most likely cluster and a confidence.
+//
+// Each pushed sample is interpolated onto the model's time grid (GridResampler, as the trainer
+// does); each grid sample gets a velocity from the model's FIR estimator and one term
+// dcos(v, mean_k(x)) + var_k(x) per cluster. d_k is the mean of the terms of the last
+// min(n, kWindow) grid samples (a sliding window over a ring buffer of per-sample terms), so
+// d_k equals the batch formula (paper eq. metric_k) over the same window. With track_demos the
+// same is done for every training demo's GP (final-pose weights for the planner).
+//
+// Cost per grid sample: K gp_predict (O(K N^2)) + [track_demos] M gp_predict (O(M Nd^2)) + a
+// window sum O((K + M) L) — independent of how long the stream has run. A push emits at most
+// kWindow grid samples: a gap longer than that starts a new motion (see push()).
+// Memory: sizeof(Recognizer<Cfg>) (K + M) L scalars plus small state; allocate it statically
+// or as a member, not on a small stack. No allocation, no exceptions.
+//
+// Invalid samples (NaN/Inf time or position, time not after the previous one) return an error
+// and leave the recognizer exactly as it was.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+
+#include "motionflow/config.hpp"
+#include "motionflow/math.hpp"
+#include "motionflow/model.hpp"
+#include "motionflow/motion_stream.hpp"
+#include "motionflow/similarity.hpp"
+#include "motionflow/status.hpp"
+
+namespace mf {
+
+struct RecognizerOptions {
+  bool track_demos = true;  ///< also track per-demo similarity (needed by the planner)
+};
+
+template <class Cfg>
+class Recognizer {
+ public:
+  using T = typename Cfg::Scalar;
+  static constexpr int D = Cfg::kDim;
+  static constexpr int K = Cfg::kClusters;
+  static constexpr int M = Cfg::kDemos;
+  static constexpr int L = Cfg::kWindow;
+  static constexpr int W = Cfg::kVelWindow;
+  static constexpr int kScratch = Cfg::kClusterPoints > Cfg::kDemoPoints ? Cfg::kClusterPoints : Cfg::kDemoPoints;
+
+  Recognizer() noexcept = default;
+
+  /// Binds a loaded model (kept by pointer; it must outlive the recognizer) and resets.
+  Status bind(const Model<Cfg>& model, const RecognizerOptions& opt = {}) noexcept {
+    if (!model.valid) return Status::kInvalidArgument;
+    model_ = &model;
+    opt_ = opt;
+    reset();
+    return Status::kOk;
+  }
+
+  /// Forgets the observed motion (a new motion starts with the next sample). O(K + M).
+  void reset() noexcept {
+    resampler_.reset(model_ ? model_->dt : 0.1);
+    hist_count_ = 0;
+    hist_newest_ = W - 1;
+    win_count_ = 0;
+    win_head_ = 0;
+    grid_total_ = 0;
+    last_push_restarted_ = false;
+    const int k = clusters();
+    for (int i = 0; i < K; ++i) {
+      d_[i] = T(0);
+      p_[i] = i < k ? T(1) / static_cast<T>(k) : T(0);
+    }
+    for (int i = 0; i < M; ++i) dd_[i] = T(0);
+    best_ = k > 0 ? 0 : -1;
+  }
+
+  /// Feeds one sample. Errors (state unchanged): kNotReady (no model), kNonFiniteTime,
+  /// kNonFinitePosition, kDuplicateTime, kTimeBackwards. A sample more than kWindow grid steps
+  /// after the previous one starts a new motion at this sample (restarted() is then true).
+  Status push(double t, const T* x) noexcept {
+    if (model_ == nullptr) return Status::kNotReady;
+    if (!std::isfinite(t)) return Status::kNonFiniteTime;
+    for (int c = 0; c < D; ++c)
+      if (!std::isfinite(x[c])) return Status::kNonFinitePosition;
+    if (resampler_.started()) {
+      const double prev = resampler_.last_time();
+      if (t == prev) return Status::kDuplicateTime;
+      if (t < prev) return Status::kTimeBackwards;
+    }
+    last_push_restarted_ = false;
+    if (resampler_.started() && resampler_.pending(t) > static_cast<std::uint64_t>(L)) {
+      reset();
+      last_push_restarted_ = true;
+    }
+    resampler_.push(t, x, [this](const T* xg) { emit(xg); });
+    return Status::kOk;
+  }
+
+  /// Same as push(t, x) for an Eigen-like vector with operator[] (or a T[3]).
+  template <class Vec>
+  Status push_vec(double t, const Vec& v) noexcept {
+    T x[D];
+    for (int c = 0; c < D; ++c) x[c] = static_cast<T>(v[c]);
+    return push(t, x);
+  }
+
+  // ---- results (valid after every push; before the first grid sample p is uniform) ----
+  int clusters() const noexcept { return model_ ? model_->num_clusters : 0; }
+  int demos() const noexcept { return (model_ && opt_.track_demos) ? model_->num_demos : 0; }
+  const T* descriptor() const noexcept { return p_; }   ///< p[0..clusters())
+  const T* distances() const noexcept { return d_; }    ///< d_k[0..clusters())
+  const T* demo_distances() const noexcept { return dd_; }  ///< d(xi_O; xi_H_i)[0..demos())
+  int most_likely() const noexcept { return best_; }
+  T confidence() const noexcept { return best_ >= 0 ? p_[best_] : T(0); }  ///< p of the most likely cluster
+  int window_count() const noexcept { return win_count_; }  ///< grid samples in the window
+  std::uint64_t grid_samples() const noexcept { return grid_total_; }  ///< since the motion started
+  bool restarted() const noexcept { return last_push_restarted_; }
+  bool empty() const noexcept { return win_count_ == 0; }
+  const Model<Cfg>* model() const noexcept { return model_; }
+
+  /// Final-pose weights over training demos: softmax of -d(xi_O; xi_H_i)^2. O(M).
+  Status demo_weights(T* w) const noexcept {
+    if (model_ == nullptr || !opt_.track_demos) return Status::kNotReady;
+    if (win_count_ == 0) return Status::kEmptyObservation;
+    flow_descriptor(dd_, model_->num_demos, w);
+    return Status::kOk;
+  }
+
+  /// Newest grid position and velocity (D values each); false before the first grid sample.
+  bool latest(T* x, T* v) const noexcept {
+    if (hist_count_ == 0) return false;
+    for (int c = 0; c < D; ++c) {
+      x[c] = hist_[hist_newest_][c];
+      v[c] = v_last_[c];
+    }
+    return true;
+  }
+
+ private:
+  void emit(const T* xg) noexcept {
+    const Model<Cfg>& m = *model_;
+    hist_newest_ = (hist_newest_ + 1) % W;
+    for (int c = 0; c < D; ++c) hist_[hist_newest_][c] = xg[c];
+    if (hist_count_ < W) ++hist_count_;
+    const int n = hist_count_ < m.vel_window ? hist_count_ : m.vel_window;
+    fir_velocity<T, D>(m.vel_fir, W, hist_, hist_newest_, n, v_last_);
+
+    // Ring slot for this sample: overwrite the oldest when the window is full.
+    const int slot = (win_head_ + win_count_) % L;
+    if (win_count_ < L) {
+      ++win_count_;
+    } else {
+      win_head_ = (win_head_ + 1) % L;
+    }
+    ++grid_total_;
+    const int nk = m.num_clusters;
+    for (int k = 0; k < nk; ++k) {
+      terms_[k][slot] = flow_term(m.cluster[k], xg, v_last_, m.dcos_eps, scratch_);
+      d_[k] = window_mean(terms_[k]);
+    }
+    if (opt_.track_demos) {
+      for (int i = 0; i < m.num_demos; ++i) {
+        dterms_[i][slot] = flow_term(m.demo[i], xg, v_last_, m.dcos_eps, scratch_);
+        dd_[i] = window_mean(dterms_[i]);
+      }
+    }
+    flow_descriptor(d_, nk, p_);
+    best_ = argmax(p_, nk);
+  }
+
+  // Sum oldest to newest: the same order as the batch formula over the window.
+  T window_mean(const T* ring) const noexcept {
+    T s = T(0);
+    for (int i = 0; i < win_count_; ++i) s += ring[(win_head_ + i) % L];
+    return s / static_cast<T>(win_count_);
+  }
+
+  const Model<Cfg>* model_ = nullptr;
+  RecognizerOptions opt_{};
+  GridResampler<T, D> resampler_{};
+  T hist_[W][D] = {};
+  int hist_count_ = 0;
+  int hist_newest_ = W - 1;
+  T v_last_[D] = {};
+  T terms_[K][L] = {};
+  T dterms_[M][L] = {};
+  int win_count_ = 0;
+  int win_head_ = 0;
+  std::uint64_t grid_total_ = 0;
+  bool last_push_restarted_ = false;
+  T d_[K] = {};
+  T p_[K] = {};
+  T dd_[M] = {};
+  int best_ = -1;
+  T scratch_[kScratch] = {};
+};
+
+}  // namespace mf

@@ -1,0 +1,310 @@
+// Recognition core against an independent dense reference (dynamic Eigen, LU solves), streaming
+// versus batch at every prefix, the paper's properties, and every bad-sample case.
+#include <catch2/catch.hpp>
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <memory>
+
+#include "motionflow/gp.hpp"
+#include "motionflow/model.hpp"
+#include "motionflow/recognizer.hpp"
+#include "motionflow/similarity.hpp"
+#include "support/synthetic_model.hpp"
+
+using Eigen::MatrixXd;
+using Eigen::Vector3d;
+using Eigen::VectorXd;
+
+namespace {
+
+// ---- dense reference, written plainly ---------------------------------------------------------
+struct DenseGp {
+  MatrixXd X, Y;
+  double len, sf2, sw2;
+  double k(const Vector3d& a, const Vector3d& b) const {
+    return sf2 * std::exp(-(a - b).squaredNorm() / (2 * len * len));
+  }
+  void predict(const Vector3d& x, Vector3d& mean, double& var) const {
+    const Eigen::Index n = X.rows();
+    MatrixXd K(n, n);
+    VectorXd kx(n);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      kx(i) = k(x, X.row(i).transpose());
+      for (Eigen::Index j = 0; j < n; ++j) K(i, j) = k(X.row(i).transpose(), X.row(j).transpose());
+      K(i, i) += sw2;
+    }
+    const Eigen::PartialPivLU<MatrixXd> lu(K);
+    mean = (kx.transpose() * lu.solve(Y)).transpose();
+    var = sf2 - kx.dot(lu.solve(kx));
+    if (var < 0) var = 0;
+  }
+};
+
+double ref_dcos(const Vector3d& a, const Vector3d& b, double eps) {
+  double den = a.norm() * b.norm();
+  if (den < eps * eps) den = eps * eps;
+  double d = 1.0 - a.dot(b) / den;
+  return std::min(2.0, std::max(0.0, d));
+}
+
+// Reference velocity: the FIR table applied directly (causal).
+MatrixXd ref_velocities(const MatrixXd& x, const MatrixXd& fir) {
+  const int w = static_cast<int>(fir.rows());
+  MatrixXd v = MatrixXd::Zero(x.rows(), 3);
+  for (int t = 0; t < x.rows(); ++t) {
+    const int n = std::min(t + 1, w);
+    for (int j = 0; j < n; ++j) v.row(t) += fir(n - 1, j) * x.row(t - j);
+  }
+  return v;
+}
+
+template <class Cfg>
+struct Loaded {
+  mf::test::SyntheticModel syn;
+  std::unique_ptr<mf::test::AlignedBytes> bytes;
+  mf::Model<Cfg> model;
+  std::vector<DenseGp> cref, dref;
+  explicit Loaded(int per_family = 3) {
+    syn = mf::test::make_synthetic_model(per_family, Cfg::kClusterPoints, Cfg::kDemoPoints, Cfg::kSteps);
+    const auto caps = mf::apps::Capacities::of<Cfg>("test");
+    bytes = std::make_unique<mf::test::AlignedBytes>(
+        mf::apps::serialize_model(syn.model, caps, static_cast<int>(sizeof(typename Cfg::Scalar))));
+    REQUIRE(mf::load_model<Cfg>(bytes->data(), bytes->size, &model) == mf::Status::kOk);
+    for (std::size_t k = 0; k < syn.cluster_X.size(); ++k)
+      cref.push_back({syn.cluster_X[k], syn.cluster_Y[k], syn.model.gp_lengthscale, 1.0, syn.model.gp_noise_var});
+    for (std::size_t i = 0; i < syn.demo_X.size(); ++i)
+      dref.push_back({syn.demo_X[i], syn.demo_Y[i], syn.model.demo_gp_lengthscale, 1.0, syn.model.demo_gp_noise_var});
+  }
+};
+
+// Dense d over the window ending at sample `end` (inclusive) of a grid trajectory.
+double ref_similarity(const DenseGp& g, const MatrixXd& x, const MatrixXd& v, int end, int window, double eps) {
+  const int begin = std::max(0, end - window + 1);
+  double s = 0;
+  for (int t = begin; t <= end; ++t) {
+    Vector3d mean;
+    double var;
+    g.predict(x.row(t).transpose(), mean, var);
+    s += ref_dcos(v.row(t).transpose(), mean, eps) + var;
+  }
+  return s / (end - begin + 1);
+}
+
+VectorXd ref_descriptor(const VectorXd& d) {
+  VectorXd l = -d.array().square();
+  const double m = l.maxCoeff();
+  VectorXd p = (l.array() - m).exp();
+  return p / p.sum();
+}
+
+struct SmallWindowCap : mf::SbcCapacity {
+  static constexpr int kWindow = 16;
+};
+
+}  // namespace
+
+TEMPLATE_TEST_CASE("GP predictive mean and variance match a dense reference", "[gp]", double, float) {
+  using Cfg = mf::Config<TestType, mf::SbcCapacity>;
+  Loaded<Cfg> L;
+  const double tol = std::is_same<TestType, double>::value ? 1e-12 : 2e-4;  // float: stated tolerance
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-0.3, 0.5);
+  TestType scratch[Cfg::kClusterPoints];
+  for (int k = 0; k < L.model.num_clusters; ++k) {
+    for (int q = 0; q < 40; ++q) {
+      // Half the queries near training points (variance near 0), half anywhere.
+      Vector3d x = q % 2 ? Vector3d(u(rng), u(rng), u(rng))
+                         : Vector3d(L.cref[static_cast<std::size_t>(k)].X.row(q % L.cref[static_cast<std::size_t>(k)].X.rows()).transpose() +
+                                    Vector3d::Constant(0.01));
+      Vector3d mref;
+      double vref;
+      L.cref[static_cast<std::size_t>(k)].predict(x, mref, vref);
+      TestType xq[3] = {static_cast<TestType>(x[0]), static_cast<TestType>(x[1]), static_cast<TestType>(x[2])};
+      TestType mean[3], var;
+      mf::gp_predict(L.model.cluster[k], xq, mean, &var, scratch);
+      for (int c = 0; c < 3; ++c) CHECK(std::fabs(static_cast<double>(mean[c]) - mref[c]) <= tol * (1.0 + std::fabs(mref[c])));
+      CHECK(std::fabs(static_cast<double>(var) - vref) <= tol);
+      CHECK(var >= 0);
+      CHECK(var <= 1);
+    }
+  }
+}
+
+TEMPLATE_TEST_CASE("streaming d_k and p equal the batch formula at every prefix, also past the window", "[recognizer]",
+                   double, float) {
+  // A small window so that the stream runs past it.
+  using Cfg = mf::Config<TestType, SmallWindowCap>;
+  Loaded<Cfg> L;
+  const double tol = std::is_same<TestType, double>::value ? 1e-12 : 5e-4;
+  auto rec = std::make_unique<mf::Recognizer<Cfg>>();
+  REQUIRE(rec->bind(L.model) == mf::Status::kOk);
+
+  const mf::test::Track tr = mf::test::family_track(1, 3.0, 10.0, 0.4, 0.005);
+  const MatrixXd x = mf::apps::resample(tr.t, tr.p, 0.1);
+  const MatrixXd v = ref_velocities(x, L.syn.model.vel_fir);
+  REQUIRE(x.rows() == static_cast<Eigen::Index>(tr.t.size()));
+  const double eps = L.syn.model.dcos_eps;
+  for (std::size_t i = 0; i < tr.t.size(); ++i) {
+    REQUIRE(rec->push_vec(tr.t[i], tr.p[i]) == mf::Status::kOk);
+    const int end = static_cast<int>(i);
+    REQUIRE(rec->window_count() == std::min(end + 1, Cfg::kWindow));
+    VectorXd d(L.model.num_clusters);
+    for (int k = 0; k < L.model.num_clusters; ++k) {
+      d(k) = ref_similarity(L.cref[static_cast<std::size_t>(k)], x, v, end, Cfg::kWindow, eps);
+      CHECK(std::fabs(static_cast<double>(rec->distances()[k]) - d(k)) <= tol);
+    }
+    const VectorXd p = ref_descriptor(d);
+    for (int k = 0; k < L.model.num_clusters; ++k) CHECK(std::fabs(static_cast<double>(rec->descriptor()[k]) - p(k)) <= tol);
+    Eigen::Index best;
+    p.maxCoeff(&best);
+    CHECK(rec->most_likely() == static_cast<int>(best));
+    for (int m = 0; m < L.model.num_demos; ++m) {
+      const double dd = ref_similarity(L.dref[static_cast<std::size_t>(m)], x, v, end, Cfg::kWindow, eps);
+      CHECK(std::fabs(static_cast<double>(rec->demo_distances()[m]) - dd) <= tol);
+    }
+  }
+}
+
+TEST_CASE("recognizer resamples a faster, irregular stream onto the model grid like the trainer", "[recognizer]") {
+  using Cfg = mf::SbcDouble;
+  Loaded<Cfg> L;
+  auto a = std::make_unique<mf::Recognizer<Cfg>>();
+  auto b = std::make_unique<mf::Recognizer<Cfg>>();
+  REQUIRE(a->bind(L.model) == mf::Status::kOk);
+  REQUIRE(b->bind(L.model) == mf::Status::kOk);
+  // Stream a at 33 Hz with jitter; stream b pushes the trainer's resampled grid (10 Hz).
+  mf::test::Track fast = mf::test::family_track(2, 2.5, 33.0, 0.2, 0.0);
+  for (std::size_t i = 1; i + 1 < fast.t.size(); ++i) fast.t[i] += 0.004 * std::sin(3.0 * static_cast<double>(i));
+  const MatrixXd grid = mf::apps::resample(fast.t, fast.p, 0.1);
+  for (std::size_t i = 0; i < fast.t.size(); ++i) REQUIRE(a->push_vec(fast.t[i], fast.p[i]) == mf::Status::kOk);
+  for (Eigen::Index i = 0; i < grid.rows(); ++i)
+    REQUIRE(b->push_vec(fast.t[0] + 0.1 * static_cast<double>(i), grid.row(i)) == mf::Status::kOk);
+  REQUIRE(a->grid_samples() == static_cast<std::uint64_t>(grid.rows()));
+  REQUIRE(b->grid_samples() == static_cast<std::uint64_t>(grid.rows()));
+  for (int k = 0; k < L.model.num_clusters; ++k) CHECK(a->distances()[k] == Approx(b->distances()[k]).margin(1e-9));
+}
+
+TEST_CASE("motion-flow similarity: self near zero, reversal near 2, alignment-free under time warping", "[similarity]") {
+  using Cfg = mf::SbcDouble;
+  Loaded<Cfg> L;
+  const double eps = L.syn.model.dcos_eps;
+  double scratch[Cfg::kClusterPoints];
+  const MatrixXd& fir = L.syn.model.vel_fir;
+
+  // d(xi; xi): a training demo against its own GP.
+  for (int i = 0; i < L.model.num_demos; ++i) {
+    const MatrixXd& X = L.syn.demo_X[static_cast<std::size_t>(i)];
+    const MatrixXd& Y = L.syn.demo_Y[static_cast<std::size_t>(i)];
+    std::vector<double> xs(static_cast<std::size_t>(X.size())), vs(static_cast<std::size_t>(Y.size()));
+    for (int t = 0; t < X.rows(); ++t)
+      for (int c = 0; c < 3; ++c) {
+        xs[static_cast<std::size_t>(3 * t + c)] = X(t, c);
+        vs[static_cast<std::size_t>(3 * t + c)] = Y(t, c);
+      }
+    const double d = mf::flow_similarity(L.model.demo[i], xs.data(), vs.data(), static_cast<int>(X.rows()), eps, scratch);
+    INFO("demo " << i);
+    CHECK(d < 0.1);
+  }
+
+  auto grid_of = [&](const mf::test::Track& tr, MatrixXd& x, MatrixXd& v) {
+    x = mf::apps::resample(tr.t, tr.p, 0.1);
+    v = ref_velocities(x, fir);
+  };
+  auto similarity = [&](const MatrixXd& x, const MatrixXd& v, int k, bool temporal_only) {
+    double s = 0;
+    for (int t = 0; t < x.rows(); ++t) {
+      double xv[3] = {x(t, 0), x(t, 1), x(t, 2)}, vv[3] = {v(t, 0), v(t, 1), v(t, 2)}, mean[3], var;
+      mf::gp_predict(L.model.cluster[k], xv, mean, &var, scratch);
+      s += mf::dcos<double, 3>(vv, mean, eps) + (temporal_only ? 0.0 : var);
+    }
+    return s / static_cast<double>(x.rows());
+  };
+
+  // Reversed trajectory of family 0: the temporal term is near 2.
+  mf::test::Track fwd = mf::test::family_track(0, 2.0, 10.0, 0.0, 0.0);
+  mf::test::Track rev = fwd;
+  for (std::size_t i = 0; i < fwd.p.size(); ++i) rev.p[i] = fwd.p[fwd.p.size() - 1 - i];
+  MatrixXd xf, vf, xr, vr;
+  grid_of(fwd, xf, vf);
+  grid_of(rev, xr, vr);
+  // Skip the first W samples, where the causal velocity estimate is still building up.
+  const int skip = static_cast<int>(fir.rows());
+  const MatrixXd xr2 = xr.bottomRows(xr.rows() - skip), vr2 = vr.bottomRows(vr.rows() - skip);
+  const MatrixXd xf2 = xf.bottomRows(xf.rows() - skip), vf2 = vf.bottomRows(vf.rows() - skip);
+  CHECK(similarity(xf2, vf2, 0, true) < 0.15);
+  CHECK(similarity(xr2, vr2, 0, true) > 1.7);
+
+  // Same path, other speed profile and 1.75x the duration: nearly the same score, while a
+  // point-wise (time-aligned) Euclidean distance between the two is large.
+  mf::test::Track slow = mf::test::family_track(0, 3.5, 10.0, 0.8, 0.0);
+  MatrixXd xs, vs;
+  grid_of(slow, xs, vs);
+  const double d_fwd = similarity(xf, vf, 0, false), d_slow = similarity(xs, vs, 0, false);
+  const double d_other = std::min(similarity(xs, vs, 1, false), similarity(xs, vs, 2, false));
+  double pointwise = 0;
+  const Eigen::Index n = std::min(xf.rows(), xs.rows());
+  for (Eigen::Index t = 0; t < n; ++t) pointwise += (xf.row(t) - xs.row(t)).norm();
+  pointwise /= static_cast<double>(n);
+  double extent = 0;
+  for (Eigen::Index t = 0; t < xf.rows(); ++t) extent = std::max(extent, (xf.row(t) - xf.row(0)).norm());
+  INFO("d_fwd " << d_fwd << " d_slow " << d_slow << " d_other " << d_other << " pointwise " << pointwise << " extent "
+                << extent);
+  CHECK(std::fabs(d_slow - d_fwd) < 0.1);
+  CHECK(d_other - d_slow > 0.5);
+  CHECK(pointwise > 0.2 * extent);
+}
+
+TEST_CASE("invalid samples are rejected with a code and leave the state exactly as it was", "[recognizer]") {
+  using Cfg = mf::SbcDouble;
+  Loaded<Cfg> L;
+  auto rec = std::make_unique<mf::Recognizer<Cfg>>();
+  auto snap = std::make_unique<mf::Recognizer<Cfg>>();
+  static_assert(std::is_trivially_copyable<mf::Recognizer<Cfg>>::value, "snapshot by memcpy");
+  double x[3] = {0.1, 0.0, 0.0};
+  CHECK(rec->push(0.0, x) == mf::Status::kNotReady);
+  REQUIRE(rec->bind(L.model) == mf::Status::kOk);
+  const mf::test::Track tr = mf::test::family_track(0, 1.0, 10.0, 0.0, 0.0);
+  for (std::size_t i = 0; i < tr.t.size(); ++i) REQUIRE(rec->push_vec(tr.t[i], tr.p[i]) == mf::Status::kOk);
+  const double tl = tr.t.back();
+  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  struct Case {
+    double t;
+    double p[3];
+    mf::Status want;
+  };
+  const Case cases[] = {
+      {nan, {0, 0, 0}, mf::Status::kNonFiniteTime},        {inf, {0, 0, 0}, mf::Status::kNonFiniteTime},
+      {-inf, {0, 0, 0}, mf::Status::kNonFiniteTime},       {tl + 0.1, {nan, 0, 0}, mf::Status::kNonFinitePosition},
+      {tl + 0.1, {0, inf, 0}, mf::Status::kNonFinitePosition}, {tl + 0.1, {0, 0, -inf}, mf::Status::kNonFinitePosition},
+      {tl - 0.05, {0, 0, 0}, mf::Status::kTimeBackwards},  {tl, {0, 0, 0}, mf::Status::kDuplicateTime},
+  };
+  for (const Case& c : cases) {
+    std::memcpy(static_cast<void*>(snap.get()), static_cast<const void*>(rec.get()), sizeof(*rec));
+    CHECK(rec->push(c.t, c.p) == c.want);
+    CHECK(std::memcmp(static_cast<const void*>(snap.get()), static_cast<const void*>(rec.get()), sizeof(*rec)) == 0);
+  }
+  // And the stream goes on as if nothing happened.
+  double next[3] = {0.31, 0.0, 0.05};
+  CHECK(rec->push(tl + 0.1, next) == mf::Status::kOk);
+  CHECK(rec->grid_samples() == tr.t.size() + 1);
+}
+
+TEST_CASE("a long gap starts a new motion; reset forgets the motion", "[recognizer]") {
+  using Cfg = mf::SbcDouble;
+  Loaded<Cfg> L;
+  auto rec = std::make_unique<mf::Recognizer<Cfg>>();
+  REQUIRE(rec->bind(L.model) == mf::Status::kOk);
+  const mf::test::Track tr = mf::test::family_track(0, 1.0, 10.0, 0.0, 0.0);
+  for (std::size_t i = 0; i < tr.t.size(); ++i) REQUIRE(rec->push_vec(tr.t[i], tr.p[i]) == mf::Status::kOk);
+  CHECK_FALSE(rec->restarted());
+  const double gap = tr.t.back() + 0.1 * (Cfg::kWindow + 5);
+  REQUIRE(rec->push_vec(gap, tr.p.back()) == mf::Status::kOk);
+  CHECK(rec->restarted());
+  CHECK(rec->window_count() == 1);
+  rec->reset();
+  CHECK(rec->empty());
+  CHECK(rec->descriptor()[0] == Approx(1.0 / L.model.num_clusters));
+}
