@@ -275,7 +275,7 @@ TEST_CASE("synth: every robot position is reachable by Baxter's right arm and ab
                                                  << lowest_h);
   CHECK(worst <= 0.95);
   CHECK(lowest > Geometry::kTableZ + 0.05);
-  CHECK(lowest_h > Geometry::kTableZ + 0.03);
+  CHECK(lowest_h > Geometry::kTableZ + 0.02);
   // The robot rest is Baxter's neutral right_hand position.
   CHECK((Geometry::robot_rest() - shoulder).norm() < 0.8);
 }

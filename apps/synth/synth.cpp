@@ -1,0 +1,311 @@
+// Generator of synthetic interacting demonstrations; the model is documented in docs/synth.md.
+// Compiled with -ffp-contract=off (apps/synth/CMakeLists.txt) and written with plain scalar
+// arithmetic so that the same seed gives the same bits everywhere; the output is rounded to 1e-6 m.
+#include "synth/synth.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+namespace mf::synth {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// ---- random numbers: splitmix64 seeding + xoshiro256** -----------------------------------------
+std::uint64_t splitmix64(std::uint64_t& s) {
+  s += 0x9E3779B97F4A7C15ULL;
+  std::uint64_t z = s;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+  return z ^ (z >> 31);
+}
+
+class Rng {
+ public:
+  // One independent stream per (seed, stream id): the splitmix64 output for the id, xor the seed,
+  // seeds a splitmix64 sequence whose first four outputs are the xoshiro256** state.
+  Rng(std::uint64_t seed, std::uint64_t stream) {
+    std::uint64_t h = stream;
+    std::uint64_t sm = seed ^ splitmix64(h);
+    for (auto& w : s_) w = splitmix64(sm);
+  }
+  std::uint64_t next() {
+    const std::uint64_t result = rotl(s_[1] * 5, 7) * 9;
+    const std::uint64_t t = s_[1] << 17;
+    s_[2] ^= s_[0];
+    s_[3] ^= s_[1];
+    s_[1] ^= s_[2];
+    s_[0] ^= s_[3];
+    s_[2] ^= t;
+    s_[3] = rotl(s_[3], 45);
+    return result;
+  }
+  /// U[0,1) with 53 random bits.
+  double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
+  double uniform(double a, double b) { return a + (b - a) * uniform(); }
+  /// N(0,1) by Box-Muller (cosine branch only; two uniforms per normal).
+  double normal() {
+    const double u1 = 1.0 - uniform();  // (0, 1]
+    const double u2 = uniform();
+    return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * kPi * u2);
+  }
+  /// N(0, sd^2) truncated to |x| <= 2.5 sd (rejection).
+  double truncated_normal(double sd) {
+    for (;;) {
+      const double z = normal();
+      if (std::fabs(z) <= 2.5) return sd * z;
+    }
+  }
+
+ private:
+  static std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
+  std::uint64_t s_[4];
+};
+
+// ---- tiny exact 3-vector (no SIMD, no contraction) ----------------------------------------------
+struct V3 {
+  double x, y, z;
+};
+V3 operator+(V3 a, V3 b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+V3 operator-(V3 a, V3 b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+V3 operator*(double s, V3 a) { return {s * a.x, s * a.y, s * a.z}; }
+V3 from_eigen(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+Eigen::Vector3d to_eigen(V3 v) { return {v.x, v.y, v.z}; }
+
+V3 truncated_normal3(Rng& rng, double sd) {
+  const double x = rng.truncated_normal(sd);
+  const double y = rng.truncated_normal(sd);
+  const double z = rng.truncated_normal(sd);
+  return {x, y, z};
+}
+
+// ---- per-mode parameters (docs/synth.md, "Modes") ----------------------------------------------
+struct ModeParams {
+  Mode mode;
+  const char* label;
+  double base_duration;      // s; human movement duration = base_duration * f, f in [1, 2)
+  V3 human_to;               // mean human end point
+  V3 human_bulge_dir;        // unit; via-point offset direction of the human path
+  double human_bulge_lo, human_bulge_hi;
+  bool handover;             // robot target = human end + robot_to (+ jitter); else robot_to (+ jitter)
+  V3 robot_to;
+  double robot_to_sd;
+  V3 robot_bulge_dir;        // unit; via-point offset direction of the robot path
+  double robot_bulge_lo, robot_bulge_hi;
+};
+
+const ModeParams kParams[kNumModes] = {
+    {Mode::CenterHandover, "center_handover", 1.1, {0.82, -0.22, 0.10}, {0.0, 0.0, 1.0}, 0.03, 0.09, true,
+     {-0.08, 0.0, 0.02}, 0.01, {0.0, 0.0, 1.0}, 0.12, 0.22},
+    {Mode::RightHandover, "right_handover", 1.2, {0.85, -0.52, 0.10}, {0.0, 0.0, 1.0}, 0.03, 0.09, true,
+     {-0.08, 0.0, 0.02}, 0.01, {0.0, 0.0, 1.0}, 0.12, 0.22},
+    {Mode::RightSwipe, "right_swipe", 1.0, {1.02, -0.55, -0.06}, {-0.8, 0.0, 0.6}, 0.04, 0.12, false,
+     {0.50, -0.80, 0.60}, 0.03, {-0.8, -0.6, 0.0}, 0.12, 0.22},
+    {Mode::LeftSwipe, "left_swipe", 1.0, {1.02, 0.30, -0.06}, {-0.8, 0.0, 0.6}, 0.04, 0.12, false,
+     {0.55, 0.05, 0.55}, 0.03, {0.6, 0.0, 0.8}, 0.12, 0.22},
+};
+
+// Shared parameters.
+constexpr double kRestLo = 0.5, kRestHi = 1.0;          // rest before / after the motion (s), uniform
+constexpr double kHumanStartSd = 0.03;                  // human start jitter per axis (m)
+constexpr double kHumanEndSd = 0.03;                    // human end jitter per axis (m)
+constexpr double kRobotStartSd = 0.02;                  // robot rest jitter per axis (m)
+constexpr double kViaSd = 0.015;                        // via-point jitter per axis (m), both agents
+constexpr double kHumanWarp1 = 0.40, kHumanWarp2 = 0.20;  // warp coefficients c1, c2 ~ U(-c, c)
+constexpr double kRobotWarp1 = 0.25, kRobotWarp2 = 0.10;
+constexpr double kDelayLo = 0.25, kDelayHi = 0.45;      // robot reaction delay (s)
+constexpr double kTempoLo = 0.8, kTempoHi = 1.0;        // robot duration / human duration
+
+/// Cubic Bezier path A -> B through control points on the chord's thirds, offset by u1, u2.
+struct Path {
+  V3 a, p1, p2, b;
+  V3 at(double s) const {
+    const double r = 1.0 - s;
+    const double b0 = r * r * r, b1 = 3.0 * r * r * s, b2 = 3.0 * r * s * s, b3 = s * s * s;
+    return b0 * a + b1 * p1 + b2 * p2 + b3 * b;
+  }
+};
+
+Path make_path(V3 a, V3 b, V3 u1, V3 u2) {
+  const V3 d = b - a;
+  return {a, a + (1.0 / 3.0) * d + u1, a + (2.0 / 3.0) * d + u2, b};
+}
+
+/// Movement timing: start t0, duration T, monotone warp w(tau) = tau + c1 sin(pi tau)/pi +
+/// c2 sin(2 pi tau)/(2 pi) (w' >= 1 - |c1| - |c2| > 0), then the minimum-jerk profile.
+struct Timing {
+  double t0, dur, c1, c2;
+  double phase(double t) const {
+    if (t <= t0) return 0.0;
+    if (t >= t0 + dur) return 1.0;
+    const double tau = (t - t0) / dur;
+    double w = tau + c1 * std::sin(kPi * tau) / kPi + c2 * std::sin(2.0 * kPi * tau) / (2.0 * kPi);
+    w = std::min(1.0, std::max(0.0, w));
+    return w * w * w * (10.0 + w * (-15.0 + 6.0 * w));
+  }
+};
+
+double round_um(double x) {
+  return std::round(x * 1e6) / 1e6 + 0.0;  // + 0.0 turns -0 into +0
+}
+
+std::uint64_t stream_id(Mode m, int index_plus_one) {
+  return (static_cast<std::uint64_t>(static_cast<int>(m)) << 32) | static_cast<std::uint64_t>(index_plus_one);
+}
+
+// Duration factors of one mode: stratified over [1, 2): demo k gets 1 + (perm[k] + U_k) / n.
+std::vector<double> duration_factors(std::uint64_t seed, Mode m, int n) {
+  Rng rng(seed, stream_id(m, 0));
+  std::vector<int> perm(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) perm[static_cast<std::size_t>(i)] = i;
+  for (int i = n - 1; i > 0; --i) {
+    int j = static_cast<int>(rng.uniform() * static_cast<double>(i + 1));
+    if (j > i) j = i;
+    std::swap(perm[static_cast<std::size_t>(i)], perm[static_cast<std::size_t>(j)]);
+  }
+  std::vector<double> f(static_cast<std::size_t>(n));
+  for (int k = 0; k < n; ++k)
+    f[static_cast<std::size_t>(k)] =
+        1.0 + (static_cast<double>(perm[static_cast<std::size_t>(k)]) + rng.uniform()) / static_cast<double>(n);
+  return f;
+}
+
+SynthDemo make_demo(const SynthOptions& opt, const ModeParams& mp, int index, double factor) {
+  Rng rng(opt.seed, stream_id(mp.mode, index + 1));
+  SynthDemo out;
+  DemoTruth& tr = out.truth;
+  tr.mode = mp.mode;
+  tr.index = index;
+  tr.duration_factor = factor;
+
+  // 1. rest before the motion
+  const double rest0 = rng.uniform(kRestLo, kRestHi);
+  // 2-3. human end points
+  const V3 h_from = from_eigen(Geometry::human_rest()) + truncated_normal3(rng, kHumanStartSd);
+  const V3 h_to = mp.human_to + truncated_normal3(rng, kHumanEndSd);
+  // 4. human via-point offsets
+  const double ha1 = rng.uniform(mp.human_bulge_lo, mp.human_bulge_hi);
+  const V3 he1 = truncated_normal3(rng, kViaSd);
+  const double ha2 = rng.uniform(mp.human_bulge_lo, mp.human_bulge_hi);
+  const V3 he2 = truncated_normal3(rng, kViaSd);
+  const Path hp = make_path(h_from, h_to, ha1 * mp.human_bulge_dir + he1, ha2 * mp.human_bulge_dir + he2);
+  // 5. human time warp
+  const double hc1 = rng.uniform(-kHumanWarp1, kHumanWarp1);
+  const double hc2 = rng.uniform(-kHumanWarp2, kHumanWarp2);
+  const Timing ht{rest0, mp.base_duration * factor, hc1, hc2};
+  // 6. robot timing
+  const double delay = rng.uniform(kDelayLo, kDelayHi);
+  const double tempo = rng.uniform(kTempoLo, kTempoHi);
+  // 7-8. robot end points
+  const V3 r_from = from_eigen(Geometry::robot_rest()) + truncated_normal3(rng, kRobotStartSd);
+  const V3 r_to = (mp.handover ? h_to + mp.robot_to : mp.robot_to) + truncated_normal3(rng, mp.robot_to_sd);
+  // 9. robot via-point offsets
+  const double ra1 = rng.uniform(mp.robot_bulge_lo, mp.robot_bulge_hi);
+  const V3 re1 = truncated_normal3(rng, kViaSd);
+  const double ra2 = rng.uniform(mp.robot_bulge_lo, mp.robot_bulge_hi);
+  const V3 re2 = truncated_normal3(rng, kViaSd);
+  const Path rp = make_path(r_from, r_to, ra1 * mp.robot_bulge_dir + re1, ra2 * mp.robot_bulge_dir + re2);
+  // 10. robot time warp
+  const double rc1 = rng.uniform(-kRobotWarp1, kRobotWarp1);
+  const double rc2 = rng.uniform(-kRobotWarp2, kRobotWarp2);
+  const double r_t0 = ht.t0 + delay;
+  const Timing rt{r_t0, tempo * ht.dur, rc1, rc2};
+  // 11. rest after the motion
+  const double rest1 = rng.uniform(kRestLo, kRestHi);
+  const double total = std::max(ht.t0 + ht.dur, rt.t0 + rt.dur) + rest1;
+
+  tr.human_start = ht.t0;
+  tr.human_duration = ht.dur;
+  tr.robot_start = rt.t0;
+  tr.robot_duration = rt.dur;
+  tr.total = total;
+  tr.human_from = to_eigen(h_from);
+  tr.human_to = to_eigen(h_to);
+  tr.robot_from = to_eigen(r_from);
+  tr.robot_to = to_eigen(r_to);
+
+  // 12. samples t_k = k / rate, k = 0..floor(total * rate), with sensor noise (h then r, x y z)
+  mf::apps::Demo& d = out.demo;
+  d.id = demo_id(mp.mode, index, opt.per_mode);
+  d.label = mp.label;
+  const long last = static_cast<long>(std::floor(total * opt.rate + 1e-9));
+  d.t.reserve(static_cast<std::size_t>(last + 1));
+  for (long k = 0; k <= last; ++k) {
+    const double t = static_cast<double>(k) / opt.rate;
+    const V3 h = hp.at(ht.phase(t));
+    const V3 r = rp.at(rt.phase(t));
+    double n[6];
+    for (double& v : n) v = opt.noise_sd > 0.0 ? opt.noise_sd * rng.normal() : 0.0;
+    d.t.push_back(t);
+    d.h.emplace_back(round_um(h.x + n[0]), round_um(h.y + n[1]), round_um(h.z + n[2]));
+    d.r.emplace_back(round_um(r.x + n[3]), round_um(r.y + n[4]), round_um(r.z + n[5]));
+  }
+  return out;
+}
+
+std::string fmt(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
+}  // namespace
+
+const char* mode_label(Mode m) { return kParams[static_cast<int>(m)].label; }
+
+void validate(const SynthOptions& opt) {
+  if (!(opt.rate > 0.0) || !std::isfinite(opt.rate))
+    throw std::invalid_argument("--rate must be a positive sample rate in Hz, got " + fmt(opt.rate));
+  if (opt.rate < 1.0 || opt.rate > 1000.0)
+    throw std::invalid_argument("--rate must be between 1 and 1000 Hz, got " + fmt(opt.rate));
+  if (opt.per_mode < 1)
+    throw std::invalid_argument("--per-mode must be at least 1, got " + std::to_string(opt.per_mode));
+  if (opt.per_mode > 1000)
+    throw std::invalid_argument("--per-mode must be at most 1000, got " + std::to_string(opt.per_mode));
+  if (!(opt.test_fraction >= 0.0 && opt.test_fraction <= 1.0))
+    throw std::invalid_argument("--test-fraction must be in [0, 1], got " + fmt(opt.test_fraction));
+  if (!(opt.noise_sd >= 0.0 && opt.noise_sd <= 0.05))
+    throw std::invalid_argument("--noise must be in [0, 0.05] m, got " + fmt(opt.noise_sd));
+}
+
+std::string demo_id(Mode m, int index, int per_mode) {
+  std::size_t width = 2;
+  for (int n = per_mode; n >= 100; n /= 10) ++width;
+  std::string num = std::to_string(index + 1);
+  if (num.size() < width) num.insert(0, width - num.size(), '0');
+  return std::string(mode_label(m)) + "_" + num;
+}
+
+std::vector<SynthDemo> synthesize_detailed(const SynthOptions& opt) {
+  validate(opt);
+  std::vector<SynthDemo> out;
+  out.reserve(static_cast<std::size_t>(kNumModes * opt.per_mode));
+  for (const ModeParams& mp : kParams) {
+    const std::vector<double> f = duration_factors(opt.seed, mp.mode, opt.per_mode);
+    for (int i = 0; i < opt.per_mode; ++i) out.push_back(make_demo(opt, mp, i, f[static_cast<std::size_t>(i)]));
+  }
+  return out;
+}
+
+std::vector<mf::apps::Demo> synthesize(const SynthOptions& opt) {
+  std::vector<SynthDemo> all = synthesize_detailed(opt);
+  std::vector<mf::apps::Demo> out;
+  out.reserve(all.size());
+  for (SynthDemo& s : all) out.push_back(std::move(s.demo));
+  return out;
+}
+
+int test_count(const SynthOptions& opt) {
+  return static_cast<int>(std::floor(opt.test_fraction * static_cast<double>(opt.per_mode) + 0.5));
+}
+
+TrainTest split_train_test(const std::vector<SynthDemo>& demos, const SynthOptions& opt) {
+  const int n_train = opt.per_mode - test_count(opt);
+  TrainTest tt;
+  for (const SynthDemo& s : demos) (s.truth.index < n_train ? tt.train : tt.test).push_back(s.demo);
+  return tt;
+}
+
+}  // namespace mf::synth
