@@ -2,6 +2,7 @@
 // reaching families with random durations, goals and noise.
 #include "mip/mip.hpp"
 
+#include <Eigen/Dense>
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -269,6 +270,86 @@ TEST_CASE("the robot start position is an observation of the robot at phase 0", 
   const Model m2 = train(s.demos, off);
   const Prediction p2 = predict(m2, o, {0.0, 1.0});
   REQUIRE((p2.r[0] - o.robot_start).norm() > 0.03);
+}
+
+TEST_CASE("information-form scores equal the observation-space Gaussian formulas", "[mip]") {
+  // Mixed rates and lengths in one training set.
+  std::mt19937 g(81);
+  std::uniform_real_distribution<double> dur(1.5, 6.0);
+  std::vector<Demo> demos;
+  const auto fams = families();
+  for (int i = 0; i < 6; ++i)
+    for (std::size_t f = 0; f < 2; ++f) demos.push_back(make_demo(fams[f], dur(g), i % 2 ? 30.0 : 10.0, 0.05, 0.003, g));
+  MipOptions o;
+  o.n_components = 2;
+  o.n_basis = 7;
+  o.n_speed_candidates = 9;
+  const Model m = train(demos, o);
+  const Demo test = make_demo(fams[1], 3.0, 10.0, 0.05, 0.003, g);
+  const Observation obs = observe_prefix(test, 0.6);
+  const auto z = phases(11);
+  const Prediction p = predict(m, obs, z);
+  const Eigen::Index B = 7, n = static_cast<Eigen::Index>(obs.t.size());
+  const double s2h = o.obs_noise * m.var_h, s2r = o.robot_start_noise * m.var_r;
+  Eigen::VectorXd y(3 * n + 3);
+  for (Eigen::Index d = 0; d < 3; ++d) {
+    for (Eigen::Index j = 0; j < n; ++j) y(d * n + j) = obs.h[static_cast<std::size_t>(j)](d);
+    y(3 * n + d) = obs.robot_start(d);
+  }
+  auto design = [&](double T) {
+    std::vector<double> zz;
+    for (double t : obs.t) zz.push_back((t - obs.t.front()) / T);
+    const Eigen::MatrixXd phi = basis_matrix(zz, 7, o.basis_width);
+    const Eigen::MatrixXd phi0 = basis_matrix({0.0}, 7, o.basis_width);
+    Eigen::MatrixXd A = Eigen::MatrixXd::Zero(3 * n + 3, 6 * B);
+    for (Eigen::Index d = 0; d < 3; ++d) {
+      A.block(d * n, d * B, n, B) = phi;
+      A.block(3 * n + d, (3 + d) * B, 1, B) = phi0;
+    }
+    return A;
+  };
+  auto log_normal = [](const Eigen::VectorXd& x, const Eigen::VectorXd& mu, const Eigen::MatrixXd& S) {
+    const Eigen::LLT<Eigen::MatrixXd> llt(S);
+    const Eigen::VectorXd u = llt.matrixL().solve(x - mu);
+    const double ld = 2.0 * llt.matrixLLT().diagonal().array().log().sum();
+    return -0.5 * (static_cast<double>(x.size()) * std::log(2.0 * M_PI) + ld + u.squaredNorm());
+  };
+  REQUIRE(p.candidate_durations.size() >= 2);
+  for (std::size_t c = 0; c < p.candidate_durations.size(); ++c) {
+    const double T = p.candidate_durations[c];
+    const Eigen::MatrixXd AH = design(T).topLeftCorner(3 * n, 3 * B);
+    Eigen::VectorXd lk(2);
+    for (std::size_t k = 0; k < 2; ++k) {
+      const Eigen::MatrixXd S = AH * m.gmm.sigma[k].topLeftCorner(3 * B, 3 * B) * AH.transpose() +
+                                s2h * Eigen::MatrixXd::Identity(3 * n, 3 * n);
+      lk(static_cast<Eigen::Index>(k)) = std::log(m.gmm.pi[k]) + log_normal(y.head(3 * n), AH * m.gmm.mu[k].head(3 * B), S);
+    }
+    const double mx = lk.maxCoeff();
+    const double zs = (1.0 / T - m.speed_mean) / m.speed_std;
+    const double direct = mx + std::log((lk.array() - mx).exp().sum()) - 0.5 * zs * zs;
+    REQUIRE(p.log_score[c] == Approx(direct).epsilon(1e-7));
+  }
+  // Responsibilities and conditioned robot weights at the MAP duration, human + robot-start rows.
+  const Eigen::MatrixXd A = design(p.duration);
+  Eigen::VectorXd R = Eigen::VectorXd::Constant(3 * n + 3, s2h);
+  R.tail(3).setConstant(s2r);
+  Eigen::VectorXd lk(2);
+  std::vector<Eigen::VectorXd> wr;
+  for (std::size_t k = 0; k < 2; ++k) {
+    const Eigen::MatrixXd& Sg = m.gmm.sigma[k];
+    const Eigen::MatrixXd S = A * Sg * A.transpose() + Eigen::MatrixXd(R.asDiagonal());
+    lk(static_cast<Eigen::Index>(k)) = std::log(m.gmm.pi[k]) + log_normal(y, A * m.gmm.mu[k], S);
+    const Eigen::VectorXd post = m.gmm.mu[k] + Sg * A.transpose() * S.ldlt().solve(y - A * m.gmm.mu[k]);
+    wr.push_back(post.tail(3 * B));
+  }
+  const Eigen::VectorXd resp_n = (lk.array() - lk.maxCoeff()).exp() / (lk.array() - lk.maxCoeff()).exp().sum();
+  for (Eigen::Index k = 0; k < 2; ++k) REQUIRE(p.responsibilities(k) == Approx(resp_n(k)).margin(1e-9));
+  const Eigen::VectorXd w = resp_n(0) * wr[0] + resp_n(1) * wr[1];
+  REQUIRE((p.robot_weights - w).cwiseAbs().maxCoeff() < 1e-7);
+  const Eigen::MatrixXd phi_out = basis_matrix(z, 7, o.basis_width);
+  for (std::size_t j = 0; j < z.size(); ++j)
+    for (Eigen::Index d = 0; d < 3; ++d)
+      REQUIRE(p.r[j](d) == Approx(phi_out.row(static_cast<Eigen::Index>(j)).dot(w.segment(d * B, B))).margin(1e-9));
 }
 
 TEST_CASE("(4) bad inputs give clear errors", "[mip]") {
