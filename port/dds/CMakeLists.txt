@@ -1,0 +1,46 @@
+# motionflow::dds - Cyclone DDS transport: ROS 2-compatible message types (idlc), a small RAII
+# C++ layer over the C API, converters, loopback configuration. Used by port/ and apps/ only.
+if(NOT MF_BUILD_DDS)
+  return()
+endif()
+
+find_package(CycloneDDS REQUIRED)
+
+# ---- message types: idlc -> C (final extensibility = XCDR1, what ROS 2 over Cyclone uses) ----
+set(MF_DDS_IDL
+  ${CMAKE_CURRENT_SOURCE_DIR}/idl/builtin_interfaces.idl
+  ${CMAKE_CURRENT_SOURCE_DIR}/idl/std_msgs.idl
+  ${CMAKE_CURRENT_SOURCE_DIR}/idl/geometry_msgs.idl
+  ${CMAKE_CURRENT_SOURCE_DIR}/idl/trajectory_msgs.idl
+  ${CMAKE_CURRENT_SOURCE_DIR}/idl/motionflow_msgs.idl)
+idlc_generate(TARGET motionflow_dds_idl
+  FILES ${MF_DDS_IDL}
+  INCLUDES ${CMAKE_CURRENT_SOURCE_DIR}/idl
+  DEFAULT_EXTENSIBILITY final)
+# idlc_generate makes an INTERFACE library carrying the generated sources. Compile them into
+# motionflow_dds exactly once (not into every target that links it).
+get_target_property(MF_DDS_IDL_SOURCES motionflow_dds_idl INTERFACE_SOURCES)
+
+file(GLOB MF_DDS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(motionflow_dds STATIC ${MF_DDS_SOURCES} ${MF_DDS_IDL_SOURCES})
+add_library(motionflow::dds ALIAS motionflow_dds)
+add_dependencies(motionflow_dds motionflow_dds_idl_generate)
+set_target_properties(motionflow_dds PROPERTIES OUTPUT_NAME motionflow_dds EXPORT_NAME dds)
+target_include_directories(motionflow_dds PUBLIC
+  ${CMAKE_CURRENT_SOURCE_DIR}/include
+  ${CMAKE_CURRENT_BINARY_DIR})  # the idlc-generated headers
+target_link_libraries(motionflow_dds PUBLIC CycloneDDS::ddsc)
+target_compile_features(motionflow_dds PUBLIC cxx_std_17)
+# Strict warnings on our C++; the idlc-generated C is compiled as it comes.
+target_compile_options(motionflow_dds PRIVATE $<$<COMPILE_LANGUAGE:CXX>:${MF_WARNINGS}>)
+if(MF_WERROR)
+  target_compile_options(motionflow_dds PRIVATE $<$<COMPILE_LANGUAGE:CXX>:-Werror>)
+endif()
+
+# Loopback-only configuration for tests and single-machine runs (CYCLONEDDS_URI=file://...).
+set(MF_DDS_LOOPBACK_XML ${CMAKE_CURRENT_SOURCE_DIR}/cyclonedds-loopback.xml CACHE INTERNAL "")
+
+# ---- round-trip latency benchmark (two processes over loopback) ------------------------------
+add_executable(mf_dds_pingpong bench/pingpong.cpp)
+target_link_libraries(mf_dds_pingpong PRIVATE motionflow::dds)
+target_compile_options(mf_dds_pingpong PRIVATE ${MF_WARNINGS})

@@ -1,0 +1,47 @@
+// QoS profiles of motionflow's topics (see docs/transport.md for the reasons).
+//
+//   hand samples  sensor_data():     best effort, keep last 5, volatile   (= ROS 2 sensor data)
+//   intentions    reliable_latest(): reliable,    keep last 10, volatile  (= ROS 2 default)
+//   plans         reliable_latest(): reliable,    keep last 10, volatile  (= ROS 2 default)
+//   status        latched():         reliable,    keep last 1, transient local
+//
+// Writers offer XCDR1 only (what ROS 2 over rmw_cyclonedds speaks); readers accept XCDR1 and XCDR2.
+#pragma once
+
+#include <cstdint>
+
+namespace mf::dds {
+
+enum class Reliability : std::uint8_t { best_effort, reliable };
+enum class Durability : std::uint8_t { volatile_, transient_local };
+enum class History : std::uint8_t { keep_last, keep_all };
+
+struct QosProfile {
+  Reliability reliability = Reliability::reliable;
+  Durability durability = Durability::volatile_;
+  History history = History::keep_last;
+  std::int32_t depth = 10;  ///< keep-last depth (ignored for keep_all)
+  /// Longest a reliable writer's write() blocks when its readers lag (then Errc::timeout).
+  std::int64_t max_blocking_ns = 100'000'000;
+
+  /// Best effort, keep last `depth`, volatile: a newer sample beats a retransmitted old one.
+  static constexpr QosProfile sensor_data(std::int32_t depth = 5) noexcept {
+    return {Reliability::best_effort, Durability::volatile_, History::keep_last, depth, 0};
+  }
+  /// Reliable, keep last `depth`, volatile: every message arrives unless `depth` newer ones
+  /// overtake it in a history.
+  static constexpr QosProfile reliable_latest(std::int32_t depth = 10) noexcept {
+    return {Reliability::reliable, Durability::volatile_, History::keep_last, depth, 100'000'000};
+  }
+  /// Reliable, transient local, keep last 1: a reader that joins late gets the last message.
+  static constexpr QosProfile latched() noexcept {
+    return {Reliability::reliable, Durability::transient_local, History::keep_last, 1, 100'000'000};
+  }
+};
+
+constexpr QosProfile hand_qos() noexcept { return QosProfile::sensor_data(5); }
+constexpr QosProfile intention_qos() noexcept { return QosProfile::reliable_latest(10); }
+constexpr QosProfile plan_qos() noexcept { return QosProfile::reliable_latest(10); }
+constexpr QosProfile status_qos() noexcept { return QosProfile::latched(); }
+
+}  // namespace mf::dds
