@@ -1,0 +1,451 @@
+#include "train/planning_train.hpp"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <memory>
+
+#include "motionflow/kinematics.hpp"
+#include "motionflow/model.hpp"
+#include "motionflow/recognizer.hpp"
+#include "train/trainer.hpp"
+
+namespace mf::apps {
+
+namespace {
+
+constexpr int kDeskJ = 32, kDeskF = 64;
+using DeskChain = mf::Chain<double, kDeskJ, kDeskF>;
+
+std::string fmt(const char* f, double v) {
+  char b[96];
+  std::snprintf(b, sizeof b, f, v);
+  return b;
+}
+
+void pack_chain(const RobotDescription& r, std::vector<std::uint32_t>& types, std::vector<double>& data) {
+  types.clear();
+  data.clear();
+  for (const ChainFrame& f : r.chain) {
+    types.push_back(static_cast<std::uint32_t>(f.type));
+    double v[format::kChainStride] = {};
+    for (int i = 0; i < 9; ++i) v[format::kChainR + i] = f.R(i / 3, i % 3);
+    for (int i = 0; i < 3; ++i) v[format::kChainP + i] = f.p(i);
+    for (int i = 0; i < 3; ++i) v[format::kChainAxis + i] = f.axis(i);
+    v[format::kChainLower] = f.lower;
+    v[format::kChainUpper] = f.upper;
+    v[format::kChainRest] = f.rest;
+    v[format::kChainGain] = f.gain;
+    data.insert(data.end(), v, v + format::kChainStride);
+  }
+}
+
+struct DeskArmImpl {
+  std::vector<std::uint32_t> types;
+  std::vector<double> data;
+  DeskChain chain;
+  std::vector<mf::FramePose<double>> frames = std::vector<mf::FramePose<double>>(kDeskF);
+};
+
+}  // namespace
+
+int RobotDescription::joints() const {
+  int n = 0;
+  for (const auto& f : chain)
+    if (f.type != format::FrameType::kFixed) ++n;
+  return n;
+}
+
+RobotDescription cartesian_robot(const Eigen::Vector3d& lower, const Eigen::Vector3d& upper) {
+  RobotDescription r;
+  r.name = "cartesian";
+  r.kind = format::ArmKind::kCartesian;
+  const char* names[3] = {"x", "y", "z"};
+  for (int c = 0; c < 3; ++c) {
+    ChainFrame f;
+    f.name = names[c];
+    f.type = format::FrameType::kPrismatic;
+    f.axis = Eigen::Vector3d::Unit(c);
+    f.lower = lower(c);
+    f.upper = upper(c);
+    f.rest = 0.5 * (lower(c) + upper(c));
+    r.chain.push_back(f);
+  }
+  r.points = {{2, 2, 2, 2}};
+  return r;
+}
+
+DesktopArm::DesktopArm(const RobotDescription& r) {
+  if (r.chain.empty()) throw ModelError("robot description has no frames");
+  if (static_cast<int>(r.chain.size()) > kDeskF || r.joints() > kDeskJ)
+    throw ModelError("robot description is larger than the desktop limit of 64 frames / 32 joints");
+  pack_chain(r, types_, data_);
+  nf_ = static_cast<int>(r.chain.size());
+  nj_ = r.joints();
+  points_ = r.points;
+}
+
+namespace {
+struct BoundChain {
+  DeskChain chain;
+  std::vector<mf::FramePose<double>> frames = std::vector<mf::FramePose<double>>(kDeskF);
+};
+std::unique_ptr<BoundChain> bind_chain(const std::vector<std::uint32_t>& types, const std::vector<double>& data, int nf,
+                                       const std::array<int, 4>& points) {
+  auto b = std::make_unique<BoundChain>();
+  if (b->chain.bind(types.data(), data.data(), nf, points.data()) != Status::kOk)
+    throw ModelError("robot chain does not fit the desktop chain limits");
+  return b;
+}
+DeskChain::JointVec to_joint(const Eigen::VectorXd& q) {
+  DeskChain::JointVec v = DeskChain::JointVec::Zero();
+  for (Eigen::Index j = 0; j < q.size() && j < kDeskJ; ++j) v[j] = q[j];
+  return v;
+}
+}  // namespace
+
+Eigen::VectorXd DesktopArm::rest() const {
+  auto b = bind_chain(types_, data_, nf_, points_);
+  return b->chain.rest_posture().head(nj_);
+}
+Eigen::VectorXd DesktopArm::lower() const {
+  auto b = bind_chain(types_, data_, nf_, points_);
+  Eigen::VectorXd v(nj_);
+  for (int j = 0; j < nj_; ++j) v[j] = b->chain.lower(j);
+  return v;
+}
+Eigen::VectorXd DesktopArm::upper() const {
+  auto b = bind_chain(types_, data_, nf_, points_);
+  Eigen::VectorXd v(nj_);
+  for (int j = 0; j < nj_; ++j) v[j] = b->chain.upper(j);
+  return v;
+}
+Eigen::Vector3d DesktopArm::point(const Eigen::VectorXd& q, int a) const {
+  auto b = bind_chain(types_, data_, nf_, points_);
+  b->chain.forward(to_joint(q), b->frames.data());
+  return b->frames[static_cast<std::size_t>(points_[static_cast<std::size_t>(a)])].p;
+}
+double DesktopArm::ik(const Eigen::Vector3d& x, Eigen::VectorXd& q, int iterations, double damping) const {
+  auto b = bind_chain(types_, data_, nf_, points_);
+  DeskChain::JointVec qq = to_joint(q);
+  const auto r = b->chain.ik(x, points_[0], qq, iterations, damping, 0.0, b->frames.data());
+  q = qq.head(nj_);
+  return r.error;
+}
+double DesktopArm::reach() const {
+  // Sum of the frame offsets from the shoulder point's frame to the hand.
+  double s = 0;
+  for (int f = points_[3] + 1; f <= points_[0] && f < nf_; ++f) {
+    const double* c = data_.data() + f * format::kChainStride;
+    s += std::sqrt(c[format::kChainP] * c[format::kChainP] + c[format::kChainP + 1] * c[format::kChainP + 1] +
+                   c[format::kChainP + 2] * c[format::kChainP + 2]);
+  }
+  return s;
+}
+
+namespace {
+
+// Descriptors phi(xi_H_{i,1:t}) of every training demo at every grid step, through the core
+// Recognizer of the chosen preset (double scalar), exactly as the controller computes them.
+template <class Cfg>
+std::vector<Eigen::MatrixXd> descriptors_for(const TrainedModel& trained, const std::vector<PreparedDemo>& demos) {
+  TrainedModel rec = trained;
+  rec.has_planning = false;
+  const auto caps = Capacities::of<Cfg>("train");
+  rec.demo_robot_path.assign(rec.demos.size(), Eigen::MatrixXd::Zero(Cfg::kSteps, 3));
+  rec.demo_final_pos.assign(rec.demos.size(), Eigen::Vector3d::Zero());
+  rec.demo_final_vel.assign(rec.demos.size(), Eigen::Vector3d::Zero());
+  const std::vector<unsigned char> bytes = serialize_model(rec, caps, 8);
+  std::vector<std::uint64_t> aligned(bytes.size() / 8 + 1);
+  std::memcpy(aligned.data(), bytes.data(), bytes.size());
+  auto model = std::make_unique<Model<Cfg>>();
+  if (load_model<Cfg>(aligned.data(), bytes.size(), model.get()) != Status::kOk)
+    throw ModelError("internal: the recognition model does not load");
+  auto r = std::make_unique<Recognizer<Cfg>>();
+  r->bind(*model, RecognizerOptions{false});
+  std::vector<Eigen::MatrixXd> out;
+  for (const auto& d : demos) {
+    r->reset();
+    Eigen::MatrixXd phi(d.hx.rows(), model->num_clusters);
+    // Grid samples are pushed at their grid times: the resampler passes them through.
+    for (Eigen::Index t = 0; t < d.hx.rows(); ++t) {
+      const double x[3] = {d.hx(t, 0), d.hx(t, 1), d.hx(t, 2)};
+      r->push(d.t0 + static_cast<double>(t) / trained.rate, x);
+      for (int k = 0; k < model->num_clusters; ++k) phi(t, k) = r->descriptor()[k];
+    }
+    out.push_back(phi);
+  }
+  return out;
+}
+
+double mean_std(const Eigen::MatrixXd& X) {
+  if (X.rows() < 2) return 0;
+  const Eigen::RowVectorXd mu = X.colwise().mean();
+  const double var = (X.rowwise() - mu).array().square().sum() / static_cast<double>((X.rows() - 1) * X.cols());
+  return std::sqrt(var);
+}
+
+double se(double a, double b, double l) { return std::exp(-(a - b) * (a - b) / (2 * l * l)); }
+
+}  // namespace
+
+void train_planning(TrainResult& res, const TrainOptions& opt, const Capacities& caps) {
+  TrainedModel& m = res.model;
+  const auto& demos = res.demos;
+  const int n = static_cast<int>(demos.size());
+  const int S = caps.steps();
+  const int K = caps.clusters();
+  const int nk = static_cast<int>(m.clusters.size());
+  auto say = [&](const std::string& s) {
+    if (opt.log) opt.log(s);
+    res.report.notes.push_back(s);
+  };
+
+  // ---- robot and frame -------------------------------------------------------------------
+  std::vector<Eigen::Vector3d> pts;
+  for (const auto& d : demos)
+    for (Eigen::Index t = 0; t < d.rx.rows(); ++t) pts.push_back(d.rx.row(t).transpose());
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (const auto& p : pts) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  RobotDescription robot = opt.robot;
+  m.data_to_robot_scale = 1.0;
+  m.data_to_robot_R.setIdentity();
+  m.data_to_robot_t.setZero();
+  if (robot.chain.empty()) {
+    // Cartesian: joints are x, y, z with limits spanning the data plus a quarter of its extent.
+    const double margin = 0.25 * (hi - lo).maxCoeff() + 1e-6;
+    robot = cartesian_robot(lo.array() - margin, hi.array() + margin);
+    say("arm: cartesian, limits = robot data box + " + fmt("%.3g", margin) + " m");
+  }
+  if (robot.joints() > caps.joints())
+    throw ModelError("preset '" + caps.name + "' holds " + std::to_string(caps.joints()) + " joints; robot '" + robot.name +
+                     "' has " + std::to_string(robot.joints()));
+  if (static_cast<int>(robot.chain.size()) > caps.frames())
+    throw ModelError("preset '" + caps.name + "' holds " + std::to_string(caps.frames()) + " chain frames; robot '" +
+                     robot.name + "' has " + std::to_string(robot.chain.size()));
+  const int iters = 40;
+  // Rest posture: IK of the mean robot start, from the zero pose (clamped into the limits).
+  {
+    Eigen::Vector3d start = Eigen::Vector3d::Zero();
+    for (const auto& d : demos) start += d.rx.row(0).transpose();
+    start /= n;
+    for (auto& f : robot.chain)
+      if (f.type != format::FrameType::kFixed) f.rest = 0.5 * (f.lower + f.upper);
+    DesktopArm arm0(robot);
+    const double damping0 = 0.05 * std::max(arm0.reach(), 0.1);
+    // Reachability of the data in the robot's own frame; else scale + translate it into the
+    // arm's workspace (a sphere in front of the shoulder), as the paper did for Manipulator-X.
+    if (robot.kind != format::ArmKind::kCartesian) {
+      const double tol = 0.01 * std::max(arm0.reach(), 0.1);
+      int unreachable = 0;
+      for (std::size_t i = 0; i < pts.size(); i += 3) {
+        Eigen::VectorXd q = arm0.rest();
+        if (arm0.ik(pts[i], q, iters, damping0) > tol) ++unreachable;
+      }
+      if (unreachable > 0) {
+        const Eigen::Vector3d shoulder = arm0.point(arm0.rest(), 3);
+        const double R = arm0.reach();
+        const Eigen::Vector3d center = shoulder + Eigen::Vector3d(0.55 * R, 0, 0);
+        Eigen::Vector3d c = Eigen::Vector3d::Zero();
+        for (const auto& p : pts) c += p;
+        c /= static_cast<double>(pts.size());
+        double rd = 0;
+        for (const auto& p : pts) rd = std::max(rd, (p - c).norm());
+        const double s = std::min(1.0, 0.35 * R / std::max(rd, 1e-9));
+        m.data_to_robot_scale = s;
+        m.data_to_robot_t = center - s * c;
+        say("arm: " + std::to_string(unreachable) + " of " + std::to_string((pts.size() + 2) / 3) +
+            " sampled robot positions out of reach: data scaled by " + fmt("%.4g", s) + " and moved into the workspace");
+      } else {
+        say("arm: all sampled robot positions reachable in the data frame (identity transform)");
+      }
+    }
+    for (auto& p : pts) p = m.data_to_robot_scale * (m.data_to_robot_R * p) + m.data_to_robot_t;
+    start = m.data_to_robot_scale * (m.data_to_robot_R * start) + m.data_to_robot_t;
+    Eigen::VectorXd q = arm0.rest();
+    arm0.ik(start, q, 4 * iters, damping0);
+    int j = 0;
+    for (auto& f : robot.chain)
+      if (f.type != format::FrameType::kFixed) f.rest = std::min(std::max(q[j++], f.lower), f.upper);
+  }
+  auto to_robot = [&](const Eigen::MatrixXd& X) {
+    Eigen::MatrixXd Y = (m.data_to_robot_scale * (X * m.data_to_robot_R.transpose())).rowwise() + m.data_to_robot_t.transpose();
+    return Y;
+  };
+
+  // Robot paths at S normalised times, final positions and normalised-time final velocities.
+  m.demo_robot_path.clear();
+  m.demo_final_pos.clear();
+  m.demo_final_vel.clear();
+  for (const auto& d : demos) {
+    const Eigen::MatrixXd rx = to_robot(d.rx);
+    const Eigen::MatrixXd path = normalised_path(rx, S);
+    m.demo_robot_path.push_back(path);
+    m.demo_final_pos.push_back(path.row(S - 1).transpose());
+    const Eigen::Vector3d v = m.data_to_robot_scale * (m.data_to_robot_R * d.rv.row(d.rv.rows() - 1).transpose());
+    m.demo_final_vel.push_back(v * d.duration);
+  }
+
+  // GRP sampling gains from the data: the spread of the demonstrated robot paths (in joint
+  // space, by IK along each path) around their cluster's mean, per joint.
+  DesktopArm arm(robot);
+  const double damping = 0.05 * std::max(arm.reach(), 0.1);
+  const int nj = arm.joints();
+  std::vector<Eigen::MatrixXd> qpaths;
+  for (int i = 0; i < n; ++i) {
+    Eigen::MatrixXd qp(S, nj);
+    Eigen::VectorXd q = arm.rest();
+    for (int t = 0; t < S; ++t) {
+      arm.ik(m.demo_robot_path[static_cast<std::size_t>(i)].row(t).transpose(), q, t == 0 ? iters : iters / 4, damping);
+      qp.row(t) = q.transpose();
+    }
+    qpaths.push_back(qp);
+  }
+  Eigen::VectorXd spread = Eigen::VectorXd::Zero(nj);
+  int groups = 0;
+  for (int k = 0; k < nk; ++k) {
+    std::vector<int> mem;
+    for (int i = 0; i < n; ++i)
+      if (res.assignment[static_cast<std::size_t>(i)] == k) mem.push_back(i);
+    if (mem.size() < 2) continue;
+    ++groups;
+    for (int j = 0; j < nj; ++j) {
+      Eigen::MatrixXd vals(static_cast<Eigen::Index>(mem.size()), S);
+      for (std::size_t a = 0; a < mem.size(); ++a) vals.row(static_cast<Eigen::Index>(a)) = qpaths[static_cast<std::size_t>(mem[a])].col(j).transpose();
+      spread(j) += mean_std(vals);
+    }
+  }
+  if (groups) spread /= groups;
+  {
+    const Eigen::VectorXd lo_j = arm.lower(), hi_j = arm.upper();
+    int j = 0;
+    for (auto& f : robot.chain) {
+      if (f.type == format::FrameType::kFixed) continue;
+      const double half = 0.5 * (hi_j[j] - lo_j[j]);
+      f.gain = std::max(spread(j), 0.02 * half);
+      ++j;
+    }
+  }
+  m.chain = robot.chain;
+  m.arm = robot.kind;
+  m.arm_points = robot.points;
+  m.ik_iterations = iters;
+  m.ik_damping = damping;
+  {
+    std::string g = "GRP gains (rad or m):";
+    for (const auto& f : robot.chain)
+      if (f.type != format::FrameType::kFixed) g += " " + fmt("%.3g", f.gain);
+    say(g);
+  }
+
+  // GRP matrices: anchors at 0, 1 - eps, 1; SE kernel in normalised time.
+  const double eps = m.grp_eps;
+  const double l_mean = 0.5, l_cov = 0.2, s2_anchor = 1e-4, jitter = 1e-6;
+  m.grp_lengthscale = l_cov;
+  m.grp_noise_var = s2_anchor;
+  const double ta[3] = {0.0, 1.0 - eps, 1.0};
+  Eigen::VectorXd ts(S);
+  for (int t = 0; t < S; ++t) ts(t) = static_cast<double>(t) / (S - 1);
+  {
+    Eigen::Matrix3d Ka;
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) Ka(a, b) = se(ta[a], ta[b], l_mean) + (a == b ? s2_anchor : 0.0);
+    Eigen::MatrixXd kta(S, 3);
+    for (int t = 0; t < S; ++t)
+      for (int a = 0; a < 3; ++a) kta(t, a) = se(ts(t), ta[a], l_mean);
+    Eigen::MatrixXd Wm = kta * Ka.inverse();
+    // Constant prior mean = the anchors' mean: rows then sum to one (no sag toward zero).
+    for (int t = 0; t < S; ++t) Wm.row(t).array() += (1.0 - Wm.row(t).sum()) / 3.0;
+    m.grp_mean_weights = Wm;
+    Eigen::Matrix3d Kc;
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) Kc(a, b) = se(ta[a], ta[b], l_cov) + (a == b ? s2_anchor : 0.0);
+    Eigen::MatrixXd kc(S, 3), Kt(S, S);
+    for (int t = 0; t < S; ++t) {
+      for (int a = 0; a < 3; ++a) kc(t, a) = se(ts(t), ta[a], l_cov);
+      for (int u = 0; u < S; ++u) Kt(t, u) = se(ts(t), ts(u), l_cov);
+    }
+    Eigen::MatrixXd C = Kt - kc * Kc.inverse() * kc.transpose();
+    C = 0.5 * (C + C.transpose());
+    C.diagonal().array() += jitter;
+    Eigen::LLT<Eigen::MatrixXd> llt(C);
+    if (llt.info() != Eigen::Success) throw ModelError("internal: GRP covariance is not positive definite");
+    m.grp_cov_factor = llt.matrixL();
+  }
+
+  // Kernel DMRL reward over (descriptor, robot position).
+  std::vector<Eigen::MatrixXd> phis;
+  if (caps.name == "sbc")
+    phis = descriptors_for<Config<double, SbcCapacity>>(m, demos);
+  else if (caps.name == "mcu")
+    phis = descriptors_for<Config<double, McuCapacity>>(m, demos);
+  else
+    throw ModelError("unknown preset '" + caps.name + "'");
+  const int Fd = K + 3;
+  std::vector<Eigen::VectorXd> feats;
+  for (int i = 0; i < n; ++i) {
+    const Eigen::MatrixXd rx = to_robot(demos[static_cast<std::size_t>(i)].rx);
+    const Eigen::Index len = std::min(rx.rows(), phis[static_cast<std::size_t>(i)].rows());
+    for (Eigen::Index t = 0; t < len; ++t) {
+      Eigen::VectorXd f = Eigen::VectorXd::Zero(Fd);
+      f.head(nk) = phis[static_cast<std::size_t>(i)].row(t).transpose();
+      f.tail(3) = rx.row(t).transpose();
+      feats.push_back(f);
+    }
+  }
+  const int nd = static_cast<int>(feats.size());
+  Eigen::MatrixXd D(nd, Fd);
+  for (int i = 0; i < nd; ++i) D.row(i) = feats[static_cast<std::size_t>(i)].transpose();
+  m.reward_min = D.colwise().minCoeff().transpose();
+  m.reward_max = D.colwise().maxCoeff().transpose();
+  Eigen::MatrixXd Ds(nd, Fd);
+  for (int f = 0; f < Fd; ++f) {
+    const double r = m.reward_max(f) - m.reward_min(f);
+    if (r > 0)
+      Ds.col(f) = ((D.col(f).array() - m.reward_min(f)) / r).matrix();
+    else
+      Ds.col(f).setZero();
+  }
+  // Bandwidths: Scott's rule on the scaled features, per part.
+  auto scott = [&](int first, int dims) {
+    double var = 0;
+    for (int f = first; f < first + dims; ++f) {
+      const double mu = Ds.col(f).mean();
+      var += (Ds.col(f).array() - mu).square().sum() / std::max(1, nd - 1);
+    }
+    const double sd = std::sqrt(var / dims);
+    return std::max(1e-3, sd * std::pow(static_cast<double>(nd), -1.0 / (dims + 4)));
+  };
+  m.reward_len_phi = scott(0, nk);
+  m.reward_len_x = scott(K, 3);
+  const std::vector<int> uidx = farthest_point_subsample(Ds, caps.inducing());
+  const int nu = static_cast<int>(uidx.size());
+  Eigen::MatrixXd U(nu, Fd);
+  for (int u = 0; u < nu; ++u) U.row(u) = Ds.row(uidx[static_cast<std::size_t>(u)]);
+  auto kern = [&](const Eigen::RowVectorXd& a, const Eigen::RowVectorXd& b) {
+    const double dp = (a.head(K) - b.head(K)).squaredNorm(), dx = (a.tail(3) - b.tail(3)).squaredNorm();
+    return std::exp(-dp / (2 * m.reward_len_phi * m.reward_len_phi) - dx / (2 * m.reward_len_x * m.reward_len_x));
+  };
+  Eigen::MatrixXd Kuu(nu, nu);
+  Eigen::VectorXd mu = Eigen::VectorXd::Zero(nu);
+  for (int a = 0; a < nu; ++a) {
+    for (int b = 0; b < nu; ++b) Kuu(a, b) = kern(U.row(a), U.row(b));
+    for (int d = 0; d < nd; ++d) mu(a) += kern(U.row(a), Ds.row(d));
+  }
+  mu /= nd;
+  Eigen::MatrixXd A = m.reward_lambda * Kuu;
+  A.diagonal().array() += m.reward_beta;
+  m.reward_alpha = A.ldlt().solve(Kuu * mu);
+  m.reward_inducing = U;
+  m.ess_fraction = opt.ess_fraction;
+  m.has_planning = true;
+  say("reward: " + std::to_string(nd) + " training pairs, " + std::to_string(nu) + " inducing points, bandwidths phi " +
+      fmt("%.3g", m.reward_len_phi) + " x " + fmt("%.3g", m.reward_len_x));
+}
+
+}  // namespace mf::apps

@@ -1,0 +1,355 @@
+#include "train/trainer.hpp"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <map>
+#include <memory>
+
+#include "motionflow/similarity.hpp"
+#include "train/clustering.hpp"
+#include "train/planning_train.hpp"
+
+namespace mf::apps {
+
+namespace {
+
+std::string fmt(const char* f, double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, f, v);
+  return b;
+}
+
+void say(const TrainOptions& o, const std::string& s) {
+  if (o.log) o.log(s);
+}
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const double pos = q * static_cast<double>(v.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(pos));
+  const std::size_t hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
+}
+
+// Log marginal likelihood of a GP (sf2 = 1) over the 3 output columns of Y.
+double gp_lml(const Eigen::MatrixXd& X, const Eigen::MatrixXd& Y, double len, double sw2) {
+  const Eigen::Index n = X.rows();
+  Eigen::MatrixXd K(n, n);
+  const double inv = 1.0 / (2 * len * len);
+  for (Eigen::Index i = 0; i < n; ++i)
+    for (Eigen::Index j = 0; j <= i; ++j) K(i, j) = K(j, i) = std::exp(-(X.row(i) - X.row(j)).squaredNorm() * inv);
+  K.diagonal().array() += sw2;
+  Eigen::LLT<Eigen::MatrixXd> llt(K);
+  if (llt.info() != Eigen::Success) return -std::numeric_limits<double>::infinity();
+  double logdet = 0;
+  for (Eigen::Index i = 0; i < n; ++i) logdet += 2 * std::log(llt.matrixL()(i, i));
+  const Eigen::MatrixXd a = llt.solve(Y);
+  const double quad = (Y.array() * a.array()).sum();
+  return -0.5 * quad - 0.5 * static_cast<double>(Y.cols()) * logdet -
+         0.5 * static_cast<double>(n * Y.cols()) * std::log(2 * M_PI);
+}
+
+struct Subset {
+  Eigen::MatrixXd X, Y;
+};
+
+Subset take_rows(const Eigen::MatrixXd& x, const Eigen::MatrixXd& v, const std::vector<int>& idx) {
+  Subset s{Eigen::MatrixXd(static_cast<Eigen::Index>(idx.size()), 3), Eigen::MatrixXd(static_cast<Eigen::Index>(idx.size()), 3)};
+  for (std::size_t i = 0; i < idx.size(); ++i) {
+    s.X.row(static_cast<Eigen::Index>(i)) = x.row(idx[i]);
+    s.Y.row(static_cast<Eigen::Index>(i)) = v.row(idx[i]);
+  }
+  return s;
+}
+
+}  // namespace
+
+std::vector<int> farthest_point_subsample(const Eigen::MatrixXd& X, int m) {
+  const int n = static_cast<int>(X.rows());
+  std::vector<int> out;
+  if (n <= m) {
+    for (int i = 0; i < n; ++i) out.push_back(i);
+    return out;
+  }
+  const Eigen::RowVectorXd c = X.colwise().mean();
+  int start = 0;
+  double bd = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < n; ++i) {
+    const double d = (X.row(i) - c).squaredNorm();
+    if (d < bd) {
+      bd = d;
+      start = i;
+    }
+  }
+  std::vector<double> dist(static_cast<std::size_t>(n), std::numeric_limits<double>::infinity());
+  int cur = start;
+  for (int k = 0; k < m; ++k) {
+    out.push_back(cur);
+    int next = -1;
+    double far = -1;
+    for (int i = 0; i < n; ++i) {
+      const double d = (X.row(i) - X.row(cur)).squaredNorm();
+      double& di = dist[static_cast<std::size_t>(i)];
+      if (d < di) di = d;
+      if (di > far) {
+        far = di;
+        next = i;
+      }
+    }
+    cur = next;
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+PackedGp::PackedGp(const GpData& g, double len, double sf2) {
+  const int n = g.n();
+  X.resize(static_cast<std::size_t>(3 * n));
+  alpha.resize(static_cast<std::size_t>(3 * n));
+  L.resize(static_cast<std::size_t>(n * (n + 1) / 2));
+  for (int i = 0; i < n; ++i)
+    for (int c = 0; c < 3; ++c) {
+      X[static_cast<std::size_t>(3 * i + c)] = g.X(i, c);
+      alpha[static_cast<std::size_t>(3 * i + c)] = g.alpha(i, c);
+    }
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j <= i; ++j) L[static_cast<std::size_t>(i * (i + 1) / 2 + j)] = g.L(i, j);
+  view.n = n;
+  view.inv_two_l2 = 1.0 / (2 * len * len);
+  view.sf2 = sf2;
+  view.X = X.data();
+  view.alpha = alpha.data();
+  view.L = L.data();
+}
+
+double similarity(const PackedGp& g, const Eigen::MatrixXd& x, const Eigen::MatrixXd& v, double eps) {
+  const Eigen::Index n = x.rows();
+  std::vector<double> xs(static_cast<std::size_t>(3 * n)), vs(static_cast<std::size_t>(3 * n)),
+      scratch(static_cast<std::size_t>(std::max(1, g.view.n)));
+  for (Eigen::Index t = 0; t < n; ++t)
+    for (int c = 0; c < 3; ++c) {
+      xs[static_cast<std::size_t>(3 * t + c)] = x(t, c);
+      vs[static_cast<std::size_t>(3 * t + c)] = v(t, c);
+    }
+  return mf::flow_similarity(g.view, xs.data(), vs.data(), static_cast<int>(n), eps, scratch.data());
+}
+
+Eigen::MatrixXd normalised_path(const Eigen::MatrixXd& grid, int steps) {
+  Eigen::MatrixXd out(steps, grid.cols());
+  const double last = static_cast<double>(grid.rows() - 1);
+  for (int s = 0; s < steps; ++s) {
+    const double pos = last * s / (steps - 1.0);
+    const auto lo = static_cast<Eigen::Index>(std::floor(pos));
+    const Eigen::Index hi = std::min<Eigen::Index>(lo + 1, grid.rows() - 1);
+    const double f = pos - static_cast<double>(lo);
+    out.row(s) = (1 - f) * grid.row(lo) + f * grid.row(hi);
+  }
+  return out;
+}
+
+std::vector<PreparedDemo> prepare_demos(const DemoSet& set, double rate, int min_samples) {
+  if (!(rate > 0) || !std::isfinite(rate)) throw DataError("model rate must be a positive number of Hz");
+  const double dt = 1.0 / rate;
+  std::vector<PreparedDemo> out;
+  for (const Demo& d : set.demos) {
+    PreparedDemo p;
+    p.id = d.id;
+    p.label = d.label;
+    p.t0 = d.t.front();
+    p.duration = d.duration();
+    p.hx = resample(d.t, d.h, dt);
+    if (!d.r.empty()) p.rx = resample(d.t, d.r, dt);
+    if (p.hx.rows() < min_samples)
+      throw DataError(set.path + ": demo '" + d.id + "' is too short: " + fmt("%.3g", p.duration) + " s gives " +
+                      std::to_string(p.hx.rows()) + " samples at " + fmt("%g", rate) + " Hz, expected at least " +
+                      std::to_string(min_samples));
+    out.push_back(std::move(p));
+  }
+  return out;
+}
+
+TrainResult train_model(const DemoSet& set, const TrainOptions& opt, const Capacities& caps) {
+  const auto t_start = std::chrono::steady_clock::now();
+  TrainResult res;
+  TrainedModel& m = res.model;
+  TrainReport& rep = res.report;
+  const int K = opt.clusters;
+  const int n = static_cast<int>(set.demos.size());
+  if (K < 1) throw DataError("--clusters must be at least 1");
+  if (K > caps.clusters())
+    throw ModelError("preset '" + caps.name + "' holds at most " + std::to_string(caps.clusters()) + " clusters, " +
+                     std::to_string(K) + " requested");
+  if (n < K) throw DataError(set.path + ": " + std::to_string(n) + " demos are too few for " + std::to_string(K) + " clusters");
+  if (n > caps.demos())
+    throw ModelError("preset '" + caps.name + "' holds at most " + std::to_string(caps.demos()) + " training demos, " +
+                     set.path + " has " + std::to_string(n));
+  if (opt.planning && !set.has_robot) throw DataError(set.path + ": no robot columns rx,ry,rz (needed for planning)");
+  const int W = caps.vel_window();
+  m.rate = opt.rate;
+  const double dt = 1.0 / opt.rate;
+  say(opt, "reading " + std::to_string(n) + " demos from " + set.path + ", resampling to " + fmt("%g", opt.rate) + " Hz");
+  res.demos = prepare_demos(set, opt.rate, W);
+  std::vector<PreparedDemo>& demos = res.demos;
+  rep.demos = n;
+
+  // Velocity estimator: GP-derivative FIR, hyperparameters by marginal likelihood.
+  std::vector<Eigen::MatrixXd> tracks;
+  for (const auto& d : demos) tracks.push_back(d.hx);
+  const VelocityHyper vh = fit_velocity_hyper(tracks, dt, W);
+  m.vel_fir = velocity_fir(dt, vh.len, vh.ratio, W);
+  m.vel_lengthscale = vh.len;
+  m.vel_noise_var = vh.ratio;
+  rep.vel_lengthscale = vh.len;
+  rep.vel_ratio = vh.ratio;
+  std::vector<double> speeds;
+  Eigen::RowVector3d centroid = Eigen::RowVector3d::Zero();
+  int total = 0;
+  for (auto& d : demos) {
+    d.hv = fir_velocities(d.hx, m.vel_fir);
+    if (d.rx.rows()) d.rv = fir_velocities(d.rx, m.vel_fir);
+    for (Eigen::Index t = 0; t < d.hv.rows(); ++t) speeds.push_back(d.hv.row(t).norm());
+    centroid += d.hx.colwise().sum();
+    total += static_cast<int>(d.hx.rows());
+  }
+  rep.grid_samples = total;
+  centroid /= total;
+  double spread = 0;
+  for (const auto& d : demos)
+    for (Eigen::Index t = 0; t < d.hx.rows(); ++t) spread += (d.hx.row(t) - centroid).squaredNorm();
+  const double data_scale = std::sqrt(spread / total);
+  const double p90 = percentile(speeds, 0.9);
+  if (!(data_scale > 0) || !(p90 > 0)) throw DataError(set.path + ": the human hand does not move in any demo");
+  m.dcos_eps = 0.25 * p90;
+  rep.data_scale = data_scale;
+  rep.p90_speed = p90;
+
+  // Per-demo GP data (farthest-point subsample to the preset's capacity).
+  const int ND = caps.demo_points(), N = caps.cluster_points();
+  std::vector<Subset> dsub;
+  for (const auto& d : demos) dsub.push_back(take_rows(d.hx, d.hv, farthest_point_subsample(d.hx, ND)));
+
+  // GP hyperparameters shared by every model (so variances are comparable across models):
+  // maximise the pooled marginal likelihood of the per-demo models, outputs in units of p90.
+  double len = opt.lengthscale, sw2 = 0.01;
+  if (len <= 0) {
+    static const double lfac[] = {0.02, 0.03, 0.05, 0.075, 0.1, 0.15, 0.2, 0.3, 0.5};
+    static const double noises[] = {1e-3, 3e-3, 1e-2, 3e-2, 0.1, 0.3};
+    double best = -std::numeric_limits<double>::infinity();
+    for (double lf : lfac)
+      for (double nv : noises) {
+        double lml = 0;
+        for (const auto& s : dsub) lml += gp_lml(s.X, s.Y / p90, lf * data_scale, nv);
+        if (lml > best) {
+          best = lml;
+          len = lf * data_scale;
+          sw2 = nv;
+        }
+      }
+  } else {
+    double best = -std::numeric_limits<double>::infinity();
+    for (double nv : {1e-3, 3e-3, 1e-2, 3e-2, 0.1, 0.3}) {
+      double lml = 0;
+      for (const auto& s : dsub) lml += gp_lml(s.X, s.Y / p90, len, nv);
+      if (lml > best) {
+        best = lml;
+        sw2 = nv;
+      }
+    }
+  }
+  m.gp_lengthscale = m.demo_gp_lengthscale = len;
+  m.gp_signal_var = m.demo_gp_signal_var = 1.0;
+  m.gp_noise_var = m.demo_gp_noise_var = sw2;
+  rep.gp_lengthscale = len;
+  rep.gp_noise_var = sw2;
+  say(opt, "velocity estimator: GP derivative over " + std::to_string(W) + " samples, lengthscale " +
+               fmt("%.3g", vh.len) + " s, noise ratio " + fmt("%.3g", vh.ratio));
+  say(opt, "flow GP: lengthscale " + fmt("%.4g", len) + " (" + fmt("%.3g", len / data_scale) + " x data scale " +
+               fmt("%.3g", data_scale) + "), noise " + fmt("%.3g", sw2) + ", dcos eps " + fmt("%.3g", m.dcos_eps));
+
+  // Per-demo GP models (also used by the final-pose estimate).
+  std::vector<std::unique_ptr<PackedGp>> packed;
+  for (const auto& s : dsub) {
+    m.demos.push_back(fit_gp(s.X, s.Y, len, 1.0, sw2));
+    packed.push_back(std::make_unique<PackedGp>(m.demos.back(), len, 1.0));
+  }
+
+  // Pairwise motion-flow similarity and spectral clustering.
+  say(opt, "pairwise motion-flow similarity of " + std::to_string(n) + " demos");
+  res.similarity.resize(n, n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      res.similarity(i, j) = similarity(*packed[static_cast<std::size_t>(j)], demos[static_cast<std::size_t>(i)].hx,
+                                        demos[static_cast<std::size_t>(i)].hv, m.dcos_eps);
+  const Eigen::MatrixXd A = 0.5 * (res.similarity + res.similarity.transpose());
+  const SpectralResult sc = spectral_cluster(A, K, opt.seed, 20);
+  res.assignment = sc.assignment;
+  rep.sigma = sc.sigma;
+  m.demo_cluster = sc.assignment;
+
+  // Cluster GPs from the pooled samples of their demos.
+  std::vector<std::string> labels;
+  for (const auto& d : demos) labels.push_back(d.label);
+  int pure = 0;
+  for (int k = 0; k < K; ++k) {
+    std::vector<Eigen::RowVector3d> px, pv;
+    std::map<std::string, int> votes;
+    ClusterSummary cs;
+    for (int i = 0; i < n; ++i) {
+      if (sc.assignment[static_cast<std::size_t>(i)] != k) continue;
+      const auto& d = demos[static_cast<std::size_t>(i)];
+      for (Eigen::Index t = 0; t < d.hx.rows(); ++t) {
+        px.push_back(d.hx.row(t));
+        pv.push_back(d.hv.row(t));
+      }
+      ++votes[d.label];
+      ++cs.size;
+    }
+    Eigen::MatrixXd X(static_cast<Eigen::Index>(px.size()), 3), V(static_cast<Eigen::Index>(px.size()), 3);
+    for (std::size_t i = 0; i < px.size(); ++i) {
+      X.row(static_cast<Eigen::Index>(i)) = px[i];
+      V.row(static_cast<Eigen::Index>(i)) = pv[i];
+    }
+    const Subset s = take_rows(X, V, farthest_point_subsample(X, N));
+    m.clusters.push_back(fit_gp(s.X, s.Y, len, 1.0, sw2));
+    cs.gp_points = static_cast<int>(s.X.rows());
+    int best = -1;
+    for (const auto& v : votes)
+      if (v.second > best) {
+        best = v.second;
+        cs.label = v.first;
+      }
+    cs.purity = cs.size ? static_cast<double>(best) / cs.size : 0;
+    pure += best;
+    m.cluster_labels.push_back(set.has_labels ? cs.label : "");
+    rep.clusters.push_back(cs);
+  }
+  if (set.has_labels) {
+    rep.ari = adjusted_rand_index(sc.assignment, label_ids(labels));
+    rep.purity = static_cast<double>(pure) / n;
+  }
+
+  // Robot data for the final-pose estimate and the demo prior.
+  double dur = 0;
+  for (const auto& d : demos) dur += d.duration;
+  m.mean_duration = dur / n;
+  if (opt.planning) {
+    train_planning(res, opt, caps);
+  } else {
+    for (const auto& d : demos) {
+      const Eigen::MatrixXd path = d.rx.rows() ? normalised_path(d.rx, caps.steps()) : Eigen::MatrixXd::Zero(caps.steps(), 3);
+      m.demo_robot_path.push_back(path);
+      m.demo_final_pos.push_back(path.row(caps.steps() - 1).transpose());
+      m.demo_final_vel.push_back(d.rv.rows() ? Eigen::Vector3d(d.rv.row(d.rv.rows() - 1).transpose() * d.duration)
+                                             : Eigen::Vector3d::Zero());
+    }
+  }
+  rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  return res;
+}
+
+}  // namespace mf::apps

@@ -1,0 +1,239 @@
+// Forward kinematics, position Jacobian and position-only damped-least-squares IK of the serial
+// chain stored in the model (joint origins, axes, limits; revolute, prismatic and fixed frames).
+// A Cartesian model is the same chain with three prismatic joints along x, y, z.
+//
+// URDF convention per frame: T_f = T_{f-1} * Origin_f * Motion_f(q), Motion = Rot(axis, q) for
+// revolute, Trans(axis q) for prismatic, identity for fixed; frame -1 is the robot base.
+// Costs (nf frames, nj joints): forward_kinematics O(nf) (one 3x3 product per frame, one sin
+// and cos per revolute joint); position_jacobian O(nj); ik_position: a fixed number of
+// iterations, each FK + Jacobian + one 3x3 Cholesky solve: deterministic cost.
+// Fixed-size Eigen only: no allocation.
+#pragma once
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cmath>
+
+#include "motionflow/model.hpp"
+#include "motionflow/status.hpp"
+
+namespace mf {
+
+template <typename T>
+struct FramePose {
+  Eigen::Matrix<T, 3, 3> R = Eigen::Matrix<T, 3, 3>::Identity();
+  Eigen::Matrix<T, 3, 1> p = Eigen::Matrix<T, 3, 1>::Zero();
+};
+
+/// A serial chain over arrays in the model-file layout (frame types, kChainStride values per
+/// frame), with joint <-> frame indices and limits at hand. J and NF are capacities.
+template <typename T, int J, int NF>
+class Chain {
+ public:
+  using Vec3 = Eigen::Matrix<T, 3, 1>;
+  using Mat3 = Eigen::Matrix<T, 3, 3>;
+  using JointVec = Eigen::Matrix<T, J, 1>;
+  using Jacobian = Eigen::Matrix<T, 3, J>;
+
+  /// Binds a model's chain. kModelNoPlanning if the model has none.
+  template <class Cfg>
+  Status bind(const Model<Cfg>& m) noexcept {
+    static_assert(Cfg::kJoints == J && Cfg::kFrames == NF, "Chain capacities differ from the model's");
+    if (!m.valid || !m.has_planning) return Status::kModelNoPlanning;
+    return bind(m.frame_types, m.chain, m.num_frames, m.arm_points);
+  }
+
+  /// Binds raw arrays (kept by pointer). kModelBadChain if they do not fit the capacities.
+  Status bind(const std::uint32_t* types, const T* data, int num_frames, const int points[4]) noexcept {
+    if (types == nullptr || data == nullptr || num_frames < 1 || num_frames > NF) return Status::kModelBadChain;
+    int nj = 0;
+    for (int f = 0; f < num_frames; ++f)
+      if (types[f] != static_cast<std::uint32_t>(format::FrameType::kFixed)) ++nj;
+    if (nj > J) return Status::kModelBadChain;
+    for (int a = 0; a < 4; ++a)
+      if (points[a] < 0 || points[a] >= num_frames) return Status::kModelBadChain;
+    types_ = types;
+    data_ = data;
+    nf_ = num_frames;
+    for (int a = 0; a < 4; ++a) points_[a] = points[a];
+    nj_ = 0;
+    for (int f = 0; f < NF; ++f) joint_of_frame_[f] = -1;
+    for (int j = 0; j < J; ++j) frame_of_joint_[j] = 0;
+    for (int f = 0; f < nf_; ++f)
+      if (types_[f] != static_cast<std::uint32_t>(format::FrameType::kFixed)) {
+        joint_of_frame_[f] = nj_;
+        frame_of_joint_[nj_] = f;
+        ++nj_;
+      }
+    return Status::kOk;
+  }
+
+  int joints() const noexcept { return nj_; }
+  int frames() const noexcept { return nf_; }
+  /// Frame index of arm point a: 0 hand, 1 wrist, 2 elbow, 3 shoulder.
+  int point_frame(int a) const noexcept { return points_[a]; }
+  int hand_frame() const noexcept { return points_[0]; }
+  const T* frame_data(int f) const noexcept { return data_ + f * format::kChainStride; }
+  T lower(int j) const noexcept { return frame_data(frame_of_joint_[j])[format::kChainLower]; }
+  T upper(int j) const noexcept { return frame_data(frame_of_joint_[j])[format::kChainUpper]; }
+  T rest(int j) const noexcept { return frame_data(frame_of_joint_[j])[format::kChainRest]; }
+  T gain(int j) const noexcept { return frame_data(frame_of_joint_[j])[format::kChainGain]; }
+
+  /// Clamps q into the joint limits (unused entries set to 0).
+  void clamp_to_limits(JointVec& q) const noexcept {
+    for (int j = 0; j < J; ++j) q[j] = j < nj_ ? clamp(q[j], lower(j), upper(j)) : T(0);
+  }
+  bool within_limits(const JointVec& q) const noexcept {
+    for (int j = 0; j < nj_; ++j)
+      if (!(q[j] >= lower(j) && q[j] <= upper(j))) return false;
+    return true;
+  }
+  JointVec rest_posture() const noexcept {
+    JointVec q = JointVec::Zero();
+    for (int j = 0; j < nj_; ++j) q[j] = rest(j);
+    return q;
+  }
+
+  /// Poses of every frame (in the robot base) at q. frames[0..frames()).
+  void forward(const JointVec& q, FramePose<T>* frames) const noexcept {
+    Mat3 R = Mat3::Identity();
+    Vec3 p = Vec3::Zero();
+    for (int f = 0; f < nf_; ++f) {
+      const T* c = frame_data(f);
+      Mat3 Ro;
+      for (int r = 0; r < 3; ++r)
+        for (int k = 0; k < 3; ++k) Ro(r, k) = c[format::kChainR + r * 3 + k];
+      const Vec3 po(c[format::kChainP], c[format::kChainP + 1], c[format::kChainP + 2]);
+      p = p + R * po;
+      R = R * Ro;
+      const int j = joint_of_frame_[f];
+      if (j >= 0) {
+        const Vec3 a(c[format::kChainAxis], c[format::kChainAxis + 1], c[format::kChainAxis + 2]);
+        if (types_[f] == static_cast<std::uint32_t>(format::FrameType::kRevolute)) {
+          R = R * axis_rotation(a, q[j]);
+        } else {
+          p = p + R * (a * q[j]);
+        }
+      }
+      frames[f].R = R;
+      frames[f].p = p;
+    }
+  }
+
+  /// Position of one frame at q (cheaper call site for the hot loops: same cost as forward()).
+  Vec3 position(const JointVec& q, int frame, FramePose<T>* scratch) const noexcept {
+    forward(q, scratch);
+    return scratch[frame].p;
+  }
+
+  /// Position Jacobian of frame `e`'s origin, from poses computed by forward(). Columns of
+  /// joints after e and unused columns are zero.
+  void position_jacobian(const FramePose<T>* frames, int e, Jacobian& Jm) const noexcept {
+    Jm.setZero();
+    const Vec3 pe = frames[e].p;
+    for (int j = 0; j < nj_; ++j) {
+      const int f = frame_of_joint_[j];
+      if (f > e) break;
+      const T* c = frame_data(f);
+      const Vec3 a(c[format::kChainAxis], c[format::kChainAxis + 1], c[format::kChainAxis + 2]);
+      const Vec3 z = frames[f].R * a;  // the joint axis in the base (invariant under its own rotation)
+      if (types_[f] == static_cast<std::uint32_t>(format::FrameType::kRevolute)) {
+        Jm.col(j) = z.cross(pe - frames[f].p);
+      } else {
+        Jm.col(j) = z;
+      }
+    }
+  }
+
+  struct IkResult {
+    T error = T(0);  ///< final distance to the target
+    Status status = Status::kOk;
+  };
+
+  /// Position-only damped least squares toward `target` for frame `e`, from q (in/out), with a
+  /// fixed number of iterations (deterministic cost); joint limits kept by clamping every step.
+  /// Each step solves min |J dq - e|^2 + l^2 |dq|^2 + w^2 |dq - (q_rest - q)|^2 (J x J
+  /// Cholesky): the posture weight w starts at l and falls to zero at 3/4 of the iterations, so
+  /// redundancy is resolved toward the rest posture without biasing the final position.
+  /// Returns the best iterate; kUnreachable if its error exceeds `tolerance` (q is then the
+  /// closest pose found).
+  IkResult ik(const Vec3& target, int e, JointVec& q, int iterations, T damping, T tolerance,
+              FramePose<T>* scratch) const noexcept {
+    using JointMat = Eigen::Matrix<T, J, J>;
+    IkResult r;
+    clamp_to_limits(q);
+    JointVec best = q;
+    T best_err = T(-1);
+    const T step_max = T(0.2) * reach_scale();
+    const JointVec rest = rest_posture();
+    const T fade = T(0.75) * static_cast<T>(iterations > 0 ? iterations : 1);
+    Jacobian Jm;
+    for (int it = 0; it <= iterations; ++it) {
+      forward(q, scratch);
+      const Vec3 err = target - scratch[e].p;
+      const T en = err.norm();
+      if (best_err < T(0) || en < best_err) {
+        best_err = en;
+        best = q;
+      }
+      if (it == iterations) break;
+      Vec3 step = err;
+      if (en > step_max) step *= step_max / en;
+      position_jacobian(scratch, e, Jm);
+      T w = T(1) - static_cast<T>(it) / fade;
+      w = w > T(0) ? w * damping : T(0);
+      JointMat H = Jm.transpose() * Jm;
+      H.diagonal().array() += damping * damping + w * w;
+      JointVec g = Jm.transpose() * step + (w * w) * (rest - q);
+      for (int j = nj_; j < J; ++j) g[j] = T(0);
+      q += H.ldlt().solve(g);
+      clamp_to_limits(q);
+    }
+    q = best;
+    r.error = best_err;
+    r.status = best_err <= tolerance ? Status::kOk : Status::kUnreachable;
+    return r;
+  }
+
+  /// Damped pseudo-inverse velocity: qdot = J^T (J J^T + l^2 I)^-1 xdot at q for frame e.
+  JointVec velocity_ik(const JointVec& q, int e, const Vec3& xdot, T damping, FramePose<T>* scratch) const noexcept {
+    forward(q, scratch);
+    Jacobian Jm;
+    position_jacobian(scratch, e, Jm);
+    Mat3 A = Jm * Jm.transpose();
+    A.diagonal().array() += damping * damping;
+    return Jm.transpose() * A.ldlt().solve(xdot);
+  }
+
+  /// A length scale of the arm: sum of the frame offsets (bounds the IK step).
+  T reach_scale() const noexcept {
+    T s = T(0);
+    for (int f = 0; f < nf_; ++f) {
+      const T* c = frame_data(f);
+      s += std::sqrt(c[format::kChainP] * c[format::kChainP] + c[format::kChainP + 1] * c[format::kChainP + 1] +
+                     c[format::kChainP + 2] * c[format::kChainP + 2]);
+    }
+    return s > T(0) ? s : T(1);
+  }
+
+  static Mat3 axis_rotation(const Vec3& a, T angle) noexcept {
+    const T c = std::cos(angle), s = std::sin(angle), v = T(1) - c;
+    Mat3 R;
+    R << c + a.x() * a.x() * v, a.x() * a.y() * v - a.z() * s, a.x() * a.z() * v + a.y() * s,  //
+        a.y() * a.x() * v + a.z() * s, c + a.y() * a.y() * v, a.y() * a.z() * v - a.x() * s,    //
+        a.z() * a.x() * v - a.y() * s, a.z() * a.y() * v + a.x() * s, c + a.z() * a.z() * v;
+    return R;
+  }
+
+ private:
+  const std::uint32_t* types_ = nullptr;
+  const T* data_ = nullptr;
+  int nf_ = 0;
+  int points_[4] = {0, 0, 0, 0};
+  int nj_ = 0;
+  int joint_of_frame_[NF] = {};
+  int frame_of_joint_[J] = {};
+};
+
+}  // namespace mf

@@ -1,0 +1,97 @@
+#include "motionflow/port/model_file.hpp"
+
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <ctime>
+
+#include "motionflow/config.hpp"
+
+namespace mf::port {
+
+ModelFile::~ModelFile() { release(); }
+ModelFile::ModelFile(ModelFile&& o) noexcept : data_(o.data_), size_(o.size_), path_(std::move(o.path_)) {
+  o.data_ = nullptr;
+  o.size_ = 0;
+}
+ModelFile& ModelFile::operator=(ModelFile&& o) noexcept {
+  if (this != &o) {
+    release();
+    data_ = o.data_;
+    size_ = o.size_;
+    path_ = std::move(o.path_);
+    o.data_ = nullptr;
+    o.size_ = 0;
+  }
+  return *this;
+}
+void ModelFile::release() {
+  if (data_) munmap(data_, size_);
+  data_ = nullptr;
+  size_ = 0;
+}
+
+bool ModelFile::open(const std::string& path, std::string* error) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) {
+    if (error) *error = path + ": cannot open model file: " + std::strerror(errno);
+    return false;
+  }
+  struct stat st;
+  if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    if (error) *error = path + ": not a regular file";
+    ::close(fd);
+    return false;
+  }
+  const auto size = static_cast<std::size_t>(st.st_size);
+  if (size == 0) {
+    if (error) *error = path + ": model file is empty";
+    ::close(fd);
+    return false;
+  }
+  void* p = mmap(nullptr, size, PROT_READ, MAP_PRIVATE, fd, 0);
+  const int err = errno;
+  ::close(fd);
+  if (p == MAP_FAILED) {
+    if (error) *error = path + ": cannot map model file: " + std::strerror(err);
+    return false;
+  }
+  release();
+  data_ = static_cast<unsigned char*>(p);
+  size_ = size;
+  path_ = path;
+  return true;
+}
+
+std::string describe_load_error(const std::string& path, Status s, const LoadDiagnostics& d) {
+  std::string m = path + ": " + status_name(s) + ": " + status_message(s);
+  char buf[160];
+  if (s == Status::kModelCapacityMismatch && d.capacity_field >= 0) {
+    std::snprintf(buf, sizeof buf, " (%s: file %llu, this build %llu)", capacity_name(d.capacity_field),
+                  static_cast<unsigned long long>(d.found), static_cast<unsigned long long>(d.expected));
+    m += buf;
+  } else if (d.section || d.index >= 0 || d.expected || d.found) {
+    std::snprintf(buf, sizeof buf, " (section %u, index %d, expected %llu, found %llu)", d.section, d.index,
+                  static_cast<unsigned long long>(d.expected), static_cast<unsigned long long>(d.found));
+    m += buf;
+  }
+  return m;
+}
+
+std::int64_t monotonic_ns() {
+  timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000LL + ts.tv_nsec;
+}
+
+double realtime_s() {
+  timespec ts;
+  clock_gettime(CLOCK_REALTIME, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+}  // namespace mf::port

@@ -1,0 +1,98 @@
+// Kinematics of the bundled robot descriptions: zero-pose frames against the reference tables
+// of shared/robots/kinematic-facts.md, Jacobian against finite differences, FK/IK round trips.
+#include <catch2/catch.hpp>
+
+#include <random>
+
+#include "robots/robots.hpp"
+#include "train/planning_train.hpp"
+
+using Eigen::Vector3d;
+
+namespace {
+int frame_index(const mf::apps::RobotDescription& r, const std::string& name) {
+  for (std::size_t i = 0; i < r.chain.size(); ++i)
+    if (r.chain[i].name == name) return static_cast<int>(i);
+  FAIL("no frame " << name);
+  return -1;
+}
+}  // namespace
+
+TEST_CASE("Baxter right arm zero-pose frames match the reference table", "[kinematics]") {
+  // The whole chain down to right_gripper (the planner's chain ends at right_hand).
+  mf::apps::UrdfChainOptions o;
+  o.tip = "right_gripper";
+  const auto r = mf::apps::robot_from_urdf(mf::apps::bundled_urdf("baxter"), "baxter", o);
+  REQUIRE(r.joints() == 7);
+  struct Row {
+    const char* frame;
+    Vector3d p;
+  };
+  const Row rows[] = {
+      {"right_arm_mount", {0.024645, -0.219645, 0.118588}},     {"right_upper_shoulder", {0.064027, -0.259027, 0.129626}},
+      {"right_lower_shoulder", {0.112818, -0.307818, 0.399976}}, {"right_upper_elbow", {0.184942, -0.379943, 0.399976}},
+      {"right_lower_elbow", {0.370501, -0.565502, 0.330976}},   {"right_upper_forearm", {0.443750, -0.638751, 0.330976}},
+      {"right_lower_forearm", {0.635163, -0.830166, 0.320976}}, {"right_wrist", {0.717170, -0.912173, 0.320976}},
+      {"right_hand", {0.797462, -0.992465, 0.320976}},          {"right_gripper", {0.815139, -1.010142, 0.320976}},
+  };
+  // FK through the core chain, each frame in turn as the "hand" point.
+  for (const Row& row : rows) {
+    auto rr = r;
+    rr.points[0] = frame_index(r, row.frame);
+    mf::apps::DesktopArm arm(rr);
+    const Vector3d p = arm.point(Eigen::VectorXd::Zero(7), 0);
+    INFO(row.frame << ": " << p.transpose());
+    CHECK((p - row.p).norm() < 2e-6);
+  }
+}
+
+TEST_CASE("Manipulator-X 7-DoF zero-pose frames match the reference table", "[kinematics]") {
+  const auto r = mf::apps::bundled_robot("manipulator-x");
+  REQUIRE(r.joints() == 7);
+  struct Row {
+    const char* frame;
+    Vector3d p;
+  };
+  const Row rows[] = {
+      {"link1", {0, 0, 0.006}},           {"link2", {0.012, 0, 0.042}},         {"link3", {0.012, -0.019, 0.070}},
+      {"link4", {0.012, 0, 0.1105}},      {"link5", {0.036, -0.019, 0.1745}},   {"link6", {0.100, 0, 0.1985}},
+      {"link7", {0.1405, -0.019, 0.1985}}, {"link8", {0.2045, 0, 0.1985}},      {"tool_tip", {0.34553, 0, 0.1985}},
+  };
+  for (const Row& row : rows) {
+    auto rr = r;
+    rr.points[0] = frame_index(r, row.frame);
+    mf::apps::DesktopArm arm(rr);
+    const Vector3d p = arm.point(Eigen::VectorXd::Zero(7), 0);
+    INFO(row.frame << ": " << p.transpose());
+    CHECK((p - row.p).norm() < 1e-9);
+  }
+}
+
+TEST_CASE("FK/IK round trips on random reachable targets", "[kinematics][ik]") {
+  for (const char* name : {"baxter", "manipulator-x"}) {
+    const auto r = mf::apps::bundled_robot(name);
+    mf::apps::DesktopArm arm(r);
+    const Eigen::VectorXd lo = arm.lower(), hi = arm.upper();
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> u(0, 1);
+    int ok = 0, total = 0;
+    double worst = 0;
+    for (int k = 0; k < 100; ++k) {
+      Eigen::VectorXd q(arm.joints());
+      for (int j = 0; j < arm.joints(); ++j) q[j] = lo[j] + (hi[j] - lo[j]) * (0.1 + 0.8 * u(rng));
+      const Vector3d target = arm.point(q, 0);
+      Eigen::VectorXd q0 = Eigen::VectorXd::Zero(arm.joints());
+      for (int j = 0; j < arm.joints(); ++j) q0[j] = 0.5 * (lo[j] + hi[j]);  // start mid-range
+      const double err = arm.ik(target, q0, 60, 0.05 * arm.reach());
+      for (int j = 0; j < arm.joints(); ++j) {
+        CHECK(q0[j] >= lo[j]);
+        CHECK(q0[j] <= hi[j]);
+      }
+      worst = std::max(worst, err / arm.reach());
+      ok += err < 0.01 * arm.reach();
+      ++total;
+    }
+    INFO(name << ": " << ok << "/" << total << " within 1% of the reach; worst " << worst);
+    CHECK(ok >= 95);
+  }
+}
