@@ -65,6 +65,7 @@ RobotDescription robot_from_urdf(const std::string& xml, const std::string& sour
     const urdf::JointConstSharedPtr& j = link->parent_joint;
     ChainFrame f;
     f.name = link->name;
+    f.joint_name = j->name;
     const urdf::Pose& o = j->parent_to_joint_origin_transform;
     double rr, pp, yy;
     o.rotation.getRPY(rr, pp, yy);

@@ -328,6 +328,17 @@ std::vector<unsigned char> serialize_model(const TrainedModel& m, const Capaciti
       for (double x : v) wr.scalar(x);
     }
     wr.end();
+    wr.begin(SectionId::kJointNames, 1);
+    std::vector<std::string> names;
+    for (const auto& f : m.chain)
+      if (f.type != FrameType::kFixed) names.push_back(f.joint_name.empty() ? f.name : f.joint_name);
+    for (int j = 0; j < caps.joints(); ++j) {
+      std::string s = j < static_cast<int>(names.size()) ? names[static_cast<std::size_t>(j)] : "";
+      if (s.size() > static_cast<std::size_t>(kLabelBytes - 1)) s.resize(kLabelBytes - 1);
+      for (int i = 0; i < kLabelBytes; ++i)
+        wr.byte(i < static_cast<int>(s.size()) ? static_cast<unsigned char>(s[static_cast<std::size_t>(i)]) : 0);
+    }
+    wr.end();
   }
   return wr.finish(caps);
 }

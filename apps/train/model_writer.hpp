@@ -60,7 +60,8 @@ struct GpData {
 
 /// One frame of a serial chain (robot base first). Origin: parent -> this frame at q = 0.
 struct ChainFrame {
-  std::string name;
+  std::string name;        ///< child link name
+  std::string joint_name;  ///< the joint into this frame (URDF joint name)
   format::FrameType type = format::FrameType::kFixed;
   Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
   Eigen::Vector3d p = Eigen::Vector3d::Zero();

@@ -66,6 +66,7 @@ RobotDescription cartesian_robot(const Eigen::Vector3d& lower, const Eigen::Vect
   for (int c = 0; c < 3; ++c) {
     ChainFrame f;
     f.name = names[c];
+    f.joint_name = names[c];
     f.type = format::FrameType::kPrismatic;
     f.axis = Eigen::Vector3d::Unit(c);
     f.lower = lower(c);

@@ -333,6 +333,70 @@ TrainResult train_model(const DemoSet& set, const TrainOptions& opt, const Capac
     rep.purity = static_cast<double>(pure) / n;
   }
 
+  // Final-pose weight temperature: leave-one-out over the training demos at observation ratios
+  // 0.2 .. 1.0, minimising the RMS between a demo's robot path and the weighted mean of the
+  // other demos' paths (normalised time) - the default demo prior's own error.
+  m.demo_weight_temp = 1.0;
+  if (set.has_robot && n >= 2) {
+    const int S = caps.steps(), L = caps.window();
+    std::vector<Eigen::MatrixXd> paths;
+    for (const auto& d : demos) paths.push_back(normalised_path(d.rx, S));
+    // terms[i][j][t]: per-sample similarity terms of demo i against demo j's GP.
+    std::vector<std::vector<std::vector<double>>> terms(static_cast<std::size_t>(n));
+    std::vector<double> scratch(static_cast<std::size_t>(ND));
+    for (int i = 0; i < n; ++i) {
+      const auto& d = demos[static_cast<std::size_t>(i)];
+      terms[static_cast<std::size_t>(i)].resize(static_cast<std::size_t>(n));
+      for (int j = 0; j < n; ++j) {
+        auto& tv = terms[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)];
+        for (Eigen::Index t = 0; t < d.hx.rows(); ++t) {
+          const double x[3] = {d.hx(t, 0), d.hx(t, 1), d.hx(t, 2)}, v[3] = {d.hv(t, 0), d.hv(t, 1), d.hv(t, 2)};
+          tv.push_back(mf::flow_term(packed[static_cast<std::size_t>(j)]->view, x, v, m.dcos_eps, scratch.data()));
+        }
+      }
+    }
+    const double ratios[] = {0.2, 0.4, 0.6, 0.8, 1.0};
+    double best_err = std::numeric_limits<double>::infinity();
+    for (int e = -12; e <= 4; ++e) {
+      const double tau = std::pow(10.0, e / 4.0);
+      double err = 0;
+      for (int i = 0; i < n; ++i) {
+        const auto& ti = terms[static_cast<std::size_t>(i)];
+        const int nt = static_cast<int>(ti[0].size());
+        for (double r : ratios) {
+          const int upto = std::max(1, static_cast<int>(std::ceil(r * nt)));
+          const int from = std::max(0, upto - L);
+          std::vector<double> logit(static_cast<std::size_t>(n));
+          double mx = -std::numeric_limits<double>::infinity();
+          for (int j = 0; j < n; ++j) {
+            double s = 0;
+            for (int t = from; t < upto; ++t) s += ti[static_cast<std::size_t>(j)][static_cast<std::size_t>(t)];
+            const double dj = s / (upto - from);
+            logit[static_cast<std::size_t>(j)] = j == i ? -std::numeric_limits<double>::infinity() : -dj * dj / tau;
+            mx = std::max(mx, logit[static_cast<std::size_t>(j)]);
+          }
+          Eigen::MatrixXd pred = Eigen::MatrixXd::Zero(S, 3);
+          double ws = 0;
+          for (int j = 0; j < n; ++j) {
+            if (j == i) continue;
+            const double w = std::exp(logit[static_cast<std::size_t>(j)] - mx);
+            pred += w * paths[static_cast<std::size_t>(j)];
+            ws += w;
+          }
+          pred /= ws;
+          err += std::sqrt((pred - paths[static_cast<std::size_t>(i)]).rowwise().squaredNorm().mean());
+        }
+      }
+      if (err < best_err) {
+        best_err = err;
+        m.demo_weight_temp = tau;
+      }
+    }
+    rep.demo_weight_temp = m.demo_weight_temp;
+    say(opt, "final-pose weight temperature " + fmt("%.3g", m.demo_weight_temp) +
+                 " (leave-one-out over the training demos; the paper's is 1)");
+  }
+
   // Robot data for the final-pose estimate and the demo prior.
   double dur = 0;
   for (const auto& d : demos) dur += d.duration;

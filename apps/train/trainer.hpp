@@ -53,6 +53,7 @@ struct TrainReport {
   double sigma = 0;         ///< spectral affinity scale
   double gp_lengthscale = 0, gp_noise_var = 0, data_scale = 0, p90_speed = 0;
   double vel_lengthscale = 0, vel_ratio = 0;
+  double demo_weight_temp = 1;
   double seconds = 0;
   std::vector<std::string> notes;  ///< extra summary lines (planning)
 };

@@ -107,7 +107,8 @@ TEST_CASE("single-bit flips anywhere are rejected", "[model][bad-input]") {
   }
   CHECK(rejected == flips);
   // Every bit of the header and the section table.
-  const std::size_t table_end = mf::format::kHeaderSize + 17 * mf::format::kEntrySize;
+  const std::size_t table_end =
+      mf::format::kHeaderSize + mf::format::read_u32(b.data() + mf::format::kOffSectionCount) * mf::format::kEntrySize;
   for (std::size_t i = 0; i < table_end; ++i)
     for (int bit = 0; bit < 8; ++bit) {
       a.data()[i] ^= static_cast<unsigned char>(1u << bit);

@@ -54,6 +54,7 @@ struct Model {
   int num_demos = 0;
   int vel_window = 0;
   T dcos_eps = T(0);
+  T demo_weight_temp = T(1);   ///< final-pose weight temperature (trained; the paper's is 1)
   const T* vel_fir = nullptr;  ///< W x W
   GpView<T, D> cluster[K];
   GpView<T, D> demo[M];
@@ -76,6 +77,7 @@ struct Model {
   format::ArmKind arm = format::ArmKind::kCartesian;
   const std::uint32_t* frame_types = nullptr;
   const T* chain = nullptr;  ///< NF x format::kChainStride
+  const char* joint_names = nullptr;  ///< kJoints x kLabelBytes
   int arm_points[4] = {0, 0, 0, 0};  ///< hand, wrist, elbow, shoulder frame indices
   int ik_iterations = 0;
   T ik_damping = T(0);
@@ -85,6 +87,10 @@ struct Model {
   /// Majority label of cluster k ("" if none); never null.
   const char* cluster_label(int k) const noexcept {
     return (labels && k >= 0 && k < num_clusters) ? labels + k * format::kLabelBytes : "";
+  }
+  /// Name of joint j ("" without planning); never null.
+  const char* joint_name(int j) const noexcept {
+    return (joint_names && j >= 0 && j < num_joints) ? joint_names + j * format::kLabelBytes : "";
   }
   double param(int field) const noexcept { return params ? params[field] : 0.0; }
 };
@@ -160,6 +166,7 @@ Status load_model(const void* bytes, std::size_t size, Model<Cfg>* out, LoadDiag
       {SectionId::kGrpCovFactor, sb, static_cast<std::uint64_t>(S) * (S + 1) / 2, true},
       {SectionId::kChainTypes, 4, NF, true},
       {SectionId::kChainData, sb, static_cast<std::uint64_t>(NF) * kChainStride, true},
+      {SectionId::kJointNames, 1, static_cast<std::uint64_t>(Cfg::kJoints) * kLabelBytes, true},
   };
   auto ref = [&](SectionId id) -> const detail::SectionRef& { return sec[static_cast<int>(id)]; };
   if (!ref(SectionId::kCounts).present)
@@ -231,7 +238,8 @@ Status load_model(const void* bytes, std::size_t size, Model<Cfg>* out, LoadDiag
 
   // Parameters in range.
   const auto ps = static_cast<std::uint32_t>(SectionId::kParams);
-  const int positive[] = {kRate, kGpLengthscale, kGpSignalVar, kDemoGpLengthscale, kDemoGpSignalVar, kDcosEps};
+  const int positive[] = {kRate, kGpLengthscale, kGpSignalVar, kDemoGpLengthscale, kDemoGpSignalVar, kDcosEps,
+                          kDemoWeightTemp};
   for (int f : positive)
     if (!(params[f] > 0.0)) return detail::fail(diag, Status::kModelBadParameter, ps, f);
   if (params[kGpNoiseVar] < 0.0) return detail::fail(diag, Status::kModelBadParameter, ps, kGpNoiseVar);
@@ -301,6 +309,10 @@ Status load_model(const void* bytes, std::size_t size, Model<Cfg>* out, LoadDiag
       if (!(params[f] > 0.0)) return detail::fail(diag, Status::kModelBadParameter, ps, f);
     if (!(params[kGrpEps] > 0.0 && params[kGrpEps] < 0.5)) return detail::fail(diag, Status::kModelBadParameter, ps, kGrpEps);
     if (params[kEssFraction] > 1.0) return detail::fail(diag, Status::kModelBadParameter, ps, kEssFraction);
+    const char* jn = reinterpret_cast<const char*>(b + ref(SectionId::kJointNames).offset);
+    for (int j = 0; j < Cfg::kJoints; ++j)
+      if (jn[j * kLabelBytes + kLabelBytes - 1] != '\0')
+        return detail::fail(diag, Status::kModelBadParameter, static_cast<std::uint32_t>(SectionId::kJointNames), j);
     const T* covl = sptr(SectionId::kGrpCovFactor);
     for (int i = 0; i < S; ++i)
       if (!(covl[packed_index(i, i)] > T(0)))
@@ -320,6 +332,7 @@ Status load_model(const void* bytes, std::size_t size, Model<Cfg>* out, LoadDiag
   m.num_demos = nd;
   m.vel_window = static_cast<int>(counts[kVelWindowUsed]);
   m.dcos_eps = static_cast<T>(params[kDcosEps]);
+  m.demo_weight_temp = static_cast<T>(params[kDemoWeightTemp]);
   m.vel_fir = sptr(SectionId::kVelocityFir);
   const T c_inv = static_cast<T>(1.0 / (2.0 * params[kGpLengthscale] * params[kGpLengthscale]));
   const T d_inv = static_cast<T>(1.0 / (2.0 * params[kDemoGpLengthscale] * params[kDemoGpLengthscale]));
@@ -363,6 +376,7 @@ Status load_model(const void* bytes, std::size_t size, Model<Cfg>* out, LoadDiag
     m.arm = static_cast<ArmKind>(counts[kArmKind]);
     m.frame_types = uptr(SectionId::kChainTypes);
     m.chain = sptr(SectionId::kChainData);
+    m.joint_names = reinterpret_cast<const char*>(b + ref(SectionId::kJointNames).offset);
     for (int p = 0; p < 4; ++p) m.arm_points[p] = static_cast<int>(counts[kFrameHand + p]);
     m.ik_iterations = static_cast<int>(counts[kIkIterations]);
     m.ik_damping = static_cast<T>(params[kIkDamping]);

@@ -59,8 +59,9 @@ enum class SectionId : std::uint32_t {
   kGrpCovFactor = 15,    ///< S[T (T + 1) / 2]         packed lower Cholesky of the GRP covariance
   kChainTypes = 16,      ///< u32[kFrames]             0 fixed, 1 revolute, 2 prismatic
   kChainData = 17,       ///< S[kFrames * kChainStride]
+  kJointNames = 18,      ///< u8[kJoints * 32]         NUL-padded joint names (for the plan message)
 };
-constexpr int kSectionIdMax = 17;
+constexpr int kSectionIdMax = 18;
 
 /// Fields of the counts section (u32).
 enum CountField : int {
@@ -109,7 +110,7 @@ enum ParamField : int {
   kDataToRobotR = 24,      ///< 9 values, row-major, [24, 33)
   kDataToRobotT = 33,      ///< 3 values, [33, 36)
   kMeanDuration = 36,      ///< mean training demo duration (s)
-  kDemoWeightTemp = 37,    ///< informational
+  kDemoWeightTemp = 37,    ///< final-pose weights softmax(-d^2 / temp); the paper's is 1
   kParamFields = 64,
 };
 

@@ -67,6 +67,7 @@ struct Plan {
   T q[S][J] = {};          ///< planned joint trajectory over normalised time s_t = t / (T - 1)
   T ee[S][3] = {};         ///< end-effector (hand frame) path of the plan
   T points[4][S][3] = {};  ///< hand, wrist, elbow, shoulder paths of the plan
+  T prior_ee[S][3] = {};   ///< end-effector path of the prior mean (before sampling)
   T target[3] = {};        ///< x_hat
   T target_velocity[3] = {};
   T q_target[J] = {};      ///< q_hat
@@ -200,7 +201,11 @@ class Planner {
       const JointVec r0 = anchor[0] - mean_[0], r1 = anchor[1] - at_run_up, r2 = anchor[2] - mean_[NT - 1];
       for (int t = 0; t < NT; ++t) mean_[t] += Wm[3 * t] * r0 + Wm[3 * t + 1] * r1 + Wm[3 * t + 2] * r2;
     }
-    for (int t = 0; t < NT; ++t) chain_.clamp_to_limits(mean_[t]);
+    for (int t = 0; t < NT; ++t) {
+      chain_.clamp_to_limits(mean_[t]);
+      chain_.forward(mean_[t], frames_);
+      for (int c = 0; c < 3; ++c) P.prior_ee[t][c] = frames_[hand].p[c];
+    }
 
     // Reward: the descriptor part of the product kernel is constant during a plan.
     const int nk = m.num_clusters;
@@ -327,7 +332,7 @@ class Planner {
     chain_.forward(q, frames_);
     for (int t = 0; t < NT; ++t) {
       for (int j = 0; j < J; ++j) P.q[t][j] = q[j];
-      for (int c = 0; c < 3; ++c) P.ee[t][c] = frames_[chain_.hand_frame()].p[c];
+      for (int c = 0; c < 3; ++c) P.ee[t][c] = P.prior_ee[t][c] = frames_[chain_.hand_frame()].p[c];
       for (int a = 0; a < 4; ++a)
         for (int c = 0; c < 3; ++c) P.points[a][t][c] = frames_[chain_.point_frame(a)].p[c];
     }

@@ -118,11 +118,16 @@ class Recognizer {
   bool empty() const noexcept { return win_count_ == 0; }
   const Model<Cfg>* model() const noexcept { return model_; }
 
-  /// Final-pose weights over training demos: softmax of -d(xi_O; xi_H_i)^2. O(M).
-  Status demo_weights(T* w) const noexcept {
+  /// Final-pose weights over training demos: softmax of -d(xi_O; xi_H_i)^2 / temperature, with
+  /// the model's trained temperature (default) or an explicit one (the paper's is 1). O(M).
+  Status demo_weights(T* w) const noexcept { return demo_weights(w, model_ ? model_->demo_weight_temp : T(1)); }
+  Status demo_weights(T* w, T temperature) const noexcept {
     if (model_ == nullptr || !opt_.track_demos) return Status::kNotReady;
+    if (!(temperature > T(0))) return Status::kInvalidArgument;
     if (win_count_ == 0) return Status::kEmptyObservation;
-    flow_descriptor(dd_, model_->num_demos, w);
+    const int n = model_->num_demos;
+    for (int i = 0; i < n; ++i) w[i] = -dd_[i] * dd_[i] / temperature;
+    softmax(w, n, w);
     return Status::kOk;
   }
 
