@@ -4,6 +4,9 @@ find_package(Catch2 2 REQUIRED)
 include(Catch)
 
 add_library(mf_test_main STATIC test_main.cpp)
+# Catch2's runner is not code under test and the slowest TU of every build (~2 min under
+# ASan+UBSan at -O2 -g, ~13 s at -O1 without): build it at -O1, without sanitizers.
+set_source_files_properties(test_main.cpp PROPERTIES COMPILE_OPTIONS "-O1;-fno-sanitize=all")
 target_link_libraries(mf_test_main PUBLIC Catch2::Catch2)
 
 # mf_add_test(name SOURCES ... LIBS ...): one Catch2 binary, its cases discovered into ctest.

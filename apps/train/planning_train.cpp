@@ -346,7 +346,9 @@ void train_planning(TrainResult& res, const TrainOptions& opt, const Capacities&
 
   // GRP matrices: anchors at 0, 1 - eps, 1; SE kernel in normalised time.
   const double eps = m.grp_eps;
-  const double l_mean = 0.5, l_cov = 0.2, s2_anchor = 1e-4, jitter = 1e-6;
+  // Mean: anchors nearly noise-free (the path passes through them); covariance: the anchors'
+  // variance 1e-4 leaves a small spread there, and 1e-6 jitter keeps the factor positive definite.
+  const double l_mean = 0.5, l_cov = 0.2, s2_mean = 1e-6, s2_anchor = 1e-4, jitter = 1e-6;
   m.grp_lengthscale = l_cov;
   m.grp_noise_var = s2_anchor;
   const double ta[3] = {0.0, 1.0 - eps, 1.0};
@@ -355,7 +357,7 @@ void train_planning(TrainResult& res, const TrainOptions& opt, const Capacities&
   {
     Eigen::Matrix3d Ka;
     for (int a = 0; a < 3; ++a)
-      for (int b = 0; b < 3; ++b) Ka(a, b) = se(ta[a], ta[b], l_mean) + (a == b ? s2_anchor : 0.0);
+      for (int b = 0; b < 3; ++b) Ka(a, b) = se(ta[a], ta[b], l_mean) + (a == b ? s2_mean : 0.0);
     Eigen::MatrixXd kta(S, 3);
     for (int t = 0; t < S; ++t)
       for (int a = 0; a < 3; ++a) kta(t, a) = se(ts(t), ta[a], l_mean);

@@ -1,3 +1,7 @@
+# Planning: kinematics of the bundled URDFs (host: urdfdom) and the planner over the fixture
+# model as the controller loads it (every target).
+mf_add_test(test_planner SOURCES test_planner.cpp LIBS motionflow_port motionflow_apps_common)
+target_include_directories(test_planner PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 if(TARGET motionflow_robots)
   mf_add_test(test_kinematics SOURCES test_kinematics.cpp LIBS motionflow_robots)
   target_include_directories(test_kinematics PRIVATE ${PROJECT_SOURCE_DIR}/tests)

@@ -15,8 +15,9 @@
 //      effective sample size is ess_fraction * S (kEss, default) or tau = 1 (kPaper).
 //   6. Plan = sum_s w_s q_s (inside the limits: a convex combination); its FK paths.
 //
-// Cost of plan(): T IK solves (kDemo) + S * T * (FK + 4 * obstacles distances + N_U
-// exponentials) + S * J * T^2 / 2 multiply-adds. Memory: sizeof(Planner<Cfg>), dominated by the
+// Cost of plan(): T IK solves (kDemo) + R rounds of S * T * (FK + 4 * obstacles distances + N_U
+// exponentials) + S * J * T^2 / 2 multiply-adds, R = 1 without obstacles and at most
+// PlanRequest::max_rounds (3) with them (a further round only while the plan touches one). Memory: sizeof(Planner<Cfg>), dominated by the
 // S x T x J samples. Bad inputs give a status and a safe plan (hold q_now, or the rest posture if
 // q_now is not finite): never a non-finite or out-of-limit output.
 #pragma once
@@ -55,6 +56,7 @@ struct PlanRequest {
   PriorMean prior = PriorMean::kDemo;
   Temperature temperature = Temperature::kEss;
   T tau = T(1);                        ///< used with Temperature::kFixed
+  int max_rounds = 3;                  ///< sampling rounds while the plan still touches an obstacle
 };
 
 template <class Cfg>
@@ -78,6 +80,7 @@ struct Plan {
   T min_clearance = T(0);  ///< min over the four points and obstacles of (distance - radius), m
   T reward = T(0);         ///< R(plan | xi_O)
   int best_sample = -1;
+  int rounds = 0;          ///< sampling rounds used
 };
 
 template <class Cfg>
@@ -219,8 +222,32 @@ class Planner {
       coef_[u] = m.reward_alpha[u] * std::exp(-d2 * m.reward_inv2l2_phi);
     }
 
-    // 4-5. Sample (joint-major: joint j of sample s uses its own T normals), score.
+    // 4-6. Sample, score, weight. With obstacles, a plan that still touches one is refined: the
+    // next round samples around it with twice the spread (at most rq.max_rounds rounds).
     Rng rng(rq.seed);
+    T gain_scale = T(1);
+    const int rounds = rq.num_obstacles > 0 ? (rq.max_rounds > 0 ? rq.max_rounds : 1) : 1;
+    for (int round = 0; round < rounds; ++round) {
+      sample_round(rq, rng, gain_scale, P);
+      P.rounds = round + 1;
+      if (rq.num_obstacles == 0 || P.min_clearance > T(0)) break;
+      for (int t = 0; t < NT; ++t)
+        for (int j = 0; j < J; ++j) mean_[t][j] = P.q[t][j];
+      gain_scale *= T(2);
+    }
+    for (int t = 0; t < NT; ++t)
+      for (int j = 0; j < J; ++j)
+        if (!std::isfinite(P.q[t][j])) {
+          hold(q_now, P);
+          return finish(P, Status::kNonFiniteInput);
+        }
+    return finish(P, Status::kOk);
+  }
+
+  /// One round of steps 4-6 around mean_ with the chain's gains times gain_scale.
+  void sample_round(const PlanRequest<Cfg>& rq, Rng& rng, T gain_scale, Plan<Cfg>& P) noexcept {
+    const Model<Cfg>& m = *m_;
+    const int nj = chain_.joints();
     const T* Lc = m.grp_cov_l;
     int feasible_count = 0;
     for (int s = 0; s < S; ++s) {
@@ -230,7 +257,7 @@ class Planner {
           continue;
         }
         for (int t = 0; t < NT; ++t) z_[t] = static_cast<T>(rng.normal());
-        const T g = chain_.gain(j);
+        const T g = gain_scale * chain_.gain(j);
         for (int t = 0; t < NT; ++t) {
           const T* row = Lc + packed_index(t, 0);
           T lz = T(0);
@@ -249,15 +276,14 @@ class Planner {
       // Every sample enters the barrier's pole: weight them by how far they stay out instead.
       for (int s = 0; s < S; ++s) feasible_[s] = true;
     }
-    {
-      T best = T(0);
-      for (int s = 0; s < S; ++s)
-        if (feasible_[s] && (P.best_sample < 0 || score_[s] > best)) {
-          best = score_[s];
-          P.best_sample = s;
-        }
-    }
-    // 5. Weights: softmax(score / tau).
+    P.best_sample = -1;
+    T best = T(0);
+    for (int s = 0; s < S; ++s)
+      if (feasible_[s] && (P.best_sample < 0 || score_[s] > best)) {
+        best = score_[s];
+        P.best_sample = s;
+      }
+    // Weights: softmax(score / tau).
     P.tau = rq.temperature == Temperature::kFixed ? rq.tau : ess_temperature(m.ess_fraction * static_cast<T>(S));
     softmax_scores(P.tau);
     T ent = T(0), w2 = T(0);
@@ -267,8 +293,7 @@ class Planner {
     }
     P.entropy = ent;
     P.ess = w2 > T(0) ? T(1) / w2 : T(0);
-
-    // 6. Weighted plan.
+    // Weighted plan.
     for (int t = 0; t < NT; ++t) {
       JointVec q = JointVec::Zero();
       for (int s = 0; s < S; ++s)
@@ -281,13 +306,6 @@ class Planner {
     evaluate(P.q, rq, &reward, &dmin, &P);
     P.reward = reward;
     P.min_clearance = rq.num_obstacles > 0 ? dmin : T(0);
-    for (int t = 0; t < NT; ++t)
-      for (int j = 0; j < J; ++j)
-        if (!std::isfinite(P.q[t][j])) {
-          hold(q_now, P);
-          return finish(P, Status::kNonFiniteInput);
-        }
-    return finish(P, Status::kOk);
   }
 
   /// Reward r(phi, x) of one end-effector position for a descriptor (for tests and tools).
@@ -315,7 +333,10 @@ class Planner {
     return -std::log(arg) + m.obs_beta;
   }
 
+  /// The last round's samples (S x T x J) and weights; the prior mean of the last plan (T joint
+  /// vectors; with several rounds, the mean of the last round).
   const T (*samples() const noexcept)[NT][J] { return samples_; }
+  const JointVec* prior_mean() const noexcept { return mean_; }
   const T* weights() const noexcept { return w_; }
   static constexpr T kInfeasible = T(1e6);
 

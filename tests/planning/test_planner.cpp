@@ -1,0 +1,295 @@
+// Planning on the controller: GRP sampling, priors, reward, obstacles, determinism, bad inputs.
+// Uses the Baxter fixture model as the controller loads it (runs in cross builds too).
+#include <catch2/catch.hpp>
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <cstring>
+#include <random>
+
+#include "planning_fixture.hpp"
+
+using Cfg = mf::SbcDouble;
+using T = double;
+constexpr int NT = Cfg::kSteps, J = Cfg::kJoints, S = Cfg::kSamples;
+
+namespace {
+double path_rms(const T (*a)[3], const Eigen::MatrixXd& b) {
+  double s = 0;
+  for (int t = 0; t < NT; ++t) s += (Eigen::Vector3d(a[t][0], a[t][1], a[t][2]) - b.row(t).transpose()).squaredNorm();
+  return std::sqrt(s / NT);
+}
+Eigen::MatrixXd weighted_demo_path(const mf::Model<Cfg>& m, const T* w) {
+  Eigen::MatrixXd p = Eigen::MatrixXd::Zero(NT, 3);
+  double ws = 0;
+  for (int i = 0; i < m.num_demos; ++i) ws += w[i];
+  for (int i = 0; i < m.num_demos; ++i)
+    for (int t = 0; t < NT; ++t)
+      for (int c = 0; c < 3; ++c) p(t, c) += w[i] / ws * m.demo_robot[i * mf::Model<Cfg>::kDemoRobotStride + 3 * t + c];
+  return p;
+}
+bool finite_and_within_limits(const mf::Plan<Cfg>& p, const mf::Planner<Cfg>& pl) {
+  const auto& ch = pl.chain();
+  for (int t = 0; t < NT; ++t)
+    for (int j = 0; j < ch.joints(); ++j)
+      if (!std::isfinite(p.q[t][j]) || p.q[t][j] < ch.lower(j) || p.q[t][j] > ch.upper(j)) return false;
+  for (int t = 0; t < NT; ++t)
+    for (int c = 0; c < 3; ++c)
+      if (!std::isfinite(p.ee[t][c])) return false;
+  return true;
+}
+}  // namespace
+
+TEST_CASE("GRP mean weights pass through the anchors and end with the run-up heading", "[grp]") {
+  mf::test::PlanningFixture<> fx;
+  const T* W = fx.model->grp_mean_w;
+  const T eps = fx.model->grp_eps;
+  // Scalar anchors: start 0, end 1, final velocity v (normalised time).
+  for (double v : {-2.0, 0.0, 3.0}) {
+    double mu[NT];
+    for (int t = 0; t < NT; ++t) mu[t] = W[3 * t] * 0.0 + W[3 * t + 1] * (1.0 - eps * v) + W[3 * t + 2] * 1.0;
+    CHECK(std::fabs(mu[0]) < 1e-3);
+    CHECK(std::fabs(mu[NT - 1] - 1.0) < 1e-3);
+    // Slope over the last step, per unit normalised time, follows v's sign and roughly its size.
+    const double slope = (mu[NT - 1] - mu[NT - 2]) * (NT - 1);
+    INFO("v " << v << " end slope " << slope);
+    if (v != 0.0) CHECK(slope * v > 0);
+  }
+  // Adding a heading changes the approach direction monotonically.
+  double end_slope[2];
+  for (int k = 0; k < 2; ++k) {
+    const double v = k ? 4.0 : -4.0;
+    const int t = NT - 2;
+    end_slope[k] = (W[3 * (t + 1)] * 0 + W[3 * (t + 1) + 1] * (1 - eps * v) + W[3 * (t + 1) + 2]) -
+                   (W[3 * t] * 0 + W[3 * t + 1] * (1 - eps * v) + W[3 * t + 2]);
+  }
+  CHECK(end_slope[1] > end_slope[0]);
+}
+
+TEST_CASE("GRP samples pass through the anchors and their statistics match the analytic covariance", "[grp]") {
+  mf::test::PlanningFixture<> fx;
+  auto plan = std::make_unique<mf::Plan<Cfg>>();
+  auto rq = fx.observe(0, 1.0);
+  rq.prior = mf::PriorMean::kPaper;
+  const auto& ch = fx.planner->chain();
+  const T* L = fx.model->grp_cov_l;
+  // Analytic covariance of the time factor: C = L L^T.
+  Eigen::MatrixXd Lm = Eigen::MatrixXd::Zero(NT, NT);
+  for (int i = 0; i < NT; ++i)
+    for (int k = 0; k <= i; ++k) Lm(i, k) = L[mf::packed_index(i, k)];
+  const Eigen::MatrixXd C = Lm * Lm.transpose();
+  const int seeds = 12;
+  std::vector<Eigen::MatrixXd> resid(static_cast<std::size_t>(J), Eigen::MatrixXd::Zero(0, NT));
+  std::vector<std::vector<double>> rows[J];
+  for (int sd = 0; sd < seeds; ++sd) {
+    rq.seed = static_cast<std::uint64_t>(1000 + sd);
+    REQUIRE(fx.planner->plan(rq, plan.get()) == mf::Status::kOk);
+    const auto* smp = fx.planner->samples();
+    const auto* mean = fx.planner->prior_mean();
+    for (int s = 0; s < S; ++s)
+      for (int j = 0; j < ch.joints(); ++j) {
+        std::vector<double> r(NT);
+        for (int t = 0; t < NT; ++t) r[static_cast<std::size_t>(t)] = (smp[s][t][j] - mean[t][j]) / ch.gain(j);
+        rows[j].push_back(r);
+      }
+  }
+  int checked = 0;
+  for (int j = 0; j < ch.joints(); ++j) {
+    // Skip joints whose samples reach a limit (clamping changes their statistics).
+    const auto* mean = fx.planner->prior_mean();
+    bool far = true;
+    for (int t = 0; t < NT; ++t)
+      if (mean[t][j] - 5 * ch.gain(j) < ch.lower(j) || mean[t][j] + 5 * ch.gain(j) > ch.upper(j)) far = false;
+    if (!far) continue;
+    ++checked;
+    const double n = static_cast<double>(rows[j].size());
+    Eigen::MatrixXd E = Eigen::MatrixXd::Zero(NT, NT);
+    for (const auto& r : rows[j])
+      for (int a = 0; a < NT; ++a)
+        for (int b = 0; b < NT; ++b) E(a, b) += r[static_cast<std::size_t>(a)] * r[static_cast<std::size_t>(b)] / n;
+    const double scale = C.diagonal().maxCoeff();
+    INFO("joint " << j << " max |E - C| " << (E - C).cwiseAbs().maxCoeff() << " scale " << scale);
+    CHECK((E - C).cwiseAbs().maxCoeff() < 0.1 * scale);
+    // Anchors: spread near zero at both ends, not in the middle.
+    CHECK(std::sqrt(E(0, 0)) < 0.05);
+    CHECK(std::sqrt(E(NT - 1, NT - 1)) < 0.05);
+    CHECK(std::sqrt(E(NT / 2, NT / 2)) > 0.3);
+  }
+  CHECK(checked >= 3);
+}
+
+TEST_CASE("the paper prior's mean ends at the target; the demo prior follows the weighted demonstrations",
+          "[prior]") {
+  mf::test::PlanningFixture<> fx;
+  auto plan = std::make_unique<mf::Plan<Cfg>>();
+  double demo_err = 0, paper_err = 0;
+  int n = 0;
+  for (std::size_t i = 0; i < fx.test.demos.size(); i += 4) {
+    auto rq = fx.observe(i, 1.0);
+    const Eigen::MatrixXd wp = weighted_demo_path(*fx.model, fx.weights);
+    rq.prior = mf::PriorMean::kPaper;
+    REQUIRE(fx.planner->plan(rq, plan.get()) == mf::Status::kOk);
+    const Eigen::Vector3d end(plan->prior_ee[NT - 1][0], plan->prior_ee[NT - 1][1], plan->prior_ee[NT - 1][2]);
+    const Eigen::Vector3d target(plan->target[0], plan->target[1], plan->target[2]);
+    CHECK((end - target).norm() < 0.02);
+    paper_err += path_rms(plan->prior_ee, wp);
+    rq.prior = mf::PriorMean::kDemo;
+    REQUIRE(fx.planner->plan(rq, plan.get()) == mf::Status::kOk);
+    demo_err += path_rms(plan->prior_ee, wp);
+    ++n;
+  }
+  demo_err /= n;
+  paper_err /= n;
+  INFO("mean RMS to the weighted demonstrated path: demo prior " << demo_err << " m, paper prior " << paper_err << " m");
+  CHECK(demo_err < 0.03);
+  CHECK(paper_err > 2 * demo_err);
+}
+
+TEST_CASE("the reward scores demonstrated robot positions above far ones and matches a dense evaluation",
+          "[reward]") {
+  mf::test::PlanningFixture<> fx;
+  const auto& m = *fx.model;
+  constexpr int K = Cfg::kClusters, F = Cfg::kFeatures;
+  int higher = 0, total = 0;
+  for (std::size_t i = 0; i < fx.test.demos.size(); i += 3) {
+    fx.observe(i, 1.0);
+    const auto& d = fx.test.demos[i];
+    const std::size_t mid = d.r.size() / 2;
+    const T on[3] = {d.r[mid].x(), d.r[mid].y(), d.r[mid].z()};
+    const T off[3] = {d.r[mid].x() + 0.4, d.r[mid].y() - 0.4, d.r[mid].z() + 0.3};
+    const T r_on = fx.planner->reward_at(fx.rec->descriptor(), on);
+    const T r_off = fx.planner->reward_at(fx.rec->descriptor(), off);
+    higher += r_on > r_off;
+    ++total;
+    // Dense reference: features scaled, product kernel, plain sums.
+    Eigen::VectorXd f = Eigen::VectorXd::Zero(F);
+    for (int k = 0; k < m.num_clusters; ++k) f(k) = fx.rec->descriptor()[k];
+    for (int c = 0; c < 3; ++c) f(K + c) = on[c];
+    for (int q = 0; q < F; ++q) {
+      const double range = m.reward_max[q] - m.reward_min[q];
+      f(q) = range > 0 ? (f(q) - m.reward_min[q]) / range : 0.0;
+    }
+    double ref = 0;
+    for (int u = 0; u < m.num_inducing; ++u) {
+      const T* xu = m.reward_u + u * F;
+      double dp = 0, dx = 0;
+      for (int q = 0; q < K; ++q) dp += (f(q) - xu[q]) * (f(q) - xu[q]);
+      for (int q = K; q < F; ++q) dx += (f(q) - xu[q]) * (f(q) - xu[q]);
+      ref += m.reward_alpha[u] * std::exp(-dp * m.reward_inv2l2_phi - dx * m.reward_inv2l2_x);
+    }
+    CHECK(r_on == Approx(ref).epsilon(1e-12));
+  }
+  CHECK(higher == total);
+}
+
+TEST_CASE("a sphere on the plan is avoided by all four arm points; a far one changes nothing", "[obstacle]") {
+  mf::test::PlanningFixture<> fx;
+  auto free_plan = std::make_unique<mf::Plan<Cfg>>();
+  auto plan = std::make_unique<mf::Plan<Cfg>>();
+  int avoided = 0, total = 0;
+  for (std::size_t i = 0; i < fx.test.demos.size(); i += 5) {
+    auto rq = fx.observe(i, 1.0);
+    REQUIRE(fx.planner->plan(rq, free_plan.get()) == mf::Status::kOk);
+    // Sphere centred on the free plan's hand path at its middle.
+    rq.num_obstacles = 1;
+    for (int c = 0; c < 3; ++c) rq.obstacles[0].center[c] = free_plan->ee[NT / 2][c];
+    rq.obstacles[0].radius = 0.05;
+    REQUIRE(fx.planner->plan(rq, plan.get()) == mf::Status::kOk);
+    // Minimum distance of hand, wrist, elbow and shoulder paths to the centre.
+    double dmin = 1e9;
+    for (int a = 0; a < 4; ++a)
+      for (int t = 0; t < NT; ++t) {
+        const Eigen::Vector3d p(plan->points[a][t][0], plan->points[a][t][1], plan->points[a][t][2]);
+        const Eigen::Vector3d c(rq.obstacles[0].center[0], rq.obstacles[0].center[1], rq.obstacles[0].center[2]);
+        dmin = std::min(dmin, (p - c).norm());
+      }
+    INFO(fx.test.demos[i].id << ": min distance " << dmin << " radius 0.05, rounds " << plan->rounds);
+    CHECK(plan->min_clearance == Approx(dmin - 0.05).margin(1e-9));
+    avoided += dmin > 0.05;
+    ++total;
+    CHECK(finite_and_within_limits(*plan, *fx.planner));
+    // A sphere far away: the plan is unchanged, to 5 mrad per joint and 5 mm on the hand path
+    // (the barrier's value far away varies by ~1e-3 over the samples; tau follows the scores).
+    for (int c = 0; c < 3; ++c) rq.obstacles[0].center[c] = 10.0 + c;
+    REQUIRE(fx.planner->plan(rq, plan.get()) == mf::Status::kOk);
+    double dq = 0, dx = 0;
+    for (int t = 0; t < NT; ++t) {
+      for (int j = 0; j < J; ++j) dq = std::max(dq, std::fabs(plan->q[t][j] - free_plan->q[t][j]));
+      dx = std::max(dx, (Eigen::Vector3d(plan->ee[t][0], plan->ee[t][1], plan->ee[t][2]) -
+                         Eigen::Vector3d(free_plan->ee[t][0], free_plan->ee[t][1], free_plan->ee[t][2])).norm());
+    }
+    CHECK(dq < 5e-3);
+    CHECK(dx < 5e-3);
+  }
+  INFO(avoided << " of " << total << " plans avoid the sphere");
+  CHECK(avoided == total);
+}
+
+TEST_CASE("the same seed gives bit-identical plans; another seed another plan", "[planner]") {
+  mf::test::PlanningFixture<> fx;
+  auto a = std::make_unique<mf::Plan<Cfg>>();
+  auto b = std::make_unique<mf::Plan<Cfg>>();
+  auto rq = fx.observe(7, 0.6);
+  rq.seed = 42;
+  REQUIRE(fx.planner->plan(rq, a.get()) == mf::Status::kOk);
+  REQUIRE(fx.planner->plan(rq, b.get()) == mf::Status::kOk);
+  CHECK(std::memcmp(a->q, b->q, sizeof a->q) == 0);
+  CHECK(std::memcmp(a->ee, b->ee, sizeof a->ee) == 0);
+  rq.seed = 43;
+  REQUIRE(fx.planner->plan(rq, b.get()) == mf::Status::kOk);
+  CHECK(std::memcmp(a->q, b->q, sizeof a->q) != 0);
+  CHECK(a->ess == Approx(0.1 * S).epsilon(0.05));  // tau chosen for the target effective sample size
+}
+
+TEST_CASE("bad inputs give a status and a safe plan: finite, within limits, holding", "[planner][bad-input]") {
+  mf::test::PlanningFixture<> fx;
+  auto plan = std::make_unique<mf::Plan<Cfg>>();
+  const auto& ch = fx.planner->chain();
+  auto held = [&](const T* q) {
+    for (int t = 0; t < NT; ++t)
+      for (int j = 0; j < ch.joints(); ++j)
+        if (plan->q[t][j] != q[j]) return false;
+    return true;
+  };
+  auto rq = fx.observe(3, 0.5);
+  SECTION("non-finite start") {
+    rq.q_now[2] = std::numeric_limits<T>::quiet_NaN();
+    CHECK(fx.planner->plan(rq, plan.get()) == mf::Status::kNonFiniteInput);
+    const auto rest = ch.rest_posture();
+    CHECK(held(rest.data()));
+  }
+  SECTION("empty observation") {
+    rq.demo_weights = nullptr;
+    CHECK(fx.planner->plan(rq, plan.get()) == mf::Status::kEmptyObservation);
+    CHECK(held(rq.q_now));
+    T zeros[Cfg::kDemos] = {};
+    rq.demo_weights = zeros;
+    CHECK(fx.planner->plan(rq, plan.get()) == mf::Status::kEmptyObservation);
+  }
+  SECTION("non-finite descriptor or obstacle") {
+    T bad[Cfg::kClusters];
+    std::memcpy(bad, rq.descriptor, sizeof bad);
+    bad[1] = std::numeric_limits<T>::infinity();
+    rq.descriptor = bad;
+    CHECK(fx.planner->plan(rq, plan.get()) == mf::Status::kNonFiniteInput);
+    CHECK(held(rq.q_now));
+  }
+  SECTION("garbage of every kind never gives garbage") {
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> u(-1e3, 1e3);
+    for (int k = 0; k < 30; ++k) {
+      auto r2 = rq;
+      T w[Cfg::kDemos], p[Cfg::kClusters];
+      for (auto& x : w) x = k % 3 ? std::fabs(u(rng)) : u(rng);
+      for (auto& x : p) x = u(rng);
+      for (auto& x : r2.q_now) x = u(rng);
+      r2.demo_weights = w;
+      r2.descriptor = p;
+      r2.num_obstacles = k % 2;
+      for (int c = 0; c < 3; ++c) r2.obstacles[0].center[c] = u(rng) / 1000;
+      r2.obstacles[0].radius = std::fabs(u(rng)) / 1000;
+      fx.planner->plan(r2, plan.get());
+      CHECK(finite_and_within_limits(*plan, *fx.planner));
+    }
+  }
+}
