@@ -192,6 +192,27 @@ double se(double a, double b, double l) { return std::exp(-(a - b) * (a - b) / (
 
 }  // namespace
 
+Eigen::MatrixXd dmrl_kernel(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, int k, double len_phi, double len_x) {
+  Eigen::MatrixXd Kab(A.rows(), B.rows());
+  const double ip = 1.0 / (2 * len_phi * len_phi), ix = 1.0 / (2 * len_x * len_x);
+  for (Eigen::Index a = 0; a < A.rows(); ++a)
+    for (Eigen::Index b = 0; b < B.rows(); ++b) {
+      const double dp = (A.row(a).head(k) - B.row(b).head(k)).squaredNorm();
+      const double dx = (A.row(a).tail(3) - B.row(b).tail(3)).squaredNorm();
+      Kab(a, b) = std::exp(-dp * ip - dx * ix);
+    }
+  return Kab;
+}
+
+Eigen::VectorXd dmrl_fit(const Eigen::MatrixXd& U, const Eigen::MatrixXd& D, int k, double len_phi, double len_x,
+                         double lambda, double beta) {
+  const Eigen::MatrixXd Kuu = dmrl_kernel(U, U, k, len_phi, len_x);
+  const Eigen::VectorXd mu = dmrl_kernel(U, D, k, len_phi, len_x).rowwise().mean();
+  Eigen::MatrixXd A = lambda * Kuu;
+  A.diagonal().array() += beta;
+  return A.ldlt().solve(Kuu * mu);
+}
+
 void train_planning(TrainResult& res, const TrainOptions& opt, const Capacities& caps) {
   TrainedModel& m = res.model;
   const auto& demos = res.demos;
@@ -430,20 +451,7 @@ void train_planning(TrainResult& res, const TrainOptions& opt, const Capacities&
   const int nu = static_cast<int>(uidx.size());
   Eigen::MatrixXd U(nu, Fd);
   for (int u = 0; u < nu; ++u) U.row(u) = Ds.row(uidx[static_cast<std::size_t>(u)]);
-  auto kern = [&](const Eigen::RowVectorXd& a, const Eigen::RowVectorXd& b) {
-    const double dp = (a.head(K) - b.head(K)).squaredNorm(), dx = (a.tail(3) - b.tail(3)).squaredNorm();
-    return std::exp(-dp / (2 * m.reward_len_phi * m.reward_len_phi) - dx / (2 * m.reward_len_x * m.reward_len_x));
-  };
-  Eigen::MatrixXd Kuu(nu, nu);
-  Eigen::VectorXd mu = Eigen::VectorXd::Zero(nu);
-  for (int a = 0; a < nu; ++a) {
-    for (int b = 0; b < nu; ++b) Kuu(a, b) = kern(U.row(a), U.row(b));
-    for (int d = 0; d < nd; ++d) mu(a) += kern(U.row(a), Ds.row(d));
-  }
-  mu /= nd;
-  Eigen::MatrixXd A = m.reward_lambda * Kuu;
-  A.diagonal().array() += m.reward_beta;
-  m.reward_alpha = A.ldlt().solve(Kuu * mu);
+  m.reward_alpha = dmrl_fit(U, Ds, K, m.reward_len_phi, m.reward_len_x, m.reward_lambda, m.reward_beta);
   m.reward_inducing = U;
   m.ess_fraction = opt.ess_fraction;
   m.has_planning = true;

@@ -31,6 +31,14 @@ RobotDescription cartesian_robot(const Eigen::Vector3d& lower, const Eigen::Vect
 /// Cartesian robot spanning the data when opt.robot has no chain.
 void train_planning(TrainResult& res, const TrainOptions& opt, const Capacities& caps);
 
+/// Kernel DMRL (method.md): inducing points U and training pairs D (rows: k descriptor values,
+/// then 3 robot coordinates, all scaled), product SE kernel. Returns alpha, the maximiser of
+/// mu^T K_UU a - lambda/2 a^T K_UU a - beta/2 a^T a with mu = mean over D of k(U, d):
+/// alpha = (lambda K_UU + beta I)^-1 K_UU mu.
+Eigen::VectorXd dmrl_fit(const Eigen::MatrixXd& U, const Eigen::MatrixXd& D, int k, double len_phi, double len_x,
+                         double lambda, double beta);
+Eigen::MatrixXd dmrl_kernel(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, int k, double len_phi, double len_x);
+
 /// Desktop forward kinematics / IK over a RobotDescription through the core's Chain.
 class DesktopArm {
  public:

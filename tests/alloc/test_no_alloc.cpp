@@ -65,3 +65,45 @@ TEMPLATE_TEST_CASE("recognizer push, descriptor and demo weights allocate nothin
   CHECK(s.frees == 0);
   CHECK(s.eigen_assert_failures == 0);
 }
+
+#include <fstream>
+#include <iterator>
+
+#include "motionflow/planner.hpp"
+
+TEST_CASE("a full replan (recognize, final pose, GRP sampling, reward, obstacles) allocates nothing", "[alloc]") {
+  using Cfg = mf::SbcDouble;
+  std::ifstream f(std::string(MF_SOURCE_DIR) + "/fixtures/models/baxter-sbc-double.mfm", std::ios::binary);
+  REQUIRE(f);
+  const std::vector<unsigned char> raw((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  mf::test::AlignedBytes bytes(raw);
+  auto model = std::make_unique<mf::Model<Cfg>>();
+  auto rec = std::make_unique<mf::Recognizer<Cfg>>();
+  auto planner = std::make_unique<mf::Planner<Cfg>>();
+  auto plan = std::make_unique<mf::Plan<Cfg>>();
+  const mf::test::Track tr = mf::test::family_track(0, 3.0, 10.0, 0.2, 0.0);
+  double w[Cfg::kDemos];
+  mf::Status st[6];
+  mf::test::alloc_guard_begin();
+  st[0] = mf::load_model<Cfg>(bytes.data(), bytes.size, model.get());
+  st[1] = rec->bind(*model);
+  st[2] = planner->bind(*model);
+  for (std::size_t i = 0; i < tr.t.size(); ++i) rec->push_vec(tr.t[i] + 100.0, tr.p[i] + Eigen::Vector3d(1.0, -0.1, -0.1));
+  st[3] = rec->demo_weights(w);
+  mf::PlanRequest<Cfg> rq;
+  rq.descriptor = rec->descriptor();
+  rq.demo_weights = w;
+  const auto rest = planner->chain().rest_posture();
+  for (int j = 0; j < Cfg::kJoints; ++j) rq.q_now[j] = rest[j];
+  st[4] = planner->plan(rq, plan.get());
+  rq.num_obstacles = 1;
+  for (int c = 0; c < 3; ++c) rq.obstacles[0].center[c] = plan->ee[Cfg::kSteps / 2][c];
+  rq.obstacles[0].radius = 0.05;
+  st[5] = planner->plan(rq, plan.get());
+  const mf::test::AllocStats s = mf::test::alloc_guard_end();
+  for (mf::Status x : st) CHECK(x == mf::Status::kOk);
+  CHECK(plan->rounds >= 1);
+  CHECK(s.allocations == 0);
+  CHECK(s.frees == 0);
+  CHECK(s.eigen_assert_failures == 0);
+}
