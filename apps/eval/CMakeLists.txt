@@ -1,0 +1,13 @@
+# The paper's experiments (desktop): IAAL through the core, MIP, tables and plots.
+if(NOT TARGET motionflow_robots OR NOT TARGET motionflow_mip)
+  return()
+endif()
+add_library(motionflow_eval STATIC iaal.cpp eval.cpp)
+target_include_directories(motionflow_eval PUBLIC ${PROJECT_SOURCE_DIR}/apps)
+target_link_libraries(motionflow_eval PUBLIC motionflow_train motionflow_robots motionflow_mip)
+target_compile_options(motionflow_eval PRIVATE ${MF_WARNINGS})
+if(MF_BUILD_APPS)
+  add_library(mf_cmd_eval STATIC eval_cmd.cpp)
+  target_link_libraries(mf_cmd_eval PUBLIC motionflow_eval CLI11::CLI11)
+  target_compile_options(mf_cmd_eval PRIVATE ${MF_WARNINGS})
+endif()

@@ -1,0 +1,552 @@
+#include "eval/eval.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <numeric>
+#include <sstream>
+#include <stdexcept>
+
+#include "common/demos_csv.hpp"
+#include "eval/iaal.hpp"
+#include "mip/mip.hpp"
+#include "motionflow/gp.hpp"
+#include "robots/robots.hpp"
+#include "train/model_writer.hpp"
+#include "train/trainer.hpp"
+
+namespace mf::apps {
+
+namespace {
+
+std::string fmt(const char* f, double v) {
+  char b[128];
+  std::snprintf(b, sizeof b, f, v);
+  return b;
+}
+
+struct Stats {
+  double mean = 0, stddev = 0, median = 0;
+};
+Stats stats(std::vector<double> v) {
+  Stats s;
+  if (v.empty()) return s;
+  s.mean = std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
+  double q = 0;
+  for (double x : v) q += (x - s.mean) * (x - s.mean);
+  s.stddev = v.size() > 1 ? std::sqrt(q / static_cast<double>(v.size() - 1)) : 0.0;
+  std::sort(v.begin(), v.end());
+  s.median = v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+  return s;
+}
+
+std::ofstream open_out(const std::string& path) {
+  std::ofstream f(path);
+  if (!f) throw std::runtime_error(path + ": cannot create file");
+  return f;
+}
+
+// The observed prefix of a demo for ratio r: samples with t - t0 <= r * duration (at least one),
+// the same definition for every method (mip::observe_prefix).
+struct Prefix {
+  std::vector<double> t;
+  std::vector<Eigen::Vector3d> h;
+};
+Prefix prefix_of(const Demo& d, double r) {
+  const mip::Observation o = mip::observe_prefix(d, r);
+  return Prefix{o.t, o.h};
+}
+
+std::uint64_t seed_for(std::uint64_t base, std::size_t demo, double ratio) {
+  return base * 1000003ull + demo * 101ull + static_cast<std::uint64_t>(std::lround(ratio * 100));
+}
+
+// Arc-length midpoint of a path (rows).
+Eigen::Vector3d arc_midpoint(const Eigen::MatrixXd& p) {
+  std::vector<double> s(static_cast<std::size_t>(p.rows()), 0.0);
+  for (Eigen::Index i = 1; i < p.rows(); ++i)
+    s[static_cast<std::size_t>(i)] = s[static_cast<std::size_t>(i - 1)] + (p.row(i) - p.row(i - 1)).norm();
+  const double half = 0.5 * s.back();
+  for (Eigen::Index i = 1; i < p.rows(); ++i)
+    if (s[static_cast<std::size_t>(i)] >= half) {
+      const double seg = s[static_cast<std::size_t>(i)] - s[static_cast<std::size_t>(i - 1)];
+      const double f = seg > 0 ? (half - s[static_cast<std::size_t>(i - 1)]) / seg : 0.0;
+      return ((1 - f) * p.row(i - 1) + f * p.row(i)).transpose();
+    }
+  return p.row(p.rows() - 1).transpose();
+}
+
+bool have_gnuplot() { return std::system("command -v gnuplot >/dev/null 2>&1") == 0; }
+
+void run_gnuplot(const std::string& script_path, const EvalOptions& opt) {
+  const std::string cmd = "gnuplot '" + script_path + "' 2>&1";
+  if (std::system(cmd.c_str()) != 0 && opt.log) opt.log("warning: gnuplot failed on " + script_path);
+}
+
+}  // namespace
+
+EvalSummary run_eval(const EvalOptions& opt) {
+  const auto t_start = std::chrono::steady_clock::now();
+  auto say = [&](const std::string& s) {
+    if (opt.log) opt.log(s);
+  };
+  EvalSummary sum;
+  if (opt.out.empty()) throw std::invalid_argument("--out is required");
+  std::filesystem::create_directories(opt.out);
+  const DemoSet train = read_demos_csv(opt.train);
+  const DemoSet test = read_demos_csv(opt.test);
+  say("train: " + std::to_string(train.demos.size()) + " demos from " + opt.train + "; test: " +
+      std::to_string(test.demos.size()) + " demos from " + opt.test);
+
+  // ---- model (trained here, or loaded) ----
+  const Capacities caps = preset_capacities("sbc");
+  std::vector<unsigned char> bytes;
+  if (!opt.model.empty()) {
+    bytes = read_file(opt.model);
+    say("model: " + opt.model);
+  } else {
+    TrainOptions to;
+    to.clusters = opt.clusters;
+    to.arm = opt.arm;
+    to.seed = opt.seed;
+    to.robot = bundled_robot(opt.arm);
+    to.log = [&](const std::string& s) { say("  train: " + s); };
+    const TrainResult tr = train_model(train, to, caps);
+    if (train.has_labels)
+      say("  train: clusters vs labels: ARI " + fmt("%.3f", tr.report.ari) + ", purity " + fmt("%.3f", tr.report.purity));
+    bytes = serialize_model(tr.model, caps, 8);
+    write_file(opt.out + "/model.mfm", bytes);
+  }
+  Iaal iaal(bytes);
+  const auto& model = iaal.model();
+  const int NT = iaal.steps();
+
+  // ---- MIP, tuned on the training data only ----
+  mip::MipOptions mo;
+  mo.n_components = std::max(1, std::min(opt.clusters, static_cast<int>(train.demos.size()) / 2));
+  mo.seed = opt.seed;
+  if (opt.mip_tune) {
+    mip::TuneGrid grid;
+    grid.folds = opt.mip_folds;
+    say("MIP: tuning basis count, ridge, observation noise and GMM regularisation by " + std::to_string(grid.folds) +
+        "-fold cross-validation on the training demos");
+    const mip::TuneResult tr = mip::tune(train.demos, mo, grid);
+    mo = tr.best;
+    say("MIP: chose B = " + std::to_string(mo.n_basis) + ", ridge " + fmt("%.3g", mo.ridge) + ", observation noise " +
+        fmt("%.3g", mo.obs_noise) + ", GMM reg " + fmt("%.3g", mo.gmm_reg) + " (CV RMS " + fmt("%.4f", tr.best_rms) +
+        ", " + fmt("%.1f", tr.seconds) + " s)");
+  }
+  const mip::Model mipm = mip::train(train.demos, mo);
+  std::vector<double> phases(static_cast<std::size_t>(NT));
+  for (int k = 0; k < NT; ++k) phases[static_cast<std::size_t>(k)] = k / (NT - 1.0);
+
+  // ---- RMS and recognition per test demo and ratio ----
+  std::vector<IaalVariant> variants = {IaalVariant::ours(), IaalVariant::paper()};
+  std::vector<IaalVariant> ablations;
+  if (opt.ablation) {
+    IaalVariant a = IaalVariant::ours();
+    a.name = "ours+paper_prior";
+    a.prior = PriorMean::kPaper;
+    ablations.push_back(a);
+    a = IaalVariant::ours();
+    a.name = "ours+paper_weights";
+    a.paper_demo_weights = true;
+    ablations.push_back(a);
+    a = IaalVariant::ours();
+    a.name = "ours+paper_tau";
+    a.temperature = Temperature::kFixed;
+    ablations.push_back(a);
+
+  }
+  std::ofstream rms_csv = open_out(opt.out + "/rms.csv");
+  rms_csv << "method,ratio,demo,label,rms\n";
+  std::ofstream rec_csv = open_out(opt.out + "/recognition.csv");
+  rec_csv << "ratio,demo,label,cluster,cluster_label,confidence\n";
+  std::ofstream abl_csv = open_out(opt.out + "/ablation.csv");
+  abl_csv << "method,ratio,demo,label,rms\n";
+  std::map<std::pair<std::string, double>, std::vector<double>> rms;
+  std::map<double, int> correct;
+  std::vector<double> plan_ms;
+  // Predictions kept for the plots: demo index -> method -> path (ratio 0.6 or the middle one).
+  const double plot_ratio = opt.ratios[opt.ratios.size() / 2];
+  std::map<std::size_t, std::map<std::string, Eigen::MatrixXd>> kept;
+  char line[512];
+  for (std::size_t i = 0; i < test.demos.size(); ++i) {
+    const Demo& d = test.demos[i];
+    if (d.r.empty()) throw DataError(opt.test + ": demo '" + d.id + "' has no robot samples");
+    const Eigen::MatrixXd target = robot_target(d, NT);
+    for (double r : opt.ratios) {
+      const Prefix px = prefix_of(d, r);
+      const std::uint64_t seed = seed_for(opt.seed, i, r);
+      for (const auto* list : {&variants, &ablations})
+        for (const IaalVariant& v : *list) {
+          Iaal& pred = iaal;
+          const IaalPrediction p = pred.predict(px.t, px.h, d.r.front(), v, seed);
+          const double e = path_rms(p.path, target);
+          if (list == &variants) {
+            std::snprintf(line, sizeof line, "%s,%.2f,%s,%s,%.6f\n", v.name.c_str(), r, d.id.c_str(), d.label.c_str(), e);
+            rms_csv << line;
+            rms[{v.name, r}].push_back(e);
+            plan_ms.push_back(p.plan_ms);
+            if (v.name == "iaal") {
+              const char* cl = pred.model().cluster_label(p.cluster);
+              std::snprintf(line, sizeof line, "%.2f,%s,%s,%d,%s,%.6f\n", r, d.id.c_str(), d.label.c_str(), p.cluster, cl,
+                            p.confidence);
+              rec_csv << line;
+              if (!d.label.empty() && d.label == cl) ++correct[r];
+            }
+            if (r == plot_ratio) kept[i][v.name] = p.path;
+          } else {
+            std::snprintf(line, sizeof line, "%s,%.2f,%s,%s,%.6f\n", v.name.c_str(), r, d.id.c_str(), d.label.c_str(), e);
+            abl_csv << line;
+            rms[{v.name, r}].push_back(e);
+          }
+        }
+      mip::Observation obs = mip::observe_prefix(d, r);
+      const mip::Prediction mp = mip::predict(mipm, obs, phases);
+      Eigen::MatrixXd mpath(NT, 3);
+      for (int k = 0; k < NT; ++k) mpath.row(k) = mp.r[static_cast<std::size_t>(k)].transpose();
+      const double e = path_rms(mpath, target);
+      std::snprintf(line, sizeof line, "mip,%.2f,%s,%s,%.6f\n", r, d.id.c_str(), d.label.c_str(), e);
+      rms_csv << line;
+      rms[{"mip", r}].push_back(e);
+      if (r == plot_ratio) kept[i]["mip"] = mpath;
+    }
+    if ((i + 1) % 10 == 0 || i + 1 == test.demos.size())
+      say("evaluated " + std::to_string(i + 1) + " / " + std::to_string(test.demos.size()) + " test demos");
+  }
+
+  // ---- tables ----
+  std::ostringstream table;
+  auto print_table = [&](const std::vector<std::string>& methods, const char* title) {
+    table << title << "\n";
+    std::snprintf(line, sizeof line, "%-20s", "method");
+    table << line;
+    for (double r : opt.ratios) {
+      std::snprintf(line, sizeof line, "   r=%.1f          ", r);
+      table << line;
+    }
+    table << "\n";
+    for (const auto& m : methods) {
+      std::snprintf(line, sizeof line, "%-20s", m.c_str());
+      table << line;
+      for (double r : opt.ratios) {
+        const Stats s = stats(rms[{m, r}]);
+        std::snprintf(line, sizeof line, "  %.4f +- %.4f ", s.mean, s.stddev);
+        table << line;
+      }
+      table << "\n";
+    }
+  };
+  print_table({"iaal", "iaal_paper", "mip"}, "RMS error of the predicted robot trajectory (data units, mean +- std over test demos)");
+  if (opt.ablation) {
+    table << "\n";
+    print_table({"iaal", "ours+paper_weights", "ours+paper_prior", "ours+paper_tau", "iaal_paper"},
+                "Ablation: the project's default (iaal) with one choice of the paper at a time");
+  }
+  if (test.has_labels) {
+    table << "\nRecognition accuracy of the most likely cluster's label (iaal):";
+    for (double r : opt.ratios) {
+      const double acc = static_cast<double>(correct[r]) / static_cast<double>(test.demos.size());
+      sum.accuracy.push_back(acc);
+      std::snprintf(line, sizeof line, "  r=%.1f: %.3f", r, acc);
+      table << line;
+    }
+    table << "\n";
+  }
+  const Stats pst = stats(plan_ms);
+  std::snprintf(line, sizeof line, "Planning time per prediction: median %.1f ms, mean %.1f ms (S = %d, T = %d)\n", pst.median,
+                pst.mean, SbcDouble::kSamples, NT);
+  table << line;
+  for (const std::string m : {"iaal", "iaal_paper", "mip", "ours+paper_weights", "ours+paper_prior", "ours+paper_tau"})
+    for (double r : opt.ratios)
+      if (rms.count({m, r})) {
+        const Stats s = stats(rms[{m, r}]);
+        sum.rms.push_back(MethodRatio{m, r, s.mean, s.stddev, s.median, static_cast<int>(rms[{m, r}].size())});
+      }
+
+  // ---- obstacle experiment ----
+  {
+    std::ofstream oc = open_out(opt.out + "/obstacle.csv");
+    oc << "run,demo,label,min_distance_m,clearance_m,rms_free,rms_obstacle,rms_increase,rounds,hand_m,wrist_m,elbow_m,shoulder_m\n";
+    int avoided = 0;
+    double min_d = 1e300, min_c = 1e300, inc = 0;
+    const int runs = std::min<int>(opt.obstacle_runs, static_cast<int>(test.demos.size()) > 0 ? opt.obstacle_runs : 0);
+    for (int k = 0; k < runs; ++k) {
+      const std::size_t i = static_cast<std::size_t>(k) % test.demos.size();
+      const Demo& d = test.demos[i];
+      const Eigen::MatrixXd target = robot_target(d, NT);
+      Obstacle ob;
+      ob.center = arc_midpoint(target);
+      ob.radius = opt.obstacle_radius;
+      const Prefix px = prefix_of(d, 1.0);
+      const std::uint64_t seed = seed_for(opt.seed, i, 7.0 + k);
+      const IaalPrediction free = iaal.predict(px.t, px.h, d.r.front(), IaalVariant::ours(), seed);
+      const IaalPrediction p = iaal.predict(px.t, px.h, d.r.front(), IaalVariant::ours(), seed, &ob);
+      double per[4];
+      for (int a = 0; a < 4; ++a) {
+        per[a] = 1e300;
+        for (int t = 0; t < NT; ++t)
+          per[a] = std::min(per[a], (p.points[static_cast<std::size_t>(a)].row(t).transpose() - ob.center).norm());
+      }
+      const double ef = path_rms(free.path, target), eo = path_rms(p.path, target);
+      std::snprintf(line, sizeof line, "%d,%s,%s,%.6f,%.6f,%.6f,%.6f,%.6f,%d,%.6f,%.6f,%.6f,%.6f\n", k, d.id.c_str(),
+                    d.label.c_str(), p.min_distance, p.min_distance - ob.radius, ef, eo, eo - ef, p.rounds, per[0], per[1],
+                    per[2], per[3]);
+      oc << line;
+      avoided += p.min_distance > ob.radius;
+      min_d = std::min(min_d, p.min_distance);
+      min_c = std::min(min_c, p.min_distance - ob.radius);
+      inc += eo - ef;
+    }
+    sum.obstacle_runs = runs;
+    sum.obstacle_avoided = avoided;
+    sum.obstacle_min_distance_min = runs ? min_d : 0;
+    sum.obstacle_min_clearance_min = runs ? min_c : 0;
+    sum.obstacle_rms_increase_mean = runs ? inc / runs : 0;
+    std::snprintf(line, sizeof line,
+                  "\nObstacle experiment (%d runs, sphere of radius %.3f at the middle of the target path, full "
+                  "observation):\n  %d of %d plans keep hand, wrist, elbow and shoulder outside the sphere; minimum "
+                  "centre distance over runs %.1f mm (clearance %.1f mm); mean RMS increase %.4f\n",
+                  runs, opt.obstacle_radius, avoided, runs, 1000 * sum.obstacle_min_distance_min,
+                  1000 * sum.obstacle_min_clearance_min, sum.obstacle_rms_increase_mean);
+    table << line;
+  }
+
+  // ---- intention switch: stitched trajectories, replanning every replan_period ----
+  {
+    std::map<std::string, std::size_t> first_of;
+    for (std::size_t i = 0; i < test.demos.size(); ++i)
+      if (!test.demos[i].label.empty() && !first_of.count(test.demos[i].label)) first_of[test.demos[i].label] = i;
+    std::vector<std::vector<std::string>> cases;
+    auto has = [&](const char* l) { return first_of.count(l) > 0; };
+    if (has("left_swipe") && has("center_handover")) cases.push_back({"left_swipe", "center_handover"});
+    if (has("center_handover") && has("right_handover"))
+      cases.push_back({"center_handover", "right_handover", "center_handover"});
+    if (cases.empty() && test.demos.size() >= 2) {
+      // Unlabelled data: stitch the first two demos whose recognised clusters differ.
+      cases.push_back({"#0", "#1"});
+    }
+    std::ofstream sc = open_out(opt.out + "/intention_switch.csv");
+    sc << "case,t,segment,segment_label,most_likely,cluster_label,confidence,replan";
+    for (int k = 0; k < model.num_clusters; ++k) sc << ",p" << k;
+    sc << "\n";
+    table << "\nIntention switch (stitched test demos, replanning every " << fmt("%.1f", opt.replan_period)
+          << " s of trajectory time):\n";
+    for (std::size_t c = 0; c < cases.size(); ++c) {
+      std::vector<std::size_t> idx;
+      for (const auto& l : cases[c]) idx.push_back(l[0] == '#' ? static_cast<std::size_t>(l[1] - '0') : first_of[l]);
+      // Segment s: from 25% (s > 0) to 60% (s < last) of its demo's duration, translated to start
+      // where the previous segment ended; times continue at the demo's own spacing.
+      std::vector<double> T;
+      std::vector<Eigen::Vector3d> H;
+      std::vector<int> seg;
+      std::vector<double> switch_time;
+      for (std::size_t s = 0; s < idx.size(); ++s) {
+        const Demo& d = test.demos[idx[s]];
+        const double from = s == 0 ? 0.0 : 0.25, to = s + 1 == idx.size() ? 1.0 : 0.6;
+        std::size_t a = 0, b = d.t.size();
+        while (a < d.t.size() && d.t[a] - d.t.front() < from * d.duration()) ++a;
+        while (b > a + 1 && d.t[b - 1] - d.t.front() > to * d.duration()) --b;
+        const Eigen::Vector3d shift = H.empty() ? Eigen::Vector3d::Zero() : Eigen::Vector3d(H.back() - d.h[a]);
+        const double t_shift = T.empty() ? -d.t[a] : T.back() + (d.t.size() > 1 ? d.t[1] - d.t[0] : 0.1) - d.t[a];
+        if (!T.empty()) switch_time.push_back(T.back());
+        for (std::size_t k = a; k < b; ++k) {
+          T.push_back(d.t[k] + t_shift);
+          H.push_back(d.h[k] + shift);
+          seg.push_back(static_cast<int>(s));
+        }
+      }
+      iaal.reset();
+      double next_replan = T.front();
+      std::string label_at_replan;
+      std::vector<double> detect(switch_time.size(), -1.0), detect_replan(switch_time.size(), -1.0);
+      for (std::size_t k = 0; k < T.size(); ++k) {
+        iaal.push(T[k], H[k]);
+        const auto& rec = iaal.recognizer();
+        const int ml = rec.most_likely();
+        const std::string cl = model.cluster_label(ml);
+        bool replan = false;
+        if (T[k] >= next_replan) {
+          replan = true;
+          label_at_replan = cl;
+          next_replan += opt.replan_period;
+        }
+        const int s = seg[k];
+        const std::string want = test.demos[idx[static_cast<std::size_t>(s)]].label;
+        if (s > 0) {
+          const std::size_t w = static_cast<std::size_t>(s - 1);
+          if (detect[w] < 0 && cl == want) detect[w] = T[k] - switch_time[w];
+          if (detect_replan[w] < 0 && replan && cl == want) detect_replan[w] = T[k] - switch_time[w];
+        }
+        std::snprintf(line, sizeof line, "%zu,%.4f,%d,%s,%d,%s,%.6f,%d", c, T[k] - T.front(), s, want.c_str(), ml,
+                      cl.c_str(), static_cast<double>(rec.confidence()), replan ? 1 : 0);
+        sc << line;
+        for (int q = 0; q < model.num_clusters; ++q) sc << "," << fmt("%.6f", rec.descriptor()[q]);
+        sc << "\n";
+      }
+      std::string desc;
+      for (std::size_t s = 0; s < idx.size(); ++s) desc += (s ? " -> " : "") + test.demos[idx[s]].label;
+      std::string res = "  case " + std::to_string(c) + " (" + desc + "):";
+      for (std::size_t w = 0; w < switch_time.size(); ++w) {
+        res += " switch " + std::to_string(w + 1) + " at " + fmt("%.1f", switch_time[w] - T.front()) + " s: recognised after ";
+        res += detect[w] >= 0 ? fmt("%.1f s", detect[w]) : std::string("never");
+        res += ", first replan with it after ";
+        res += detect_replan[w] >= 0 ? fmt("%.1f s;", detect_replan[w]) : std::string("never;");
+      }
+      sum.switch_lines.push_back(res);
+      table << res << "\n";
+    }
+  }
+
+  // ---- flow fields for the plot: each cluster's GP mean direction and variance on a grid ----
+  {
+    std::ofstream ff = open_out(opt.out + "/flow_field.csv");
+    ff << "cluster,x,y,z,vx,vy,vz,var\n";
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo, mean = Eigen::Vector3d::Zero();
+    std::size_t n = 0;
+    for (const Demo& d : train.demos)
+      for (const auto& p : d.h) {
+        lo = lo.cwiseMin(p);
+        hi = hi.cwiseMax(p);
+        mean += p;
+        ++n;
+      }
+    mean /= static_cast<double>(n);
+    const int G = 15;
+    std::vector<double> scratch(SbcDouble::kClusterPoints);
+    for (int k = 0; k < model.num_clusters; ++k)
+      for (int a = 0; a < G; ++a)
+        for (int b = 0; b < G; ++b) {
+          const double x[3] = {lo.x() + (hi.x() - lo.x()) * a / (G - 1.0), lo.y() + (hi.y() - lo.y()) * b / (G - 1.0), mean.z()};
+          double m[3], var;
+          gp_predict(model.cluster[k], x, m, &var, scratch.data());
+          const double nm = std::sqrt(m[0] * m[0] + m[1] * m[1] + m[2] * m[2]);
+          const double s = nm > 0 ? 1.0 / nm : 0.0;
+          std::snprintf(line, sizeof line, "%d,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f\n", k, x[0], x[1], x[2], m[0] * s, m[1] * s,
+                        m[2] * s, var);
+          ff << line;
+        }
+    std::ofstream pp = open_out(opt.out + "/predictions.csv");
+    pp << "demo,label,cluster_of_label,method,k,x,y,z\n";
+    std::map<std::string, bool> shown;
+    for (const auto& e : kept) {
+      const Demo& d = test.demos[e.first];
+      if (shown[d.label] && !d.label.empty()) continue;
+      shown[d.label] = true;
+      int cl = -1;
+      for (int k = 0; k < model.num_clusters; ++k)
+        if (d.label == model.cluster_label(k)) cl = k;
+      auto put = [&](const std::string& m, const Eigen::MatrixXd& p) {
+        for (Eigen::Index k = 0; k < p.rows(); ++k) {
+          std::snprintf(line, sizeof line, "%s,%s,%d,%s,%ld,%.6f,%.6f,%.6f\n", d.id.c_str(), d.label.c_str(), cl, m.c_str(),
+                        static_cast<long>(k), p(k, 0), p(k, 1), p(k, 2));
+          pp << line;
+        }
+      };
+      put("true_robot", robot_target(d, NT));
+      Eigen::MatrixXd hp(static_cast<Eigen::Index>(d.h.size()), 3);
+      for (std::size_t k = 0; k < d.h.size(); ++k) hp.row(static_cast<Eigen::Index>(k)) = d.h[k].transpose();
+      put("human", hp);
+      for (const auto& m : e.second) put(m.first, m.second);
+      if (shown.size() >= 4) break;
+    }
+  }
+
+  // ---- plots ----
+  if (opt.plots) {
+    if (!have_gnuplot()) {
+      say("warning: gnuplot not found: plots skipped (CSV files written)");
+    } else {
+      const std::string o = opt.out;
+      {
+        // rms_vs_ratio: per method mean and std per ratio.
+        std::ofstream dat = open_out(o + "/rms_vs_ratio.dat");
+        dat << "# ratio iaal_mean iaal_std iaal_paper_mean iaal_paper_std mip_mean mip_std\n";
+        for (double r : opt.ratios) {
+          dat << r;
+          for (const std::string m : {"iaal", "iaal_paper", "mip"}) {
+            const Stats s = stats(rms[{m, r}]);
+            dat << " " << s.mean << " " << s.stddev;
+          }
+          dat << "\n";
+        }
+        dat.close();
+        std::ofstream gp = open_out(o + "/rms_vs_ratio.gp");
+        gp << "set terminal pngcairo size 900,600 noenhanced\nset output '" << o << "/rms_vs_ratio.png'\n"
+           << "set title 'RMS error of the predicted robot trajectory vs observation ratio'\n"
+           << "set xlabel 'observation ratio'\nset ylabel 'RMS error (m)'\nset key top right\nset grid\n"
+           << "set xrange [0.1:1.1]\nset yrange [0:*]\n"
+           << "plot '" << o << "/rms_vs_ratio.dat' u ($1-0.01):2:3 w yerrorlines lw 2 t 'IAAL (default: demo prior)', "
+           << "'' u 1:4:5 w yerrorlines lw 2 t 'IAAL (paper)', '' u ($1+0.01):6:7 w yerrorlines lw 2 t 'MIP'\n";
+        gp.close();
+        run_gnuplot(o + "/rms_vs_ratio.gp", opt);
+      }
+      {
+        std::ofstream gp = open_out(o + "/flow_fields.gp");
+        const int K = model.num_clusters;
+        const int cols = K <= 2 ? K : 2, rows = (K + cols - 1) / cols;
+        gp << "set terminal pngcairo size " << 700 * cols << "," << 600 * rows << " noenhanced\nset output '" << o
+           << "/flow_fields.png'\nset datafile separator ','\nset multiplot layout " << rows << "," << cols
+           << " title 'Motion flow models (top-down x-y): GP mean direction (arrows), variance (circles); one test "
+              "demo per cluster: human, true robot and predicted robot paths (ratio "
+           << plot_ratio << ")'\n";
+        for (int k = 0; k < K; ++k) {
+          gp << "set title 'cluster " << k << " (" << model.cluster_label(k) << ")'\nset size ratio -1\nset key bottom left font ',8'\n"
+             << "plot '" << o << "/flow_field.csv' u ($1==" << k << "?$2:1/0):3:($8*0.02) w circles lc rgb '#cccccc' notitle, "
+             << "'' u ($1==" << k << "?$2:1/0):3:($5*0.03):($6*0.03) w vectors lc rgb '#4477aa' notitle";
+          for (const std::string m : {"human", "true_robot", "iaal", "iaal_paper", "mip"})
+            gp << ", '" << o << "/predictions.csv' u (($3==" << k << ")&&(strcol(4) eq '" << m << "')?$6:1/0):7 w l lw 2 t '" << m << "'";
+          gp << "\n";
+        }
+        gp << "unset multiplot\n";
+        gp.close();
+        run_gnuplot(o + "/flow_fields.gp", opt);
+      }
+      {
+        std::ofstream gp = open_out(o + "/obstacle.gp");
+        gp << "set terminal pngcairo size 1200,500 noenhanced\nset output '" << o << "/obstacle.png'\nset datafile separator ','\n"
+           << "set multiplot layout 1,2\nset title 'Minimum distance of hand, wrist, elbow, shoulder to the obstacle centre'\n"
+           << "set xlabel 'run'\nset ylabel 'mm'\nset style fill solid 0.6\nset grid\n"
+           << "plot '" << o << "/obstacle.csv' u 1:($4*1000) every ::1 w boxes t 'min distance', " << 1000 * opt.obstacle_radius
+           << " w l lw 2 t 'sphere radius'\n"
+           << "set title 'RMS error with and without the obstacle'\nset ylabel 'RMS (m)'\n"
+           << "plot '" << o << "/obstacle.csv' u 1:6 every ::1 w lp t 'free', '' u 1:7 every ::1 w lp t 'with obstacle'\n"
+           << "unset multiplot\n";
+        gp.close();
+        run_gnuplot(o + "/obstacle.gp", opt);
+      }
+      {
+        std::ofstream gp = open_out(o + "/intention_switch.gp");
+        gp << "set terminal pngcairo size 1100,700 noenhanced\nset output '" << o
+           << "/intention_switch.png'\nset datafile separator ','\nset multiplot layout 2,1\n";
+        for (int c = 0; c < 2; ++c) {
+          gp << "set title 'Intention switch case " << c << ": cluster probabilities over trajectory time (x: replans)'\n"
+             << "set xlabel 't (s)'\nset ylabel 'p'\nset yrange [0:1.05]\nset grid\nplot ";
+          for (int k = 0; k < model.num_clusters; ++k)
+            gp << (k ? ", " : "") << "'" << o << "/intention_switch.csv' u ($1==" << c << "?$2:1/0):" << 9 + k << " w l lw 2 t 'p"
+               << k << " " << model.cluster_label(k) << "'";
+          gp << ", '' u (($1==" << c << ")&&($8==1)?$2:1/0):(1.02) w p pt 2 ps 2 t 'replan'\n";
+        }
+        gp << "unset multiplot\n";
+        gp.close();
+        run_gnuplot(o + "/intention_switch.gp", opt);
+      }
+    }
+  }
+  sum.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  table << "\nOutputs in " << opt.out << ": rms.csv, recognition.csv, ablation.csv, obstacle.csv, intention_switch.csv"
+        << (opt.plots ? ", rms_vs_ratio.png, flow_fields.png, obstacle.png, intention_switch.png" : "") << " ("
+        << fmt("%.1f", sum.seconds) << " s)\n";
+  std::ofstream(opt.out + "/summary.txt") << table.str();
+  std::fputs(table.str().c_str(), stdout);
+  return sum;
+}
+
+}  // namespace mf::apps
