@@ -162,6 +162,10 @@ EvalSummary run_eval(const EvalOptions& opt) {
     a.name = "ours+paper_tau";
     a.temperature = Temperature::kFixed;
     ablations.push_back(a);
+    a = IaalVariant::ours();
+    a.name = "ours+full_window";
+    a.full_window = true;
+    ablations.push_back(a);
 
   }
   std::ofstream rms_csv = open_out(opt.out + "/rms.csv");
@@ -247,7 +251,7 @@ EvalSummary run_eval(const EvalOptions& opt) {
   print_table({"iaal", "iaal_paper", "mip"}, "RMS error of the predicted robot trajectory (data units, mean +- std over test demos)");
   if (opt.ablation) {
     table << "\n";
-    print_table({"iaal", "ours+paper_weights", "ours+paper_prior", "ours+paper_tau", "iaal_paper"},
+    print_table({"iaal", "ours+full_window", "ours+paper_weights", "ours+paper_prior", "ours+paper_tau", "iaal_paper"},
                 "Ablation: the project's default (iaal) with one choice of the paper at a time");
   }
   if (test.has_labels) {
@@ -264,7 +268,8 @@ EvalSummary run_eval(const EvalOptions& opt) {
   std::snprintf(line, sizeof line, "Planning time per prediction: median %.1f ms, mean %.1f ms (S = %d, T = %d)\n", pst.median,
                 pst.mean, SbcDouble::kSamples, NT);
   table << line;
-  for (const std::string m : {"iaal", "iaal_paper", "mip", "ours+paper_weights", "ours+paper_prior", "ours+paper_tau"})
+  for (const std::string m :
+       {"iaal", "iaal_paper", "mip", "ours+full_window", "ours+paper_weights", "ours+paper_prior", "ours+paper_tau"})
     for (double r : opt.ratios)
       if (rms.count({m, r})) {
         const Stats s = stats(rms[{m, r}]);
@@ -342,8 +347,10 @@ EvalSummary run_eval(const EvalOptions& opt) {
     for (std::size_t c = 0; c < cases.size(); ++c) {
       std::vector<std::size_t> idx;
       for (const auto& l : cases[c]) idx.push_back(l[0] == '#' ? static_cast<std::size_t>(l[1] - '0') : first_of[l]);
-      // Segment s: from 25% (s > 0) to 60% (s < last) of its demo's duration, translated to start
-      // where the previous segment ended; times continue at the demo's own spacing.
+      // Segment s: from 25% (s > 0) to 60% (s < last) of its demo's duration; it starts where the
+      // previous segment ended, with an offset that fades out linearly over the segment, so the
+      // hand ends where the new demo ends (the human changes their mind and goes to the other
+      // target); times continue at the demo's own spacing.
       std::vector<double> T;
       std::vector<Eigen::Vector3d> H;
       std::vector<int> seg;
@@ -358,9 +365,23 @@ EvalSummary run_eval(const EvalOptions& opt) {
         const double t_shift = T.empty() ? -d.t[a] : T.back() + (d.t.size() > 1 ? d.t[1] - d.t[0] : 0.1) - d.t[a];
         if (!T.empty()) switch_time.push_back(T.back());
         for (std::size_t k = a; k < b; ++k) {
+          const double fade = b - a > 1 ? 1.0 - static_cast<double>(k - a) / static_cast<double>(b - a - 1) : 0.0;
           T.push_back(d.t[k] + t_shift);
-          H.push_back(d.h[k] + shift);
+          H.push_back(d.h[k] + fade * shift);
           seg.push_back(static_cast<int>(s));
+        }
+      }
+      // The hand then rests at the new target for one replanning period (so a replan follows).
+      {
+        const double dt = T.size() > 1 ? T[1] - T[0] : 0.1;
+        const Eigen::Vector3d last = H.back();
+        const int sg = seg.back();
+        const double t_last = T.back();
+        const int extra = static_cast<int>(std::floor(opt.replan_period / dt + 1e-9));
+        for (int k = 1; k <= extra; ++k) {
+          T.push_back(t_last + k * dt);
+          H.push_back(last);
+          seg.push_back(sg);
         }
       }
       iaal.reset();

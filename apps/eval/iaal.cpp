@@ -12,6 +12,7 @@ Iaal::Iaal(const std::vector<unsigned char>& bytes)
     : storage_(bytes.size() / 8 + 1),
       model_(std::make_unique<Model<Cfg>>()),
       rec_(std::make_unique<Recognizer<Cfg>>()),
+      rec_full_(std::make_unique<Recognizer<Cfg>>()),
       planner_(std::make_unique<Planner<Cfg>>()),
       plan_(std::make_unique<Plan<Cfg>>()) {
   std::memcpy(storage_.data(), bytes.data(), bytes.size());
@@ -21,6 +22,9 @@ Iaal::Iaal(const std::vector<unsigned char>& bytes)
     throw std::runtime_error(std::string("model does not load as an sbc/double model: ") + status_name(s) + ": " +
                              status_message(s));
   if (rec_->bind(*model_) != Status::kOk) throw std::runtime_error("recognizer does not bind");
+  RecognizerOptions full;
+  full.window = Cfg::kWindow;
+  if (rec_full_->bind(*model_, full) != Status::kOk) throw std::runtime_error("recognizer does not bind");
   if (planner_->bind(*model_) != Status::kOk) throw std::runtime_error("model has no planning sections");
   scale_ = model_->param(format::kDataToRobotScale);
   for (int i = 0; i < 9; ++i) R_(i / 3, i % 3) = model_->param(format::kDataToRobotR + i);
@@ -31,16 +35,17 @@ IaalPrediction Iaal::predict(const std::vector<double>& t, const std::vector<Eig
                              const Eigen::Vector3d& robot_start, const IaalVariant& v, std::uint64_t seed,
                              const Obstacle* obstacle) {
   IaalPrediction out;
-  rec_->reset();
-  for (std::size_t i = 0; i < t.size(); ++i) rec_->push_vec(t[i], h[i]);
+  Recognizer<Cfg>& rec = v.full_window ? *rec_full_ : *rec_;
+  rec.reset();
+  for (std::size_t i = 0; i < t.size(); ++i) rec.push_vec(t[i], h[i]);
   const int K = model_->num_clusters;
-  out.cluster = rec_->most_likely();
-  out.confidence = rec_->confidence();
-  out.descriptor = Eigen::Map<const Eigen::VectorXd>(rec_->descriptor(), K);
+  out.cluster = rec.most_likely();
+  out.confidence = rec.confidence();
+  out.descriptor = Eigen::Map<const Eigen::VectorXd>(rec.descriptor(), K);
   double w[Cfg::kDemos];
-  rec_->demo_weights(w, v.paper_demo_weights ? 1.0 : model_->demo_weight_temp);
+  rec.demo_weights(w, v.paper_demo_weights ? 1.0 : model_->demo_weight_temp);
   PlanRequest<Cfg> rq;
-  rq.descriptor = rec_->descriptor();
+  rq.descriptor = rec.descriptor();
   rq.demo_weights = w;
   rq.prior = v.prior;
   rq.temperature = v.temperature;

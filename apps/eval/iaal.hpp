@@ -20,8 +20,9 @@ struct IaalVariant {
   PriorMean prior = PriorMean::kDemo;         ///< paper: kPaper (three anchors)
   bool paper_demo_weights = false;            ///< paper: final-pose weights exp(-d^2) (temperature 1)
   Temperature temperature = Temperature::kEss;  ///< paper: kFixed, tau = 1 (raw exp(R))
+  bool full_window = false;                   ///< paper: the whole observation (window = kWindow), not the trained window
   static IaalVariant ours() { return {}; }
-  static IaalVariant paper() { return {"iaal_paper", PriorMean::kPaper, true, Temperature::kFixed}; }
+  static IaalVariant paper() { return {"iaal_paper", PriorMean::kPaper, true, Temperature::kFixed, true}; }
 };
 
 struct Obstacle {
@@ -67,6 +68,7 @@ class Iaal {
   std::vector<std::uint64_t> storage_;
   std::unique_ptr<Model<Cfg>> model_;
   std::unique_ptr<Recognizer<Cfg>> rec_;
+  std::unique_ptr<Recognizer<Cfg>> rec_full_;  ///< window = kWindow (the paper's whole observation)
   std::unique_ptr<Planner<Cfg>> planner_;
   std::unique_ptr<Plan<Cfg>> plan_;
   double scale_ = 1;

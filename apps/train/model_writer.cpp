@@ -235,6 +235,10 @@ std::vector<unsigned char> serialize_model(const TrainedModel& m, const Capaciti
   for (int i = 0; i < 3; ++i) params[kDataToRobotT + i] = m.data_to_robot_t(i);
   params[kMeanDuration] = m.mean_duration;
   params[kDemoWeightTemp] = m.demo_weight_temp;
+  const int win = m.window > 0 ? m.window : caps.window();
+  check_cap(win >= 2 && win <= caps.window(),
+            pre + "recognition window " + std::to_string(win) + " not in [2, " + std::to_string(caps.window()) + "]");
+  params[kWindowDefault] = win;
   for (double p : params)
     if (!std::isfinite(p)) throw ModelError("model parameter is not finite");
   wr.begin(SectionId::kParams, 8);

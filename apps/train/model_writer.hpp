@@ -85,6 +85,7 @@ struct TrainedModel {
   std::vector<Eigen::Vector3d> demo_final_pos, demo_final_vel;
   double mean_duration = 0.0;
   double demo_weight_temp = 1.0;
+  int window = 0;  ///< default recognition window (grid samples); 0 = the preset's kWindow
 
   // Planning (written when has_planning).
   bool has_planning = false;

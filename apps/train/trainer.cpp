@@ -333,12 +333,21 @@ TrainResult train_model(const DemoSet& set, const TrainOptions& opt, const Capac
     rep.purity = static_cast<double>(pure) / n;
   }
 
-  // Final-pose weight temperature: leave-one-out over the training demos at observation ratios
-  // 0.2 .. 1.0, minimising the RMS between a demo's robot path and the weighted mean of the
-  // other demos' paths (normalised time) - the default demo prior's own error.
+  // Recognition window and final-pose weight temperature, jointly by leave-one-out over the
+  // training demos at observation ratios 0.2 .. 1.0: minimise the RMS between a demo's robot
+  // path and the weighted mean of the other demos' paths (normalised time) - the default demo
+  // prior's own error. Windows: 1/4, 1/2, 3/4, 1 of the mean demo length (within [W, L]); a
+  // finite window also lets a newer intention displace an older one. --window fixes it.
+  double mean_len = 0;
+  for (const auto& d : demos) mean_len += static_cast<double>(d.hx.rows());
+  mean_len /= n;
+  auto clamp_window = [&](double samples) {
+    return std::min(caps.window(), std::max(W, static_cast<int>(std::lround(samples))));
+  };
+  m.window = clamp_window(opt.window_s > 0 ? opt.window_s * opt.rate : mean_len);
   m.demo_weight_temp = 1.0;
   if (set.has_robot && n >= 2) {
-    const int S = caps.steps(), L = caps.window();
+    const int S = caps.steps();
     std::vector<Eigen::MatrixXd> paths;
     for (const auto& d : demos) paths.push_back(normalised_path(d.rx, S));
     // terms[i][j][t]: per-sample similarity terms of demo i against demo j's GP.
@@ -355,46 +364,58 @@ TrainResult train_model(const DemoSet& set, const TrainOptions& opt, const Capac
         }
       }
     }
-    const double ratios[] = {0.2, 0.4, 0.6, 0.8, 1.0};
-    double best_err = std::numeric_limits<double>::infinity();
-    for (int e = -12; e <= 4; ++e) {
-      const double tau = std::pow(10.0, e / 4.0);
-      double err = 0;
-      for (int i = 0; i < n; ++i) {
-        const auto& ti = terms[static_cast<std::size_t>(i)];
-        const int nt = static_cast<int>(ti[0].size());
-        for (double r : ratios) {
-          const int upto = std::max(1, static_cast<int>(std::ceil(r * nt)));
-          const int from = std::max(0, upto - L);
-          std::vector<double> logit(static_cast<std::size_t>(n));
-          double mx = -std::numeric_limits<double>::infinity();
-          for (int j = 0; j < n; ++j) {
-            double s = 0;
-            for (int t = from; t < upto; ++t) s += ti[static_cast<std::size_t>(j)][static_cast<std::size_t>(t)];
-            const double dj = s / (upto - from);
-            logit[static_cast<std::size_t>(j)] = j == i ? -std::numeric_limits<double>::infinity() : -dj * dj / tau;
-            mx = std::max(mx, logit[static_cast<std::size_t>(j)]);
-          }
-          Eigen::MatrixXd pred = Eigen::MatrixXd::Zero(S, 3);
-          double ws = 0;
-          for (int j = 0; j < n; ++j) {
-            if (j == i) continue;
-            const double w = std::exp(logit[static_cast<std::size_t>(j)] - mx);
-            pred += w * paths[static_cast<std::size_t>(j)];
-            ws += w;
-          }
-          pred /= ws;
-          err += std::sqrt((pred - paths[static_cast<std::size_t>(i)]).rowwise().squaredNorm().mean());
-        }
-      }
-      if (err < best_err) {
-        best_err = err;
-        m.demo_weight_temp = tau;
+    std::vector<int> windows;
+    if (opt.window_s > 0) {
+      windows.push_back(m.window);
+    } else {
+      for (double f : {0.25, 0.5, 0.75, 1.0}) {
+        const int w = clamp_window(f * mean_len);
+        if (windows.empty() || windows.back() != w) windows.push_back(w);
       }
     }
+    const double ratios[] = {0.2, 0.4, 0.6, 0.8, 1.0};
+    double best_err = std::numeric_limits<double>::infinity();
+    for (int L : windows)
+      for (int e = -12; e <= 4; ++e) {
+        const double tau = std::pow(10.0, e / 4.0);
+        double err = 0;
+        for (int i = 0; i < n; ++i) {
+          const auto& ti = terms[static_cast<std::size_t>(i)];
+          const int nt = static_cast<int>(ti[0].size());
+          for (double r : ratios) {
+            const int upto = std::max(1, static_cast<int>(std::ceil(r * nt)));
+            const int from = std::max(0, upto - L);
+            std::vector<double> logit(static_cast<std::size_t>(n));
+            double mx = -std::numeric_limits<double>::infinity();
+            for (int j = 0; j < n; ++j) {
+              double s = 0;
+              for (int t = from; t < upto; ++t) s += ti[static_cast<std::size_t>(j)][static_cast<std::size_t>(t)];
+              const double dj = s / (upto - from);
+              logit[static_cast<std::size_t>(j)] = j == i ? -std::numeric_limits<double>::infinity() : -dj * dj / tau;
+              mx = std::max(mx, logit[static_cast<std::size_t>(j)]);
+            }
+            Eigen::MatrixXd pred = Eigen::MatrixXd::Zero(S, 3);
+            double ws = 0;
+            for (int j = 0; j < n; ++j) {
+              if (j == i) continue;
+              const double w = std::exp(logit[static_cast<std::size_t>(j)] - mx);
+              pred += w * paths[static_cast<std::size_t>(j)];
+              ws += w;
+            }
+            pred /= ws;
+            err += std::sqrt((pred - paths[static_cast<std::size_t>(i)]).rowwise().squaredNorm().mean());
+          }
+        }
+        if (err < best_err - 1e-12) {
+          best_err = err;
+          m.demo_weight_temp = tau;
+          m.window = L;
+        }
+      }
     rep.demo_weight_temp = m.demo_weight_temp;
-    say(opt, "final-pose weight temperature " + fmt("%.3g", m.demo_weight_temp) +
-                 " (leave-one-out over the training demos; the paper's is 1)");
+    say(opt, "final-pose weight temperature " + fmt("%.3g", m.demo_weight_temp) + " (the paper's is 1), recognition window " +
+                 std::to_string(m.window) + " samples = " + fmt("%.3g", m.window / opt.rate) +
+                 " s, by leave-one-out over the training demos");
   }
 
   // Robot data for the final-pose estimate and the demo prior.

@@ -26,6 +26,7 @@ struct TrainOptions {
   bool planning = true;         ///< also train reward, GRP and chain sections
   RobotDescription robot;       ///< the arm (no chain: a Cartesian robot spanning the data)
   double ess_fraction = 0.1;    ///< target effective sample size / S of the plan softmax
+  double window_s = 0.0;        ///< recognition window (s); 0 = the mean demo duration
   std::function<void(const std::string&)> log;  ///< progress lines (may be empty)
 };
 
