@@ -166,6 +166,10 @@ EvalSummary run_eval(const EvalOptions& opt) {
     a.name = "ours+full_window";
     a.full_window = true;
     ablations.push_back(a);
+    a = IaalVariant::ours();
+    a.name = "ours+no_rest_gate";
+    a.no_rest_gate = true;
+    ablations.push_back(a);
 
   }
   std::ofstream rms_csv = open_out(opt.out + "/rms.csv");
@@ -251,7 +255,8 @@ EvalSummary run_eval(const EvalOptions& opt) {
   print_table({"iaal", "iaal_paper", "mip"}, "RMS error of the predicted robot trajectory (data units, mean +- std over test demos)");
   if (opt.ablation) {
     table << "\n";
-    print_table({"iaal", "ours+full_window", "ours+paper_weights", "ours+paper_prior", "ours+paper_tau", "iaal_paper"},
+    print_table({"iaal", "ours+no_rest_gate", "ours+full_window", "ours+paper_weights", "ours+paper_prior", "ours+paper_tau",
+                 "iaal_paper"},
                 "Ablation: the project's default (iaal) with one choice of the paper at a time");
   }
   if (test.has_labels) {
@@ -269,7 +274,8 @@ EvalSummary run_eval(const EvalOptions& opt) {
                 pst.mean, SbcDouble::kSamples, NT);
   table << line;
   for (const std::string m :
-       {"iaal", "iaal_paper", "mip", "ours+full_window", "ours+paper_weights", "ours+paper_prior", "ours+paper_tau"})
+       {"iaal", "iaal_paper", "mip", "ours+no_rest_gate", "ours+full_window", "ours+paper_weights", "ours+paper_prior",
+        "ours+paper_tau"})
     for (double r : opt.ratios)
       if (rms.count({m, r})) {
         const Stats s = stats(rms[{m, r}]);

@@ -12,7 +12,6 @@ Iaal::Iaal(const std::vector<unsigned char>& bytes)
     : storage_(bytes.size() / 8 + 1),
       model_(std::make_unique<Model<Cfg>>()),
       rec_(std::make_unique<Recognizer<Cfg>>()),
-      rec_full_(std::make_unique<Recognizer<Cfg>>()),
       planner_(std::make_unique<Planner<Cfg>>()),
       plan_(std::make_unique<Plan<Cfg>>()) {
   std::memcpy(storage_.data(), bytes.data(), bytes.size());
@@ -22,9 +21,7 @@ Iaal::Iaal(const std::vector<unsigned char>& bytes)
     throw std::runtime_error(std::string("model does not load as an sbc/double model: ") + status_name(s) + ": " +
                              status_message(s));
   if (rec_->bind(*model_) != Status::kOk) throw std::runtime_error("recognizer does not bind");
-  RecognizerOptions full;
-  full.window = Cfg::kWindow;
-  if (rec_full_->bind(*model_, full) != Status::kOk) throw std::runtime_error("recognizer does not bind");
+
   if (planner_->bind(*model_) != Status::kOk) throw std::runtime_error("model has no planning sections");
   scale_ = model_->param(format::kDataToRobotScale);
   for (int i = 0; i < 9; ++i) R_(i / 3, i % 3) = model_->param(format::kDataToRobotR + i);
@@ -35,8 +32,8 @@ IaalPrediction Iaal::predict(const std::vector<double>& t, const std::vector<Eig
                              const Eigen::Vector3d& robot_start, const IaalVariant& v, std::uint64_t seed,
                              const Obstacle* obstacle) {
   IaalPrediction out;
-  Recognizer<Cfg>& rec = v.full_window ? *rec_full_ : *rec_;
-  rec.reset();
+  reset(v);
+  Recognizer<Cfg>& rec = *rec_;
   for (std::size_t i = 0; i < t.size(); ++i) rec.push_vec(t[i], h[i]);
   const int K = model_->num_clusters;
   out.cluster = rec.most_likely();
@@ -84,6 +81,13 @@ IaalPrediction Iaal::predict(const std::vector<double>& t, const std::vector<Eig
   out.tau = plan_->tau;
   out.rounds = plan_->rounds;
   return out;
+}
+
+void Iaal::reset(const IaalVariant& v) {
+  RecognizerOptions ro;
+  if (v.full_window) ro.window = Cfg::kWindow;
+  if (v.no_rest_gate) ro.rest_gate = RestGate::kOff;
+  rec_->bind(*model_, ro);  // binds and resets; cannot fail for a loaded model and valid options
 }
 
 Eigen::MatrixXd robot_target(const Demo& d, int n) {

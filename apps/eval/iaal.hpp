@@ -21,8 +21,9 @@ struct IaalVariant {
   bool paper_demo_weights = false;            ///< paper: final-pose weights exp(-d^2) (temperature 1)
   Temperature temperature = Temperature::kEss;  ///< paper: kFixed, tau = 1 (raw exp(R))
   bool full_window = false;                   ///< paper: the whole observation (window = kWindow), not the trained window
+  bool no_rest_gate = false;                  ///< paper: every sample enters the window, also at rest
   static IaalVariant ours() { return {}; }
-  static IaalVariant paper() { return {"iaal_paper", PriorMean::kPaper, true, Temperature::kFixed, true}; }
+  static IaalVariant paper() { return {"iaal_paper", PriorMean::kPaper, true, Temperature::kFixed, true, true}; }
 };
 
 struct Obstacle {
@@ -56,8 +57,9 @@ class Iaal {
   IaalPrediction predict(const std::vector<double>& t, const std::vector<Eigen::Vector3d>& h,
                          const Eigen::Vector3d& robot_start, const IaalVariant& v, std::uint64_t seed,
                          const Obstacle* obstacle = nullptr);
-  /// Streaming use (intention switch): reset, then push samples one at a time.
-  void reset() { rec_->reset(); }
+  /// Streaming use (intention switch): reset (with the variant's recognizer options), then push
+  /// samples one at a time.
+  void reset(const IaalVariant& v = IaalVariant::ours());
   Status push(double t, const Eigen::Vector3d& h) { return rec_->push_vec(t, h); }
   const Recognizer<Cfg>& recognizer() const { return *rec_; }
 
@@ -68,7 +70,6 @@ class Iaal {
   std::vector<std::uint64_t> storage_;
   std::unique_ptr<Model<Cfg>> model_;
   std::unique_ptr<Recognizer<Cfg>> rec_;
-  std::unique_ptr<Recognizer<Cfg>> rec_full_;  ///< window = kWindow (the paper's whole observation)
   std::unique_ptr<Planner<Cfg>> planner_;
   std::unique_ptr<Plan<Cfg>> plan_;
   double scale_ = 1;

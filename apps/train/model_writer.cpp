@@ -239,6 +239,7 @@ std::vector<unsigned char> serialize_model(const TrainedModel& m, const Capaciti
   check_cap(win >= 2 && win <= caps.window(),
             pre + "recognition window " + std::to_string(win) + " not in [2, " + std::to_string(caps.window()) + "]");
   params[kWindowDefault] = win;
+  params[kRestGate] = m.rest_gate;
   for (double p : params)
     if (!std::isfinite(p)) throw ModelError("model parameter is not finite");
   wr.begin(SectionId::kParams, 8);

@@ -86,6 +86,7 @@ struct TrainedModel {
   double mean_duration = 0.0;
   double demo_weight_temp = 1.0;
   int window = 0;  ///< default recognition window (grid samples); 0 = the preset's kWindow
+  double rest_gate = 0.0;  ///< rest speed of the recognizer's gate (0: off, the paper)
 
   // Planning (written when has_planning).
   bool has_planning = false;

@@ -37,7 +37,7 @@ struct TrainArgs {
   int clusters = 4;
   std::uint64_t seed = 1;
   double rate = 10.0, lengthscale = 0.0, ess = 0.1, window = 0.0;
-  bool quiet = false, no_planning = false;
+  bool quiet = false, no_planning = false, no_rest_gate = false;
 };
 
 template <class Cfg>
@@ -111,6 +111,7 @@ void run_train(const TrainArgs& a) {
   opt.planning = !a.no_planning;
   opt.ess_fraction = a.ess;
   opt.window_s = a.window;
+  opt.rest_gate = !a.no_rest_gate;
   if (!a.quiet) opt.log = [](const std::string& s) { std::printf("  %s\n", s.c_str()); };
   if (!a.urdf.empty())
     opt.robot = robot_from_urdf_file(a.urdf);
@@ -185,6 +186,7 @@ void register_train_command(CLI::App& app) {
   c->add_option("--ess-fraction", a->ess, "Target effective sample size of the plan softmax, as a fraction of S")
       ->capture_default_str();
   c->add_option("--window", a->window, "Recognition window in seconds (default: the mean demo duration)");
+  c->add_flag("--no-rest-gate", a->no_rest_gate, "Window every sample, also at rest (the paper's similarity)");
   c->add_flag("--no-planning", a->no_planning, "Recognition-only model (no robot columns needed)");
   c->add_flag("-q,--quiet", a->quiet, "No progress or summary");
   c->callback([a] { run_train(*a); });

@@ -139,6 +139,13 @@ double similarity(const PackedGp& g, const Eigen::MatrixXd& x, const Eigen::Matr
   return mf::flow_similarity(g.view, xs.data(), vs.data(), static_cast<int>(n), eps, scratch.data());
 }
 
+std::vector<int> moving_rows(const Eigen::MatrixXd& v, double gate) {
+  std::vector<int> r;
+  for (Eigen::Index t = 0; t < v.rows(); ++t)
+    if (gate <= 0 || v.row(t).squaredNorm() >= gate * gate) r.push_back(static_cast<int>(t));
+  return r;
+}
+
 Eigen::MatrixXd normalised_path(const Eigen::MatrixXd& grid, int steps) {
   Eigen::MatrixXd out(steps, grid.cols());
   const double last = static_cast<double>(grid.rows() - 1);
@@ -225,6 +232,7 @@ TrainResult train_model(const DemoSet& set, const TrainOptions& opt, const Capac
   const double p90 = percentile(speeds, 0.9);
   if (!(data_scale > 0) || !(p90 > 0)) throw DataError(set.path + ": the human hand does not move in any demo");
   m.dcos_eps = 0.25 * p90;
+  m.rest_gate = opt.rest_gate ? m.dcos_eps : 0.0;
   rep.data_scale = data_scale;
   rep.p90_speed = p90;
 
@@ -281,10 +289,15 @@ TrainResult train_model(const DemoSet& set, const TrainOptions& opt, const Capac
   // Pairwise motion-flow similarity and spectral clustering.
   say(opt, "pairwise motion-flow similarity of " + std::to_string(n) + " demos");
   res.similarity.resize(n, n);
-  for (int i = 0; i < n; ++i)
+  for (int i = 0; i < n; ++i) {
+    // With the rest gate, the moving samples only (as the recognizer windows them).
+    const auto& d = demos[static_cast<std::size_t>(i)];
+    std::vector<int> rows = moving_rows(d.hv, m.rest_gate);
+    if (rows.empty()) rows = moving_rows(d.hv, 0.0);
+    const Subset s = take_rows(d.hx, d.hv, rows);
     for (int j = 0; j < n; ++j)
-      res.similarity(i, j) = similarity(*packed[static_cast<std::size_t>(j)], demos[static_cast<std::size_t>(i)].hx,
-                                        demos[static_cast<std::size_t>(i)].hv, m.dcos_eps);
+      res.similarity(i, j) = similarity(*packed[static_cast<std::size_t>(j)], s.X, s.Y, m.dcos_eps);
+  }
   const Eigen::MatrixXd A = 0.5 * (res.similarity + res.similarity.transpose());
   const SpectralResult sc = spectral_cluster(A, K, opt.seed, 20);
   res.assignment = sc.assignment;
@@ -373,6 +386,13 @@ TrainResult train_model(const DemoSet& set, const TrainOptions& opt, const Capac
         if (windows.empty() || windows.back() != w) windows.push_back(w);
       }
     }
+    // The recognizer's gate: per demo, which grid samples enter the window.
+    std::vector<std::vector<char>> enters(static_cast<std::size_t>(n));
+    for (int i = 0; i < n; ++i) {
+      const auto& d = demos[static_cast<std::size_t>(i)];
+      enters[static_cast<std::size_t>(i)].assign(static_cast<std::size_t>(d.hv.rows()), 0);
+      for (int t : moving_rows(d.hv, m.rest_gate)) enters[static_cast<std::size_t>(i)][static_cast<std::size_t>(t)] = 1;
+    }
     const double ratios[] = {0.2, 0.4, 0.6, 0.8, 1.0};
     double best_err = std::numeric_limits<double>::infinity();
     for (int L : windows)
@@ -384,13 +404,16 @@ TrainResult train_model(const DemoSet& set, const TrainOptions& opt, const Capac
           const int nt = static_cast<int>(ti[0].size());
           for (double r : ratios) {
             const int upto = std::max(1, static_cast<int>(std::ceil(r * nt)));
-            const int from = std::max(0, upto - L);
+            // The last L samples that entered the window among the first `upto`.
+            std::vector<int> win;
+            for (int t = upto - 1; t >= 0 && static_cast<int>(win.size()) < L; --t)
+              if (enters[static_cast<std::size_t>(i)][static_cast<std::size_t>(t)]) win.push_back(t);
             std::vector<double> logit(static_cast<std::size_t>(n));
             double mx = -std::numeric_limits<double>::infinity();
             for (int j = 0; j < n; ++j) {
               double s = 0;
-              for (int t = from; t < upto; ++t) s += ti[static_cast<std::size_t>(j)][static_cast<std::size_t>(t)];
-              const double dj = s / (upto - from);
+              for (int t : win) s += ti[static_cast<std::size_t>(j)][static_cast<std::size_t>(t)];
+              const double dj = win.empty() ? 0.0 : s / static_cast<double>(win.size());  // empty: uniform
               logit[static_cast<std::size_t>(j)] = j == i ? -std::numeric_limits<double>::infinity() : -dj * dj / tau;
               mx = std::max(mx, logit[static_cast<std::size_t>(j)]);
             }

@@ -26,7 +26,8 @@ struct TrainOptions {
   bool planning = true;         ///< also train reward, GRP and chain sections
   RobotDescription robot;       ///< the arm (no chain: a Cartesian robot spanning the data)
   double ess_fraction = 0.1;    ///< target effective sample size / S of the plan softmax
-  double window_s = 0.0;        ///< recognition window (s); 0 = the mean demo duration
+  double window_s = 0.0;        ///< recognition window (s); 0 = chosen by leave-one-out
+  bool rest_gate = true;        ///< samples at rest do not enter the window (false: the paper)
   std::function<void(const std::string&)> log;  ///< progress lines (may be empty)
 };
 
@@ -89,6 +90,9 @@ struct PackedGp {
 
 /// d(xi; g) over every sample of a grid trajectory, with the core's flow_similarity.
 double similarity(const PackedGp& g, const Eigen::MatrixXd& x, const Eigen::MatrixXd& v, double eps);
+
+/// Rows of a velocity track whose speed is at least `gate` (all rows when gate <= 0).
+std::vector<int> moving_rows(const Eigen::MatrixXd& v, double gate);
 
 /// Robot path resampled at `steps` normalised times s in [0, 1] (linear interpolation on the grid).
 Eigen::MatrixXd normalised_path(const Eigen::MatrixXd& grid, int steps);

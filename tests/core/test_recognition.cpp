@@ -308,3 +308,64 @@ TEST_CASE("a long gap starts a new motion; reset forgets the motion", "[recogniz
   CHECK(rec->empty());
   CHECK(rec->descriptor()[0] == Approx(1.0 / L.model.num_clusters));
 }
+
+TEST_CASE("rest gate: samples at rest leave the window as it is; streaming equals the gated batch formula",
+          "[recognizer][rest-gate]") {
+  using Cfg = mf::SbcDouble;
+  Loaded<Cfg> L;
+  auto rec = std::make_unique<mf::Recognizer<Cfg>>();
+  mf::RecognizerOptions ro;
+  ro.rest_gate = mf::RestGate::kOn;  // the synthetic model has no gate: use its dcos eps as the rest speed
+  ro.window = 12;
+  REQUIRE(rec->bind(L.model, ro) == mf::Status::kOk);
+  const double gate = L.syn.model.dcos_eps;
+  REQUIRE(rec->rest_gate() == Approx(gate));
+  // Rest, motion, rest: the hand stays at the start for 1 s, moves, then rests at the end.
+  mf::test::Track mv = mf::test::family_track(1, 2.0, 10.0, 0.3, 0.0, 1.0);
+  mf::test::Track tr;
+  for (int i = 0; i < 10; ++i) {
+    tr.t.push_back(0.1 * i);
+    tr.p.push_back(mv.p.front());
+  }
+  for (std::size_t i = 0; i < mv.t.size(); ++i) {
+    tr.t.push_back(mv.t[i]);
+    tr.p.push_back(mv.p[i]);
+  }
+  for (int i = 1; i <= 15; ++i) {
+    tr.t.push_back(mv.t.back() + 0.1 * i);
+    tr.p.push_back(mv.p.back());
+  }
+  const MatrixXd x = mf::apps::resample(tr.t, tr.p, 0.1);
+  const MatrixXd v = ref_velocities(x, L.syn.model.vel_fir);
+  std::vector<int> entered;
+  double w[Cfg::kDemos];
+  CHECK(rec->demo_weights(w) == mf::Status::kEmptyObservation);
+  for (std::size_t i = 0; i < tr.t.size(); ++i) {
+    REQUIRE(rec->push_vec(tr.t[i], tr.p[i]) == mf::Status::kOk);
+    if (v.row(static_cast<Eigen::Index>(i)).norm() >= gate) entered.push_back(static_cast<int>(i));
+    CHECK(rec->window_count() == std::min<int>(static_cast<int>(entered.size()), 12));
+    REQUIRE(rec->demo_weights(w) == mf::Status::kOk);
+    if (entered.empty()) {
+      // Only rest so far: nothing known, uniform weights and descriptor.
+      for (int m = 0; m < L.model.num_demos; ++m) CHECK(w[m] == Approx(1.0 / L.model.num_demos));
+      CHECK(rec->descriptor()[0] == Approx(1.0 / L.model.num_clusters));
+      continue;
+    }
+    // Batch over the last 12 samples that entered the window.
+    for (int k = 0; k < L.model.num_clusters; ++k) {
+      double s = 0;
+      int n = 0;
+      for (auto it = entered.rbegin(); it != entered.rend() && n < 12; ++it, ++n) {
+        Vector3d mean;
+        double var;
+        L.cref[static_cast<std::size_t>(k)].predict(x.row(*it).transpose(), mean, var);
+        s += ref_dcos(v.row(*it).transpose(), mean, L.syn.model.dcos_eps) + var;
+      }
+      CHECK(rec->distances()[k] == Approx(s / n).margin(1e-12));
+    }
+  }
+  // The motion entered the window, the rests before and after did not.
+  CHECK(entered.size() > 5);
+  CHECK(entered.size() < tr.t.size() - 15);
+  CHECK(entered.front() >= 9);
+}

@@ -55,6 +55,8 @@ struct Model {
   int vel_window = 0;
   T dcos_eps = T(0);
   T demo_weight_temp = T(1);   ///< final-pose weight temperature (trained; the paper's is 1)
+  int window = 0;              ///< default recognition window (grid samples), <= Cfg::kWindow
+  T rest_gate = T(0);          ///< speed under which samples are not windowed (0: every sample, the paper)
   const T* vel_fir = nullptr;  ///< W x W
   GpView<T, D> cluster[K];
   GpView<T, D> demo[M];
@@ -243,6 +245,10 @@ Status load_model(const void* bytes, std::size_t size, Model<Cfg>* out, LoadDiag
   for (int f : positive)
     if (!(params[f] > 0.0)) return detail::fail(diag, Status::kModelBadParameter, ps, f);
   if (params[kGpNoiseVar] < 0.0) return detail::fail(diag, Status::kModelBadParameter, ps, kGpNoiseVar);
+  if (!(params[kWindowDefault] >= 2.0 && params[kWindowDefault] <= static_cast<double>(Cfg::kWindow)) ||
+      params[kWindowDefault] != std::floor(params[kWindowDefault]))
+    return detail::fail(diag, Status::kModelBadParameter, ps, kWindowDefault);
+  if (params[kRestGate] < 0.0) return detail::fail(diag, Status::kModelBadParameter, ps, kRestGate);
   if (params[kDemoGpNoiseVar] < 0.0) return detail::fail(diag, Status::kModelBadParameter, ps, kDemoGpNoiseVar);
 
   // Cholesky diagonals of every used GP block.
@@ -333,6 +339,8 @@ Status load_model(const void* bytes, std::size_t size, Model<Cfg>* out, LoadDiag
   m.vel_window = static_cast<int>(counts[kVelWindowUsed]);
   m.dcos_eps = static_cast<T>(params[kDcosEps]);
   m.demo_weight_temp = static_cast<T>(params[kDemoWeightTemp]);
+  m.window = static_cast<int>(params[kWindowDefault]);
+  m.rest_gate = static_cast<T>(params[kRestGate]);
   m.vel_fir = sptr(SectionId::kVelocityFir);
   const T c_inv = static_cast<T>(1.0 / (2.0 * params[kGpLengthscale] * params[kGpLengthscale]));
   const T d_inv = static_cast<T>(1.0 / (2.0 * params[kDemoGpLengthscale] * params[kDemoGpLengthscale]));

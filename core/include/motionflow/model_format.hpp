@@ -111,6 +111,8 @@ enum ParamField : int {
   kDataToRobotT = 33,      ///< 3 values, [33, 36)
   kMeanDuration = 36,      ///< mean training demo duration (s)
   kDemoWeightTemp = 37,    ///< final-pose weights softmax(-d^2 / temp); the paper's is 1
+  kWindowDefault = 38,     ///< default recognition window (grid samples, <= kWindow), trained
+  kRestGate = 39,          ///< speed below which a grid sample is "at rest" and not windowed; 0 = off (paper)
   kParamFields = 64,
 };
 

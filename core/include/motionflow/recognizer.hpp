@@ -9,7 +9,7 @@
 // same is done for every training demo's GP (final-pose weights for the planner).
 //
 // Cost per grid sample: K gp_predict (O(K N^2)) + [track_demos] M gp_predict (O(M Nd^2)) + a
-// window sum O((K + M) L) — independent of how long the stream has run. A push emits at most
+// window sum O((K + M) w) — independent of how long the stream has run. A push emits at most
 // kWindow grid samples: a gap longer than that starts a new motion (see push()).
 // Memory: sizeof(Recognizer<Cfg>) (K + M) L scalars plus small state; allocate it statically
 // or as a member, not on a small stack. No allocation, no exceptions.
@@ -30,8 +30,12 @@
 
 namespace mf {
 
+enum class RestGate : std::uint8_t { kModel = 0, kOff = 1, kOn = 2 };
+
 struct RecognizerOptions {
   bool track_demos = true;  ///< also track per-demo similarity (needed by the planner)
+  int window = 0;           ///< recognition window in grid samples; 0 = the model's default; <= kWindow
+  RestGate rest_gate = RestGate::kModel;  ///< kOn uses the model's rest speed (its dcos eps if it has none)
 };
 
 template <class Cfg>
@@ -50,8 +54,15 @@ class Recognizer {
   /// Binds a loaded model (kept by pointer; it must outlive the recognizer) and resets.
   Status bind(const Model<Cfg>& model, const RecognizerOptions& opt = {}) noexcept {
     if (!model.valid) return Status::kInvalidArgument;
+    if (opt.window < 0 || opt.window > L || opt.window == 1) return Status::kInvalidArgument;
     model_ = &model;
     opt_ = opt;
+    window_ = opt.window > 0 ? opt.window : (model.window >= 2 && model.window <= L ? model.window : L);
+    switch (opt.rest_gate) {
+      case RestGate::kModel: gate_ = model.rest_gate; break;
+      case RestGate::kOff: gate_ = T(0); break;
+      case RestGate::kOn: gate_ = model.rest_gate > T(0) ? model.rest_gate : model.dcos_eps; break;
+    }
     reset();
     return Status::kOk;
   }
@@ -112,20 +123,28 @@ class Recognizer {
   const T* demo_distances() const noexcept { return dd_; }  ///< d(xi_O; xi_H_i)[0..demos())
   int most_likely() const noexcept { return best_; }
   T confidence() const noexcept { return best_ >= 0 ? p_[best_] : T(0); }  ///< p of the most likely cluster
-  int window_count() const noexcept { return win_count_; }  ///< grid samples in the window
+  int window_count() const noexcept { return win_count_; }  ///< grid samples in the window (moving ones, with the gate)
+  int window() const noexcept { return window_; }           ///< window length in use
   std::uint64_t grid_samples() const noexcept { return grid_total_; }  ///< since the motion started
   bool restarted() const noexcept { return last_push_restarted_; }
-  bool empty() const noexcept { return win_count_ == 0; }
+  bool empty() const noexcept { return grid_total_ == 0; }  ///< no sample since the motion started
+  T rest_gate() const noexcept { return gate_; }
   const Model<Cfg>* model() const noexcept { return model_; }
 
   /// Final-pose weights over training demos: softmax of -d(xi_O; xi_H_i)^2 / temperature, with
   /// the model's trained temperature (default) or an explicit one (the paper's is 1). O(M).
+  /// kEmptyObservation before the first sample; uniform weights while no sample has entered the
+  /// window (the hand has only rested: nothing is known yet).
   Status demo_weights(T* w) const noexcept { return demo_weights(w, model_ ? model_->demo_weight_temp : T(1)); }
   Status demo_weights(T* w, T temperature) const noexcept {
     if (model_ == nullptr || !opt_.track_demos) return Status::kNotReady;
     if (!(temperature > T(0))) return Status::kInvalidArgument;
-    if (win_count_ == 0) return Status::kEmptyObservation;
+    if (grid_total_ == 0) return Status::kEmptyObservation;
     const int n = model_->num_demos;
+    if (win_count_ == 0) {
+      for (int i = 0; i < n; ++i) w[i] = T(1) / static_cast<T>(n);
+      return Status::kOk;
+    }
     for (int i = 0; i < n; ++i) w[i] = -dd_[i] * dd_[i] / temperature;
     softmax(w, n, w);
     return Status::kOk;
@@ -149,15 +168,20 @@ class Recognizer {
     if (hist_count_ < W) ++hist_count_;
     const int n = hist_count_ < m.vel_window ? hist_count_ : m.vel_window;
     fir_velocity<T, D>(m.vel_fir, W, hist_, hist_newest_, n, v_last_);
+    ++grid_total_;
+    if (gate_ > T(0)) {
+      T vv = T(0);
+      for (int c = 0; c < D; ++c) vv += v_last_[c] * v_last_[c];
+      if (vv < gate_ * gate_) return;  // at rest: the window (and the belief) stays as it is
+    }
 
     // Ring slot for this sample: overwrite the oldest when the window is full.
     const int slot = (win_head_ + win_count_) % L;
-    if (win_count_ < L) {
+    if (win_count_ < window_) {
       ++win_count_;
     } else {
       win_head_ = (win_head_ + 1) % L;
     }
-    ++grid_total_;
     const int nk = m.num_clusters;
     for (int k = 0; k < nk; ++k) {
       terms_[k][slot] = flow_term(m.cluster[k], xg, v_last_, m.dcos_eps, scratch_);
@@ -191,6 +215,8 @@ class Recognizer {
   T dterms_[M][L] = {};
   int win_count_ = 0;
   int win_head_ = 0;
+  int window_ = L;
+  T gate_ = T(0);
   std::uint64_t grid_total_ = 0;
   bool last_push_restarted_ = false;
   T d_[K] = {};
