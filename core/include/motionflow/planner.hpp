@@ -215,12 +215,19 @@ class Planner {
     const int nu = m.num_inducing;
     T phi_s[F];
     for (int k = 0; k < K; ++k) phi_s[k] = k < nk ? scale_feature(rq.descriptor[k], k) : T(0);
+    T coef_sum = T(0);
     for (int u = 0; u < nu; ++u) {
       const T* xu = m.reward_u + u * F;
       T d2 = T(0);
       for (int k = 0; k < K; ++k) d2 += sqr(phi_s[k] - xu[k]);
       coef_[u] = m.reward_alpha[u] * std::exp(-d2 * m.reward_inv2l2_phi);
+      coef_sum += std::fabs(coef_[u]);
     }
+    // Inducing points whose descriptor factor is negligible (other intentions) are skipped:
+    // the reward changes by at most 1e-12 of its scale; the worst case still visits all of them.
+    num_active_ = 0;
+    for (int u = 0; u < nu; ++u)
+      if (std::fabs(coef_[u]) > T(1e-12) * coef_sum) active_[num_active_++] = u;
 
     // 4-6. Sample, score, weight. With obstacles, a plan that still touches one is refined: the
     // next round samples around it with twice the spread (at most rq.max_rounds rounds).
@@ -369,7 +376,6 @@ class Planner {
   // optionally writes the paths into P.
   void evaluate(const T (*path)[J], const PlanRequest<Cfg>& rq, T* reward, T* dmin, Plan<Cfg>* P) noexcept {
     const Model<Cfg>& m = *m_;
-    const int nu = m.num_inducing;
     T rsum = T(0);
     T best = T(0);
     bool first = true;
@@ -381,7 +387,8 @@ class Planner {
       T xs[3];
       for (int c = 0; c < 3; ++c) xs[c] = scale_feature(pe[c], K + c);
       T r = T(0);
-      for (int u = 0; u < nu; ++u) {
+      for (int a = 0; a < num_active_; ++a) {
+        const int u = active_[a];
         const T* xu = m.reward_u + u * F + K;
         const T d2 = sqr(xs[0] - xu[0]) + sqr(xs[1] - xu[1]) + sqr(xs[2] - xu[2]);
         r += coef_[u] * std::exp(-d2 * m.reward_inv2l2_x);
@@ -454,6 +461,8 @@ class Planner {
   T w_[S] = {};
   T z_[NT] = {};
   T coef_[NU] = {};
+  int active_[NU] = {};
+  int num_active_ = 0;
 };
 
 }  // namespace mf

@@ -1,0 +1,8 @@
+# motionflow-bench: figures for the run-time path (not a test).
+if(NOT MF_BUILD_APPS)
+  return()
+endif()
+add_executable(motionflow-bench bench.cpp)
+target_link_libraries(motionflow-bench PRIVATE motionflow_port motionflow_apps_common)
+target_compile_definitions(motionflow-bench PRIVATE MF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_options(motionflow-bench PRIVATE ${MF_WARNINGS})

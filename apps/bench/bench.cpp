@@ -1,0 +1,210 @@
+// motionflow-bench: cost of the run-time path at a preset, as figures (not a pass/fail test).
+//
+//   motionflow-bench [--model FILE] [--demos FILE] [--pushes N] [--plans N] [--callgrind]
+//
+// Prints: per-sample recognizer update (push + descriptor + demo weights) in ns (median, p99,
+// max), one replan (final pose + GRP sampling + reward + softmax) in ns with and without an
+// obstacle (median, p99, worst over the runs), and the memory of the run-time objects. With
+// --callgrind, runs a fixed workload between CALLGRIND_TOGGLE_COLLECT marks, for
+//   valgrind --tool=callgrind --collect-atstart=no motionflow-bench --callgrind
+// which counts instructions (repeatable, unlike time on a shared machine).
+#include <valgrind/callgrind.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "common/demos_csv.hpp"
+#include "motionflow/planner.hpp"
+#include "motionflow/port/model_file.hpp"
+#include "motionflow/recognizer.hpp"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct Stats {
+  double median, p99, max, mean;
+};
+Stats stats(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  double s = 0;
+  for (double x : v) s += x;
+  const auto at = [&](double q) {
+    const auto last = static_cast<double>(v.size() - 1);
+    return v[static_cast<std::size_t>(std::min(last, std::floor(q * last)))];
+  };
+  return Stats{at(0.5), at(0.99), v.back(), s / static_cast<double>(v.size())};
+}
+
+template <class Cfg>
+int run(const std::string& model_path, const mf::apps::DemoSet& demos, int pushes, int plans, bool callgrind) {
+  using T = typename Cfg::Scalar;
+  mf::port::ModelFile file;
+  auto model = std::make_unique<mf::Model<Cfg>>();
+  std::string err;
+  if (!mf::port::load_model_file<Cfg>(model_path, &file, model.get(), &err)) {
+    std::fprintf(stderr, "motionflow-bench: %s\n", err.c_str());
+    return 2;
+  }
+  auto rec = std::make_unique<mf::Recognizer<Cfg>>();
+  auto planner = std::make_unique<mf::Planner<Cfg>>();
+  auto plan = std::make_unique<mf::Plan<Cfg>>();
+  // Worst case per sample: the rest gate off, so every grid sample costs its K + M GP predictions
+  // (with the gate, samples at rest cost almost nothing; the gated stream is timed too).
+  mf::RecognizerOptions worst;
+  worst.rest_gate = mf::RestGate::kOff;
+  rec->bind(*model, worst);
+  const bool can_plan = planner->bind(*model) == mf::Status::kOk;
+  const char* scalar = sizeof(T) == 8 ? "double" : "float";
+  std::printf("model %s (%s, %zu bytes): %d clusters x %d GP points, %d demos x %d points, window %d, S = %d, T = %d, J = %d\n",
+              model_path.c_str(), scalar, file.size(), model->num_clusters, Cfg::kClusterPoints, model->num_demos,
+              Cfg::kDemoPoints, rec->window(), Cfg::kSamples, Cfg::kSteps, Cfg::kJoints);
+  std::printf("memory: Model view %zu B, Recognizer %zu B, Planner workspace %zu B, Plan %zu B\n", sizeof(mf::Model<Cfg>),
+              sizeof(mf::Recognizer<Cfg>), sizeof(mf::Planner<Cfg>), sizeof(mf::Plan<Cfg>));
+
+  // A long stream at the model rate: the test demos one after another, time continuing.
+  std::vector<double> ts;
+  std::vector<Eigen::Vector3d> ps;
+  double t = 0;
+  while (static_cast<int>(ts.size()) < pushes)
+    for (const auto& d : demos.demos)
+      for (std::size_t i = 0; i < d.t.size() && static_cast<int>(ts.size()) < pushes; ++i) {
+        ts.push_back(t);
+        ps.push_back(d.h[i]);
+        t += 1.0 / model->rate;
+      }
+  T w[Cfg::kDemos];
+  if (callgrind) {
+    rec->reset();  // gate off (worst case)
+    const int n = std::min(pushes, 1000);
+    CALLGRIND_TOGGLE_COLLECT;
+    for (int i = 0; i < n; ++i) {
+      rec->push_vec(ts[static_cast<std::size_t>(i)], ps[static_cast<std::size_t>(i)]);
+      rec->demo_weights(w);
+    }
+    CALLGRIND_TOGGLE_COLLECT;
+    std::printf("callgrind region 1: %d recognizer updates (push + descriptor + demo weights)\n", n);
+  }
+  std::vector<double> ns;
+  ns.reserve(ts.size());
+  rec->reset();
+  for (std::size_t i = 0; i < ts.size(); ++i) {
+    const auto a = Clock::now();
+    rec->push_vec(ts[i], ps[i]);
+    rec->demo_weights(w);
+    ns.push_back(std::chrono::duration<double, std::nano>(Clock::now() - a).count());
+  }
+  const Stats rs = stats(ns);
+  std::printf("recognizer update, every sample computed (%zu samples at %g Hz): median %.0f ns, p99 %.0f ns, max %.0f ns, "
+              "mean %.0f ns\n",
+              ns.size(), model->rate, rs.median, rs.p99, rs.max, rs.mean);
+  rec->bind(*model);  // the model's own options (rest gate on): the same stream
+  ns.clear();
+  for (std::size_t i = 0; i < ts.size(); ++i) {
+    const auto a = Clock::now();
+    rec->push_vec(ts[i], ps[i]);
+    rec->demo_weights(w);
+    ns.push_back(std::chrono::duration<double, std::nano>(Clock::now() - a).count());
+  }
+  const Stats gs = stats(ns);
+  std::printf("recognizer update with the model's rest gate (same stream): median %.0f ns, p99 %.0f ns, mean %.0f ns\n",
+              gs.median, gs.p99, gs.mean);
+  if (!can_plan || plans <= 0) return 0;
+
+  auto request = [&](std::size_t k) {
+    const auto& d = demos.demos[k % demos.demos.size()];
+    rec->reset();
+    for (std::size_t i = 0; i < d.t.size(); ++i) rec->push_vec(d.t[i], d.h[i]);
+    rec->demo_weights(w);
+    mf::PlanRequest<Cfg> rq;
+    rq.descriptor = rec->descriptor();
+    rq.demo_weights = w;
+    rq.seed = k + 1;
+    const auto rest = planner->chain().rest_posture();
+    for (int j = 0; j < Cfg::kJoints; ++j) rq.q_now[j] = rest[j];
+    return rq;
+  };
+  if (callgrind) {
+    auto rq = request(0);
+    CALLGRIND_TOGGLE_COLLECT;
+    planner->plan(rq, plan.get());
+    CALLGRIND_TOGGLE_COLLECT;
+    rq.num_obstacles = 1;
+    for (int c = 0; c < 3; ++c) rq.obstacles[0].center[c] = plan->ee[Cfg::kSteps / 2][c];
+    rq.obstacles[0].radius = static_cast<T>(0.05);
+    CALLGRIND_TOGGLE_COLLECT;
+    planner->plan(rq, plan.get());
+    CALLGRIND_TOGGLE_COLLECT;
+    std::printf("callgrind region 2: one replan without and one with an obstacle (%d rounds)\n", plan->rounds);
+    return 0;
+  }
+  for (int with_obstacle = 0; with_obstacle < 2; ++with_obstacle) {
+    std::vector<double> ps_ns;
+    int rounds_max = 0;
+    for (int k = 0; k < plans; ++k) {
+      auto rq = request(static_cast<std::size_t>(k));
+      if (with_obstacle) {
+        planner->plan(rq, plan.get());
+        rq.num_obstacles = 1;
+        for (int c = 0; c < 3; ++c) rq.obstacles[0].center[c] = plan->ee[Cfg::kSteps / 2][c];
+        rq.obstacles[0].radius = static_cast<T>(0.05);
+      }
+      const auto a = Clock::now();
+      planner->plan(rq, plan.get());
+      ps_ns.push_back(std::chrono::duration<double, std::nano>(Clock::now() - a).count());
+      rounds_max = std::max(rounds_max, plan->rounds);
+    }
+    const Stats s = stats(ps_ns);
+    std::printf("replan %s (%d runs): median %.2f ms, p99 %.2f ms, worst %.2f ms, mean %.2f ms%s\n",
+                with_obstacle ? "with a sphere on the path" : "without obstacles", plans, s.median * 1e-6, s.p99 * 1e-6,
+                s.max * 1e-6, s.mean * 1e-6, with_obstacle ? (" (up to " + std::to_string(rounds_max) + " rounds)").c_str() : "");
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string src = MF_SOURCE_DIR;
+  std::string model = src + "/fixtures/models/baxter-sbc-double.mfm", demos_path = src + "/fixtures/demos/test.csv";
+  int pushes = 20000, plans = 200;
+  bool callgrind = false, fl = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto next = [&]() -> std::string {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "motionflow-bench: %s needs a value\n", a.c_str());
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    if (a == "--model") model = next();
+    else if (a == "--demos") demos_path = next();
+    else if (a == "--pushes") pushes = std::atoi(next().c_str());
+    else if (a == "--plans") plans = std::atoi(next().c_str());
+    else if (a == "--callgrind") callgrind = true;
+    else if (a == "--float") fl = true;
+    else {
+      std::fprintf(stderr, "usage: motionflow-bench [--model FILE] [--float] [--demos FILE] [--pushes N] [--plans N] [--callgrind]\n");
+      return 2;
+    }
+  }
+  if (pushes < 1 || plans < 0) {
+    std::fprintf(stderr, "motionflow-bench: --pushes must be >= 1 and --plans >= 0\n");
+    return 2;
+  }
+  try {
+    const auto demos = mf::apps::read_demos_csv(demos_path);
+    if (fl && model == src + "/fixtures/models/baxter-sbc-double.mfm") model = src + "/fixtures/models/baxter-sbc-float.mfm";
+    return fl ? run<mf::SbcFloat>(model, demos, pushes, plans, callgrind) : run<mf::SbcDouble>(model, demos, pushes, plans, callgrind);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "motionflow-bench: %s\n", e.what());
+    return 2;
+  }
+}
