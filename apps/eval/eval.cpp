@@ -180,6 +180,7 @@ EvalSummary run_eval(const EvalOptions& opt) {
   abl_csv << "method,ratio,demo,label,rms\n";
   std::map<std::pair<std::string, double>, std::vector<double>> rms;
   std::map<double, int> correct;
+  std::map<std::pair<std::string, double>, int> correct_by;  // per variant (ablation table)
   std::vector<double> plan_ms;
   // Predictions kept for the plots: demo index -> method -> path (ratio 0.6 or the middle one).
   const double plot_ratio = opt.ratios[opt.ratios.size() / 2];
@@ -197,6 +198,7 @@ EvalSummary run_eval(const EvalOptions& opt) {
           Iaal& pred = iaal;
           const IaalPrediction p = pred.predict(px.t, px.h, d.r.front(), v, seed);
           const double e = path_rms(p.path, target);
+          if (!d.label.empty() && d.label == pred.model().cluster_label(p.cluster)) ++correct_by[{v.name, r}];
           if (list == &variants) {
             std::snprintf(line, sizeof line, "%s,%.2f,%s,%s,%.6f\n", v.name.c_str(), r, d.id.c_str(), d.label.c_str(), e);
             rms_csv << line;
@@ -258,6 +260,19 @@ EvalSummary run_eval(const EvalOptions& opt) {
     print_table({"iaal", "ours+no_rest_gate", "ours+full_window", "ours+paper_weights", "ours+paper_prior", "ours+paper_tau",
                  "iaal_paper"},
                 "Ablation: the project's default (iaal) with one choice of the paper at a time");
+  }
+  if (test.has_labels && opt.ablation) {
+    table << "\nRecognition accuracy per variant (most likely cluster's label = the demo's label):\n";
+    for (const std::string m : {"iaal", "ours+no_rest_gate", "ours+full_window", "iaal_paper"}) {
+      std::snprintf(line, sizeof line, "%-20s", m.c_str());
+      table << line;
+      for (double r : opt.ratios) {
+        std::snprintf(line, sizeof line, "  r=%.1f: %.3f", r,
+                      static_cast<double>(correct_by[{m, r}]) / static_cast<double>(test.demos.size()));
+        table << line;
+      }
+      table << "\n";
+    }
   }
   if (test.has_labels) {
     table << "\nRecognition accuracy of the most likely cluster's label (iaal):";
