@@ -1,0 +1,66 @@
+// The planner's random numbers: the same bits on every platform (golden values recorded on x86-64
+// and checked on aarch64, armhf and the Cortex-M7 image), and a sound standard normal.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+
+#include "motionflow/rng.hpp"
+
+TEST_CASE("the generator gives the same bits on every platform", "[rng]") {
+  const std::uint64_t golden_normal[] = {
+      0x4005cd143578949aull, 0xbff80b021f536a74ull, 0xbff40fed12ec7abbull, 0xbff00f2b6697a543ull,
+      0x3ff54e77ec3db802ull, 0x3ff30e19896b804dull, 0x3ffb73885bfeb103ull, 0xbfe22d78c3089ee8ull,
+  };
+  mf::Rng r(12345);
+  for (std::uint64_t g : golden_normal) {
+    const double x = r.normal();
+    std::uint64_t b;
+    std::memcpy(&b, &x, 8);
+    CHECK(b == g);
+  }
+  const std::uint32_t golden_u32[] = {0x6b5a8e41u, 0x5ca521a4u, 0xb262844au, 0xd5eb7f3cu};
+  mf::Rng u(7);
+  for (std::uint32_t g : golden_u32) CHECK(u.next_u32() == g);
+}
+
+TEST_CASE("portable_log agrees with the C library to a few ulp", "[rng]") {
+  double worst = 0;
+  for (double x = 1e-300; x < 1e300; x *= 1.37) {
+    const double a = mf::portable_log(x), b = std::log(x);
+    worst = std::max(worst, std::fabs(a - b) / std::max(std::fabs(b), 1e-300));
+  }
+  for (double x = 0.5; x < 2.0; x += 1e-4) {
+    const double a = mf::portable_log(x), b = std::log(x);
+    CHECK(std::fabs(a - b) <= 4e-16 + 4e-16 * std::fabs(b));
+  }
+  CHECK(worst < 1e-15);
+}
+
+TEST_CASE("normals have the moments of a standard normal", "[rng]") {
+  mf::Rng r(99);
+  const int n = 200000;
+  double m1 = 0, m2 = 0, m4 = 0;
+  int tail = 0;
+  for (int i = 0; i < n; ++i) {
+    const double x = r.normal();
+    m1 += x;
+    m2 += x * x;
+    m4 += x * x * x * x;
+    tail += std::fabs(x) > 1.959964;
+  }
+  m1 /= n;
+  m2 /= n;
+  m4 /= n;
+  CHECK(std::fabs(m1) < 0.01);
+  CHECK(std::fabs(m2 - 1) < 0.015);
+  CHECK(std::fabs(m4 - 3) < 0.08);
+  CHECK(std::fabs(static_cast<double>(tail) / n - 0.05) < 0.003);
+  // Uniforms in [0, 1).
+  for (int i = 0; i < 1000; ++i) {
+    const double u = r.uniform();
+    CHECK(u >= 0.0);
+    CHECK(u < 1.0);
+  }
+}
