@@ -1,0 +1,7 @@
+# The installed package works for another CMake project (host builds only).
+if(NOT CMAKE_CROSSCOMPILING)
+  add_test(NAME install:find_package_consumer
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/consumer)
+  set_tests_properties(install:find_package_consumer PROPERTIES TIMEOUT 300 LABELS install)
+endif()
