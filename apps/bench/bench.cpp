@@ -7,7 +7,9 @@
 // obstacle (median, p99, worst over the runs), and the memory of the run-time objects. With
 // --callgrind, runs a fixed workload between CALLGRIND_TOGGLE_COLLECT marks, for
 //   valgrind --tool=callgrind --collect-atstart=no motionflow-bench --callgrind
-// which counts instructions (repeatable, unlike time on a shared machine).
+// which counts instructions (repeatable, unlike time on a shared machine): one dump per region
+// (callgrind.out.N.1 recognizer updates, .2 a replan, .3 a replan with an obstacle); read the
+// totals with callgrind_annotate.
 #include <valgrind/callgrind.h>
 
 #include <algorithm>
@@ -89,7 +91,8 @@ int run(const std::string& model_path, const mf::apps::DemoSet& demos, int pushe
       rec->demo_weights(w);
     }
     CALLGRIND_TOGGLE_COLLECT;
-    std::printf("callgrind region 1: %d recognizer updates (push + descriptor + demo weights)\n", n);
+    CALLGRIND_DUMP_STATS_AT("recognizer updates");
+    std::printf("callgrind dump 1: %d recognizer updates (push + descriptor + demo weights), every sample computed\n", n);
   }
   std::vector<double> ns;
   ns.reserve(ts.size());
@@ -135,13 +138,16 @@ int run(const std::string& model_path, const mf::apps::DemoSet& demos, int pushe
     CALLGRIND_TOGGLE_COLLECT;
     planner->plan(rq, plan.get());
     CALLGRIND_TOGGLE_COLLECT;
+    CALLGRIND_DUMP_STATS_AT("replan");
     rq.num_obstacles = 1;
     for (int c = 0; c < 3; ++c) rq.obstacles[0].center[c] = plan->ee[Cfg::kSteps / 2][c];
     rq.obstacles[0].radius = static_cast<T>(0.05);
     CALLGRIND_TOGGLE_COLLECT;
     planner->plan(rq, plan.get());
     CALLGRIND_TOGGLE_COLLECT;
-    std::printf("callgrind region 2: one replan without and one with an obstacle (%d rounds)\n", plan->rounds);
+    CALLGRIND_DUMP_STATS_AT("replan with obstacle");
+    std::printf("callgrind dumps 2, 3: one replan without obstacles, one with a sphere on the path (%d rounds)\n",
+                plan->rounds);
     return 0;
   }
   for (int with_obstacle = 0; with_obstacle < 2; ++with_obstacle) {
