@@ -153,6 +153,7 @@ struct RatioAccuracy {
   double ratio = 0;
   int demos = 0;
   int correct = 0;               ///< most likely cluster's label == demo label
+  int undecided = 0;             ///< the top two clusters tie exactly (no evidence yet, e.g. only rest)
   double mean_confidence = 0;
   double accuracy() const { return demos > 0 ? static_cast<double>(correct) / demos : 0.0; }
 };
@@ -169,6 +170,9 @@ inline std::vector<RatioAccuracy> accuracy_by_ratio(const std::vector<Recognitio
     }
     ++acc[i].demos;
     acc[i].correct += (!r.label.empty() && r.label == r.cluster_label) ? 1 : 0;
+    int at_max = 0;
+    for (double v : r.p) at_max += (r.most_likely >= 0 && v == r.p[static_cast<std::size_t>(r.most_likely)]) ? 1 : 0;
+    acc[i].undecided += at_max > 1 ? 1 : 0;
     acc[i].mean_confidence += r.confidence;
   }
   for (RatioAccuracy& a : acc)

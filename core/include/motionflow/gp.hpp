@@ -7,6 +7,8 @@
 //   alpha  n x D, alpha = (K + sw2 I)^-1 Y
 //   L      lower Cholesky factor of K + sw2 I, packed row-major (row i at i(i+1)/2)
 // mean(x) = k(x, X) alpha;   var(x) = sf2 - |L^-1 k(x, X)|^2, clamped to [0, sf2].
+// Always finite: should a (validated but extreme) model overflow, the prediction is the
+// uninformative one (mean 0, variance sf2).
 //
 // Cost of gp_predict: n exponentials, n*(2D + 1) + n^2 multiply-adds and n divisions; no
 // allocation; `scratch` must hold n values (capacity of the model). Reads only.
@@ -56,6 +58,13 @@ inline void gp_predict(const GpView<T, D>& g, const T* x, T* mean, T* var, T* sc
     const T z = s / row[i];
     k[i] = z;
     q += z * z;
+  }
+  bool finite = std::isfinite(q);
+  for (int c = 0; c < D; ++c) finite = finite && std::isfinite(mean[c]);
+  if (!finite) {
+    for (int c = 0; c < D; ++c) mean[c] = T(0);
+    *var = g.sf2;
+    return;
   }
   *var = clamp(g.sf2 - q, T(0), g.sf2);
 }

@@ -251,22 +251,31 @@ Status load_model(const void* bytes, std::size_t size, Model<Cfg>* out, LoadDiag
   if (params[kRestGate] < 0.0) return detail::fail(diag, Status::kModelBadParameter, ps, kRestGate);
   if (params[kDemoGpNoiseVar] < 0.0) return detail::fail(diag, Status::kModelBadParameter, ps, kDemoGpNoiseVar);
 
-  // Cholesky diagonals of every used GP block.
+  // Every used GP Cholesky factor must be one of K + sw2 I: positive diagonal of at least
+  // sqrt(sw2) and every row of squared norm K_ii + sw2 = sf2 + sw2 (to 1e-3). This bounds what
+  // the forward substitution can compute on a corrupted but CRC-consistent file.
   constexpr std::size_t cblock = gp_block(N, D), dblock = gp_block(ND, D);
   const T* cgp = sptr(SectionId::kClusterGp);
   const T* dgp = sptr(SectionId::kDemoGp);
-  for (int k = 0; k < nk; ++k) {
-    const T* L = cgp + k * cblock + 2 * N * D;
-    for (int i = 0; i < static_cast<int>(csz[k]); ++i)
-      if (!(L[packed_index(i, i)] > T(0)))
-        return detail::fail(diag, Status::kModelBadCholesky, static_cast<std::uint32_t>(SectionId::kClusterGp), k);
-  }
-  for (int m = 0; m < nd; ++m) {
-    const T* L = dgp + m * dblock + 2 * ND * D;
-    for (int i = 0; i < static_cast<int>(dsz[m]); ++i)
-      if (!(L[packed_index(i, i)] > T(0)))
-        return detail::fail(diag, Status::kModelBadCholesky, static_cast<std::uint32_t>(SectionId::kDemoGp), m);
-  }
+  auto factor_ok = [](const T* L, int n, double sf2, double sw2) {
+    const double diag_min = 0.999 * std::sqrt(sw2), row = sf2 + sw2;
+    for (int i = 0; i < n; ++i) {
+      const T* r = L + packed_index(i, 0);
+      if (!(static_cast<double>(r[i]) > 0.0) || static_cast<double>(r[i]) < diag_min) return false;
+      double q = 0;
+      for (int j = 0; j <= i; ++j) q += static_cast<double>(r[j]) * static_cast<double>(r[j]);
+      if (!(std::fabs(q - row) <= 1e-3 * row)) return false;
+    }
+    return true;
+  };
+  for (int k = 0; k < nk; ++k)
+    if (!factor_ok(cgp + static_cast<std::size_t>(k) * cblock + 2 * N * D, static_cast<int>(csz[k]), params[kGpSignalVar],
+                   params[kGpNoiseVar]))
+      return detail::fail(diag, Status::kModelBadCholesky, static_cast<std::uint32_t>(SectionId::kClusterGp), k);
+  for (int i = 0; i < nd; ++i)
+    if (!factor_ok(dgp + static_cast<std::size_t>(i) * dblock + 2 * ND * D, static_cast<int>(dsz[i]),
+                   params[kDemoGpSignalVar], params[kDemoGpNoiseVar]))
+      return detail::fail(diag, Status::kModelBadCholesky, static_cast<std::uint32_t>(SectionId::kDemoGp), i);
 
   // Planning group.
   if (planning) {
@@ -346,7 +355,7 @@ Status load_model(const void* bytes, std::size_t size, Model<Cfg>* out, LoadDiag
   const T d_inv = static_cast<T>(1.0 / (2.0 * params[kDemoGpLengthscale] * params[kDemoGpLengthscale]));
   for (int k = 0; k < nk; ++k) {
     GpView<T, D>& g = m.cluster[k];
-    const T* base = cgp + k * cblock;
+    const T* base = cgp + static_cast<std::size_t>(k) * cblock;
     g.n = static_cast<int>(csz[k]);
     g.inv_two_l2 = c_inv;
     g.sf2 = static_cast<T>(params[kGpSignalVar]);
@@ -356,7 +365,7 @@ Status load_model(const void* bytes, std::size_t size, Model<Cfg>* out, LoadDiag
   }
   for (int i = 0; i < nd; ++i) {
     GpView<T, D>& g = m.demo[i];
-    const T* base = dgp + i * dblock;
+    const T* base = dgp + static_cast<std::size_t>(i) * dblock;
     g.n = static_cast<int>(dsz[i]);
     g.inv_two_l2 = d_inv;
     g.sf2 = static_cast<T>(params[kDemoGpSignalVar]);

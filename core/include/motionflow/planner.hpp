@@ -158,6 +158,7 @@ class Planner {
         xd_hat[c] += w * d[3 * NT + 3 + c];
       }
     }
+    if (!all_finite(x_hat.data(), 3) || !all_finite(xd_hat.data(), 3)) return finish(P, Status::kNonFiniteInput);
     for (int c = 0; c < 3; ++c) {
       P.target[c] = x_hat[c];
       P.target_velocity[c] = xd_hat[c];
@@ -167,7 +168,7 @@ class Planner {
     const T tol = ik_tolerance();
     JointVec q_hat = q_now;
     const auto ikr = chain_.ik(x_hat, hand, q_hat, m.ik_iterations, m.ik_damping, tol, frames_);
-    P.ik_error = ikr.error;
+    P.ik_error = std::isfinite(ikr.error) ? ikr.error : std::numeric_limits<T>::max();
     for (int j = 0; j < J; ++j) P.q_target[j] = q_hat[j];
     if (ikr.status != Status::kOk) return finish(P, Status::kUnreachable);
     const JointVec qd_hat = chain_.velocity_ik(q_hat, hand, xd_hat, m.ik_damping, frames_);

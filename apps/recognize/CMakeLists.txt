@@ -1,0 +1,8 @@
+# `motionflow recognize` (mf_cmd_recognize): early recognition of demos with the core's streaming
+# recognizer, model loaded through motionflow_port as on the controller. recognize/replay.hpp is
+# header-only and also used by tests/regression (on every target, without the CLI).
+if(MF_BUILD_APPS)
+  add_library(mf_cmd_recognize STATIC recognize_cmd.cpp)
+  target_link_libraries(mf_cmd_recognize PUBLIC motionflow_train motionflow_port motionflow_apps_common CLI11::CLI11)
+  target_compile_options(mf_cmd_recognize PRIVATE ${MF_WARNINGS})
+endif()
