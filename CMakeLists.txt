@@ -46,6 +46,8 @@ add_subdirectory(apps)
 if(MF_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+elseif(MF_BUILD_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 # ---- install / package config -------------------------------------------------------------
