@@ -231,7 +231,7 @@ Status load_model(const void* bytes, std::size_t size, Model<Cfg>* out, LoadDiag
     if (dsz[i] < 1 || dsz[i] > static_cast<std::uint32_t>(ND))
       return detail::fail(diag, Status::kModelBadCounts, static_cast<std::uint32_t>(SectionId::kDemoSizes), i, ND, dsz[i]);
     if (dcl[i] >= static_cast<std::uint32_t>(nk))
-      return detail::fail(diag, Status::kModelBadCounts, static_cast<std::uint32_t>(SectionId::kDemoCluster), i, nk, dcl[i]);
+      return detail::fail(diag, Status::kModelBadCounts, static_cast<std::uint32_t>(SectionId::kDemoCluster), i, static_cast<std::uint64_t>(nk), dcl[i]);
   }
   const char* labels = reinterpret_cast<const char*>(b + ref(SectionId::kClusterLabels).offset);
   for (int k = 0; k < K; ++k)
