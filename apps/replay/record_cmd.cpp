@@ -1,0 +1,312 @@
+// `motionflow record`: subscribes to motionflow-node's intentions, plans and status over DDS and
+// writes them to CSV files (docs/node.md): DIR/intentions.csv, DIR/plans.csv, DIR/status.csv.
+#include <CLI/CLI.hpp>
+
+#include <signal.h>
+
+#include <cerrno>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <system_error>
+#include <vector>
+
+#include "common/command.hpp"
+#include "motionflow/config.hpp"
+#include "motionflow/dds/dds.hpp"
+#include "motionflow/model.hpp"
+#include "motionflow/port/model_file.hpp"
+
+namespace mfd = mf::dds;
+
+namespace mf::apps {
+namespace {
+
+volatile std::sig_atomic_t g_record_stop = 0;
+void on_record_signal(int) { g_record_stop = 1; }
+
+struct RecordArgs {
+  std::string out;
+  double duration_s = 0;
+  int domain = 0;
+  std::string ns;
+  std::string intention_topic, plan_topic, status_topic;
+  std::string model;
+  double flush_s = 0.1;
+  bool loopback = false;
+};
+
+[[noreturn]] void fail(const std::string& msg, int code = 2) {
+  std::fprintf(stderr, "motionflow record: error: %s\n", msg.c_str());
+  throw CommandExit{code};
+}
+
+std::string dds_topic_name(const std::string& v, const char* what) {
+  if (v.rfind("rt/", 0) == 0) return v;
+  char buf[512];
+  const mfd::Result r = mfd::ros_topic_to_dds(v.c_str(), buf, sizeof buf);
+  if (!r.ok()) fail(std::string(what) + " '" + v + "': " + r.message());
+  return buf;
+}
+
+// Cluster labels and id of a model file (any scalar of the sbc preset).
+struct ModelInfo {
+  std::vector<std::string> labels;
+  std::string id;
+};
+
+template <class Cfg>
+bool read_model_info(const mf::port::ModelFile& f, ModelInfo* out, mf::Status* st, mf::LoadDiagnostics* d) {
+  auto m = std::make_unique<mf::Model<Cfg>>();
+  *st = mf::load_model<Cfg>(f.data(), f.size(), m.get(), d);
+  if (*st != mf::Status::kOk) return false;
+  for (int k = 0; k < m->num_clusters; ++k) out->labels.emplace_back(m->cluster_label(k));
+  char id[17];
+  std::snprintf(id, sizeof id, "%016llx", static_cast<unsigned long long>(m->id));
+  out->id = id;
+  return true;
+}
+
+ModelInfo load_info(const std::string& path) {
+  mf::port::ModelFile f;
+  std::string err;
+  if (!f.open(path, &err)) fail(err);
+  ModelInfo info;
+  mf::Status st;
+  mf::LoadDiagnostics d;
+  if (read_model_info<mf::SbcDouble>(f, &info, &st, &d)) return info;
+  if (st == mf::Status::kModelBadScalar && read_model_info<mf::SbcFloat>(f, &info, &st, &d)) return info;
+  fail(mf::port::describe_load_error(path, st, d));
+}
+
+void stamp_text(const mfd::msg::Time& t, char* buf, std::size_t n) {
+  if (t.sec >= 0)
+    std::snprintf(buf, n, "%d.%09u", t.sec, t.nanosec);
+  else
+    std::snprintf(buf, n, "%.9f", mfd::to_seconds(t));
+}
+
+std::FILE* open_csv(const std::filesystem::path& p) {
+  std::FILE* f = std::fopen(p.c_str(), "w");
+  if (!f) fail("cannot write " + p.string() + ": " + std::strerror(errno));
+  return f;
+}
+
+void csv_string(std::FILE* f, const char* s) {
+  std::fputc('"', f);
+  for (; s && *s; ++s) {
+    if (*s == '"') std::fputc('"', f);
+    std::fputc(*s, f);
+  }
+  std::fputc('"', f);
+}
+
+void run(const RecordArgs& a) {
+  ModelInfo info;
+  if (!a.model.empty()) info = load_info(a.model);
+  std::error_code ec;
+  std::filesystem::create_directories(a.out, ec);
+  if (ec) fail("cannot create --out " + a.out + ": " + ec.message());
+
+  mfd::Result ns_status;
+  mfd::TopicNames topics = mfd::TopicNames::in_namespace(a.ns.c_str(), &ns_status);
+  if (!ns_status.ok()) fail("--namespace '" + a.ns + "': " + ns_status.message());
+  if (!a.intention_topic.empty()) topics.intention = dds_topic_name(a.intention_topic, "--intention-topic");
+  if (!a.plan_topic.empty()) topics.plan = dds_topic_name(a.plan_topic, "--plan-topic");
+  if (!a.status_topic.empty()) topics.status = dds_topic_name(a.status_topic, "--status-topic");
+
+  std::string cfg;
+  if (a.loopback) {
+    if (const mfd::Result r = mfd::set_loopback_env(a.domain); !r.ok()) fail(r.message());
+    cfg = mfd::loopback_config(a.domain);
+  }
+  mfd::Participant p(a.domain, a.loopback ? cfg.c_str() : nullptr);
+  if (!p) fail(std::string("DDS participant (domain ") + std::to_string(a.domain) + "): " + p.status().message(), 3);
+  // Deep histories: the recorder must not lose what the node sends while it writes files.
+  mfd::Reader<mfd::msg::Intention> ri(p, topics.intention.c_str(), mfd::QosProfile::reliable_latest(1000), 64);
+  mfd::Reader<mfd::msg::JointTrajectory> rp(p, topics.plan.c_str(), mfd::QosProfile::reliable_latest(100), 8);
+  mfd::QosProfile sq = mfd::status_qos();
+  sq.depth = 64;
+  mfd::Reader<mfd::msg::NodeStatus> rs(p, topics.status.c_str(), sq, 16);
+  if (!ri) fail("intention reader: " + std::string(ri.status().message()), 3);
+  if (!rp) fail("plan reader: " + std::string(rp.status().message()), 3);
+  if (!rs) fail("status reader: " + std::string(rs.status().message()), 3);
+  mfd::WaitSet ws;
+  if (!ws.attach(ri, 1).ok() || !ws.attach(rp, 2).ok() || !ws.attach(rs, 3).ok()) fail("waitset attach failed", 3);
+
+  const std::filesystem::path dir(a.out);
+  std::FILE* fi = open_csv(dir / "intentions.csv");
+  std::FILE* fp = open_csv(dir / "plans.csv");
+  std::FILE* fs = open_csv(dir / "status.csv");
+  bool intention_header = false, plan_header = false;
+  std::fprintf(fs,
+               "recv_time,stamp,state,state_name,model_id,samples_received,rejected_samples,dropped_samples,"
+               "deadline_misses,intentions_published,plans_published,stats_window,last_recognise_us,"
+               "median_recognise_us,p99_recognise_us,max_recognise_us,last_plan_us,median_plan_us,p99_plan_us,"
+               "max_plan_us,message\n");
+  std::fflush(fs);
+
+  struct sigaction sa;
+  std::memset(&sa, 0, sizeof sa);
+  sa.sa_handler = on_record_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+
+  std::printf("motionflow record: recording '%s', '%s', '%s' (domain %d) into %s\n", topics.intention.c_str(),
+              topics.plan.c_str(), topics.status.c_str(), a.domain, a.out.c_str());
+  std::fflush(stdout);
+
+  std::size_t n_int = 0, n_plan = 0, n_status = 0, n_invalid = 0;
+  bool warned_id = false;
+  const std::int64_t t_begin = mf::port::monotonic_ns();
+  const std::int64_t t_end = a.duration_s > 0 ? t_begin + static_cast<std::int64_t>(a.duration_s * 1e9) : 0;
+  std::int64_t next_flush = t_begin;
+  char st[48];
+  while (!g_record_stop) {
+    std::intptr_t tok[4];
+    std::size_t n = 0;
+    (void)ws.wait(50'000'000, tok, 4, n);
+    // Intentions.
+    for (;;) {
+      if (!ri.take().ok() || ri.count() == 0) break;
+      const double recv = mf::port::realtime_s();
+      for (std::size_t i = 0; i < ri.count(); ++i) {
+        const mfd::msg::Intention& m = ri[i];
+        if (!mfd::validate(m).ok()) {
+          ++n_invalid;
+          continue;
+        }
+        const std::uint32_t K = m.probabilities._length;
+        if (!intention_header) {
+          std::fprintf(fi,
+                       "recv_time,stamp,sequence,sample_count,most_likely,label,confidence,goal_valid,goal_x,goal_y,"
+                       "goal_z,model_id");
+          const std::size_t kk = info.labels.empty() ? K : info.labels.size();
+          for (std::size_t k = 0; k < kk; ++k) std::fprintf(fi, ",p%zu", k);
+          std::fputc('\n', fi);
+          intention_header = true;
+        }
+        if (!warned_id && !info.id.empty() && info.id != m.model_id) {
+          std::fprintf(stderr, "motionflow record: warning: intentions come from model %s, --model is %s\n",
+                       m.model_id, info.id.c_str());
+          warned_id = true;
+        }
+        const char* label = "";
+        if (m.most_likely >= 0 && static_cast<std::size_t>(m.most_likely) < info.labels.size())
+          label = info.labels[static_cast<std::size_t>(m.most_likely)].c_str();
+        stamp_text(m.header.stamp, st, sizeof st);
+        std::fprintf(fi, "%.6f,%s,%u,%u,%d,%s,%.6f,%d,%.6f,%.6f,%.6f,%s", recv, st, m.sequence_number,
+                     m.sample_count, m.most_likely, label, m.confidence, m.goal_valid ? 1 : 0, m.goal.x, m.goal.y,
+                     m.goal.z, m.model_id);
+        for (std::uint32_t k = 0; k < K; ++k) std::fprintf(fi, ",%.6g", m.probabilities._buffer[k]);
+        std::fputc('\n', fi);
+        ++n_int;
+      }
+      if (ri.count() < ri.capacity()) break;
+    }
+    // Plans: one row per point.
+    for (;;) {
+      if (!rp.take().ok() || rp.count() == 0) break;
+      const double recv = mf::port::realtime_s();
+      for (std::size_t i = 0; i < rp.count(); ++i) {
+        const mfd::msg::JointTrajectory& m = rp[i];
+        if (!mfd::validate(m).ok()) {
+          ++n_invalid;
+          continue;
+        }
+        const std::uint32_t J = m.joint_names._length;
+        if (!plan_header) {
+          std::fprintf(fp, "recv_time,stamp,plan,point,time_from_start");
+          for (std::uint32_t j = 0; j < J; ++j) std::fprintf(fp, ",q%u", j);
+          std::fputc('\n', fp);
+          std::fprintf(fp, "# joints:");
+          for (std::uint32_t j = 0; j < J; ++j) std::fprintf(fp, " %s", m.joint_names._buffer[j]);
+          std::fprintf(fp, "; frame_id: %s\n", m.header.frame_id);
+          plan_header = true;
+        }
+        stamp_text(m.header.stamp, st, sizeof st);
+        for (std::uint32_t k = 0; k < m.points._length; ++k) {
+          const mfd::msg::JointTrajectoryPoint& pt = m.points._buffer[k];
+          std::fprintf(fp, "%.6f,%s,%zu,%u,%.6f", recv, st, n_plan, k, mfd::to_seconds(pt.time_from_start));
+          for (std::uint32_t j = 0; j < pt.positions._length; ++j) std::fprintf(fp, ",%.9g", pt.positions._buffer[j]);
+          std::fputc('\n', fp);
+        }
+        ++n_plan;
+      }
+      if (rp.count() < rp.capacity()) break;
+    }
+    // Status.
+    for (;;) {
+      if (!rs.take().ok() || rs.count() == 0) break;
+      const double recv = mf::port::realtime_s();
+      for (std::size_t i = 0; i < rs.count(); ++i) {
+        const mfd::msg::NodeStatus& m = rs[i];
+        if (!mfd::validate(m).ok()) {
+          ++n_invalid;
+          continue;
+        }
+        stamp_text(m.header.stamp, st, sizeof st);
+        std::fprintf(fs, "%.6f,%s,%u,%s,%s,%llu,%llu,%llu,%llu,%llu,%llu,%u,%.1f,%.1f,%.1f,%.1f,%.1f,%.1f,%.1f,%.1f,",
+                     recv, st, static_cast<unsigned>(m.state), mfd::to_string(static_cast<mfd::NodeState>(m.state)),
+                     m.model_id, static_cast<unsigned long long>(m.samples_received),
+                     static_cast<unsigned long long>(m.rejected_samples),
+                     static_cast<unsigned long long>(m.dropped_samples),
+                     static_cast<unsigned long long>(m.deadline_misses),
+                     static_cast<unsigned long long>(m.intentions_published),
+                     static_cast<unsigned long long>(m.plans_published), m.stats_window, m.last_recognise_us,
+                     m.median_recognise_us, m.p99_recognise_us, m.max_recognise_us, m.last_plan_us, m.median_plan_us,
+                     m.p99_plan_us, m.max_plan_us);
+        csv_string(fs, m.message);
+        std::fputc('\n', fs);
+        ++n_status;
+      }
+      if (rs.count() < rs.capacity()) break;
+    }
+    const std::int64_t now = mf::port::monotonic_ns();
+    if (now >= next_flush) {
+      std::fflush(fi);
+      std::fflush(fp);
+      std::fflush(fs);
+      next_flush = now + static_cast<std::int64_t>(a.flush_s * 1e9);
+    }
+    if (t_end && now >= t_end) break;
+  }
+  std::fclose(fi);
+  std::fclose(fp);
+  std::fclose(fs);
+  std::printf("motionflow record: %zu intentions, %zu plans, %zu status messages%s%s into %s\n", n_int, n_plan,
+              n_status, n_invalid ? ", invalid skipped: " : "", n_invalid ? std::to_string(n_invalid).c_str() : "",
+              a.out.c_str());
+  std::fflush(stdout);
+}
+
+}  // namespace
+
+void register_record_command(CLI::App& app) {
+  auto a = std::make_shared<RecordArgs>();
+  CLI::App* sub = app.add_subcommand(
+      "record",
+      "Record motionflow-node's intentions, plans and status from DDS into DIR/intentions.csv, DIR/plans.csv, "
+      "DIR/status.csv (docs/node.md)");
+  sub->add_option("-o,--out", a->out, "output directory (created)")->required()->type_name("DIR");
+  sub->add_option("--duration", a->duration_s, "stop after S s (0 = until SIGINT/SIGTERM)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1e9));
+  sub->add_option("--domain", a->domain, "DDS domain id")->capture_default_str()->check(CLI::Range(0, mfd::kMaxDomainId));
+  sub->add_option("--namespace", a->ns, "ROS 2 namespace of the default topics");
+  sub->add_option("--intention-topic", a->intention_topic, "DDS or ROS 2 topic of the intentions");
+  sub->add_option("--plan-topic", a->plan_topic, "DDS or ROS 2 topic of the plans");
+  sub->add_option("--status-topic", a->status_topic, "DDS or ROS 2 topic of the status");
+  sub->add_option("--model", a->model, "model file: fills the label column (cluster labels)")->type_name("FILE");
+  sub->add_option("--flush", a->flush_s, "flush the files at least every S s")
+      ->capture_default_str()
+      ->check(CLI::Range(0.001, 60.0));
+  sub->add_flag("--loopback", a->loopback, "force the loopback-only Cyclone DDS configuration");
+  sub->callback([a]() { run(*a); });
+}
+
+}  // namespace mf::apps

@@ -1,0 +1,285 @@
+// `motionflow replay`: a motion-capture stand-in. Publishes the human hand of demonstrations
+// (a demonstrations CSV) as geometry_msgs/PointStamped over DDS at their recorded rate (times
+// scaled by 1 / --speed), stamped with the wall clock at publication (docs/node.md).
+#include <CLI/CLI.hpp>
+
+#include <signal.h>
+#include <time.h>
+
+#include <cerrno>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "common/command.hpp"
+#include "common/demos_csv.hpp"
+#include "motionflow/dds/dds.hpp"
+#include "motionflow/port/model_file.hpp"
+
+namespace mfd = mf::dds;
+
+namespace mf::apps {
+namespace {
+
+volatile std::sig_atomic_t g_replay_stop = 0;
+void on_replay_signal(int) { g_replay_stop = 1; }
+
+struct ReplayArgs {
+  std::string csv;
+  std::vector<std::string> demos;
+  bool all = false;
+  double speed = 1.0;
+  bool loop = false;
+  int domain = 0;
+  std::string topic = mfd::kDefaultHandTopic;
+  std::string frame_id = "base";
+  int inject_bad = 0;
+  double gap_s = 1.5;
+  double wait_s = 10.0;
+  double settle_s = 0.25;
+  std::string log;
+  bool loopback = false;
+  bool verbose = false;
+};
+
+enum class Kind { good, nan, backwards, malformed };
+const char* kind_name(Kind k) {
+  switch (k) {
+    case Kind::good: return "good";
+    case Kind::nan: return "nan";
+    case Kind::backwards: return "backwards";
+    case Kind::malformed: return "malformed";
+  }
+  return "?";
+}
+
+struct Item {
+  int demo = 0;        // index into the selected demos
+  int sample = 0;      // index into the demo
+  double offset_s = 0; // wall time from the start of the pass
+  Kind kind = Kind::good;
+};
+
+[[noreturn]] void fail(const std::string& msg, int code = 2) {
+  std::fprintf(stderr, "motionflow replay: error: %s\n", msg.c_str());
+  throw CommandExit{code};
+}
+
+std::string dds_topic_name(const std::string& v) {
+  if (v.rfind("rt/", 0) == 0) return v;
+  char buf[512];
+  const mfd::Result r = mfd::ros_topic_to_dds(v.c_str(), buf, sizeof buf);
+  if (!r.ok()) fail("--topic '" + v + "': " + r.message());
+  return buf;
+}
+
+// Sleeps until monotonic time t_ns (absolute); false if a signal asked us to stop.
+bool sleep_until(std::int64_t t_ns) {
+  timespec ts;
+  ts.tv_sec = static_cast<time_t>(t_ns / 1000000000LL);
+  ts.tv_nsec = static_cast<long>(t_ns % 1000000000LL);
+  while (!g_replay_stop) {
+    const int rc = clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr);
+    if (rc == 0) return true;
+    if (rc != EINTR) return true;
+  }
+  return false;
+}
+
+void stamp_text(const mfd::msg::Time& t, char* buf, std::size_t n) {
+  std::snprintf(buf, n, "%d.%09u", t.sec, t.nanosec);
+}
+
+void run(const ReplayArgs& a) {
+  if (!(a.speed > 0) || !std::isfinite(a.speed)) fail("--speed must be positive");
+  if (a.all && !a.demos.empty()) fail("--all and --demo exclude each other");
+  ReadOptions ro;
+  ro.require_robot = false;
+  DemoSet set;
+  try {
+    set = read_demos_csv(a.csv, ro);
+  } catch (const std::exception& e) {
+    fail(e.what());
+  }
+  std::vector<const Demo*> sel;
+  if (a.demos.empty()) {
+    for (const Demo& d : set.demos) sel.push_back(&d);
+  } else {
+    for (const std::string& id : a.demos) {
+      const Demo* found = nullptr;
+      for (const Demo& d : set.demos)
+        if (d.id == id) found = &d;
+      if (!found) fail("no demo '" + id + "' in " + a.csv + " (" + std::to_string(set.demos.size()) + " demos there)");
+      sel.push_back(found);
+    }
+  }
+  if (sel.empty()) fail(a.csv + " holds no demos");
+
+  // Schedule of one pass: good samples at their recorded times / speed, a gap between demos.
+  std::vector<Item> items;
+  double base = 0;
+  for (std::size_t d = 0; d < sel.size(); ++d) {
+    const Demo& dm = *sel[d];
+    if (d > 0) base += a.gap_s;
+    for (std::size_t k = 0; k < dm.t.size(); ++k)
+      items.push_back({static_cast<int>(d), static_cast<int>(k), base + (dm.t[k] - dm.t.front()) / a.speed, Kind::good});
+    base = items.back().offset_s;
+  }
+  // Bad samples, spread evenly: bad b goes right after good sample floor((b + 1) G / (N + 1)).
+  const std::size_t good_count = items.size();
+  if (a.inject_bad > 0) {
+    std::vector<Item> mixed;
+    mixed.reserve(items.size() + static_cast<std::size_t>(a.inject_bad));
+    const Kind kinds[3] = {Kind::nan, Kind::backwards, Kind::malformed};
+    int b = 0;
+    for (std::size_t i = 0; i < items.size(); ++i) {
+      mixed.push_back(items[i]);
+      while (b < a.inject_bad &&
+             static_cast<std::size_t>((static_cast<double>(b + 1) * static_cast<double>(good_count)) /
+                                      static_cast<double>(a.inject_bad + 1)) <= i) {
+        Item bad = items[i];
+        bad.kind = kinds[b % 3];
+        mixed.push_back(bad);
+        ++b;
+      }
+    }
+    items.swap(mixed);
+  }
+
+  // DDS.
+  std::string cfg;
+  if (a.loopback) {
+    if (const mfd::Result r = mfd::set_loopback_env(a.domain); !r.ok()) fail(r.message());
+    cfg = mfd::loopback_config(a.domain);
+  }
+  const std::string topic = dds_topic_name(a.topic);
+  mfd::Participant p(a.domain, a.loopback ? cfg.c_str() : nullptr);
+  if (!p) fail(std::string("DDS participant (domain ") + std::to_string(a.domain) + "): " + p.status().message(), 3);
+  mfd::Writer<mfd::msg::PointStamped> w(p, topic.c_str(), mfd::hand_qos());
+  if (!w) fail("writer on '" + topic + "': " + w.status().message(), 3);
+
+  std::FILE* log = nullptr;
+  if (!a.log.empty()) {
+    log = std::fopen(a.log.c_str(), "w");
+    if (!log) fail("cannot write --log " + a.log + ": " + std::strerror(errno));
+    std::setvbuf(log, nullptr, _IOLBF, 0);
+    std::fprintf(log, "pass,kind,demo,label,index,stamp,x,y,z\n");
+  }
+
+  struct sigaction sa;
+  std::memset(&sa, 0, sizeof sa);
+  sa.sa_handler = on_replay_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+
+  if (a.wait_s > 0) {
+    const mfd::Result r = w.wait_for_readers(1, static_cast<std::int64_t>(a.wait_s * 1e9));
+    if (!r.ok())
+      std::fprintf(stderr, "motionflow replay: warning: no reader on '%s' within %.1f s; publishing anyway\n",
+                   topic.c_str(), a.wait_s);
+    else if (a.settle_s > 0)  // the reader may learn of this writer a little after we learnt of it
+      sleep_until(mf::port::monotonic_ns() + static_cast<std::int64_t>(a.settle_s * 1e9));
+  }
+  std::printf("motionflow replay: publishing %zu demos (%zu samples per pass) on '%s', domain %d, speed %g\n",
+              sel.size(), good_count, topic.c_str(), a.domain, a.speed);
+  std::fflush(stdout);
+
+  mfd::PointStampedBuffer buf;
+  std::size_t sent[4] = {0, 0, 0, 0};
+  std::size_t write_errors = 0;
+  double last_good = std::numeric_limits<double>::quiet_NaN();
+  const std::int64_t t_begin = mf::port::monotonic_ns();
+  int pass = 0;
+  for (; !g_replay_stop; ++pass) {
+    const std::int64_t t0 = mf::port::monotonic_ns();
+    int demo_seen = -1;
+    for (const Item& it : items) {
+      if (pass > 0 && it.kind != Kind::good) continue;  // bad samples in the first pass only
+      if (!sleep_until(t0 + static_cast<std::int64_t>(it.offset_s * 1e9))) break;
+      const Demo& dm = *sel[static_cast<std::size_t>(it.demo)];
+      const Eigen::Vector3d& h = dm.h[static_cast<std::size_t>(it.sample)];
+      if (a.verbose && it.demo != demo_seen) {
+        std::printf("motionflow replay: demo %s (%s), %zu samples\n", dm.id.c_str(), dm.label.c_str(), dm.t.size());
+        std::fflush(stdout);
+      }
+      demo_seen = it.demo;
+      const double now = mf::port::realtime_s();
+      double stamp = now;
+      if (it.kind == Kind::backwards) stamp = (std::isfinite(last_good) ? last_good : now) - 0.05;
+      if (const mfd::Result r = buf.fill(stamp, h.x(), h.y(), h.z(), a.frame_id.c_str()); !r.ok())
+        fail(std::string("sample: ") + r.message());
+      mfd::msg::PointStamped m = buf.msg();
+      if (it.kind == Kind::nan) m.point.y = std::numeric_limits<double>::quiet_NaN();
+      if (it.kind == Kind::malformed) m.header.stamp.nanosec = 1500000000u;  // not a valid ROS 2 time
+      if (!w.write(m).ok()) ++write_errors;
+      if (it.kind == Kind::good) last_good = stamp;
+      ++sent[static_cast<int>(it.kind)];
+      if (log) {
+        char st[48];
+        stamp_text(m.header.stamp, st, sizeof st);
+        std::fprintf(log, "%d,%s,%s,%s,%d,%s,%.9g,%.9g,%.9g\n", pass, kind_name(it.kind), dm.id.c_str(),
+                     dm.label.c_str(), it.sample, st, m.point.x, m.point.y, m.point.z);
+      }
+    }
+    if (!a.loop) break;
+    if (!sleep_until(mf::port::monotonic_ns() + static_cast<std::int64_t>(a.gap_s * 1e9))) break;
+  }
+  if (log) std::fclose(log);
+  const double secs = static_cast<double>(mf::port::monotonic_ns() - t_begin) * 1e-9;
+  const std::size_t bad = sent[1] + sent[2] + sent[3];
+  std::printf("motionflow replay: sent %zu samples (%zu good, %zu bad: %zu nan, %zu backwards, %zu malformed) from "
+              "%zu demos in %d pass%s, %.2f s, on '%s' (domain %d)%s%s\n",
+              sent[0] + bad, sent[0], bad, sent[1], sent[2], sent[3], sel.size(), pass + (a.loop ? 0 : 1),
+              pass + (a.loop ? 0 : 1) == 1 ? "" : "es", secs, topic.c_str(), a.domain,
+              g_replay_stop ? ", stopped by a signal" : "",
+              write_errors ? (", " + std::to_string(write_errors) + " write errors").c_str() : "");
+  std::fflush(stdout);
+}
+
+}  // namespace
+
+void register_replay_command(CLI::App& app) {
+  auto a = std::make_shared<ReplayArgs>();
+  CLI::App* sub = app.add_subcommand(
+      "replay",
+      "Publish the human hand of demonstrations (demonstrations CSV) as geometry_msgs/PointStamped over DDS at "
+      "their recorded rate, stamped with the wall clock: a motion-capture stand-in for motionflow-node "
+      "(docs/node.md)");
+  sub->add_option("demos", a->csv, "demonstrations CSV")->required()->type_name("DEMOS.csv");
+  sub->add_option("--demo", a->demos, "demo id to play (repeatable, played in the given order; default: all)")
+      ->type_name("ID");
+  sub->add_flag("--all", a->all, "play every demo of the file in file order (the default)");
+  sub->add_option("--speed", a->speed, "play X times faster than recorded")->capture_default_str()->type_name("X");
+  sub->add_flag("--loop", a->loop, "start again after the last demo, until SIGINT");
+  sub->add_option("--domain", a->domain, "DDS domain id")->capture_default_str()->check(CLI::Range(0, mfd::kMaxDomainId));
+  sub->add_option("--topic", a->topic, "DDS topic (rt/...) or ROS 2 topic name")->capture_default_str();
+  sub->add_option("--frame-id", a->frame_id, "header.frame_id of the samples")->capture_default_str();
+  sub->add_option("--inject-bad", a->inject_bad,
+                  "also publish N bad samples spread over the first pass, cycling NaN coordinate, time going "
+                  "backwards (50 ms before the previous sample), nanosec >= 1e9")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 1000000));
+  sub->add_option("--gap", a->gap_s, "pause between demos, s (wall time, not scaled by --speed)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 3600.0));
+  sub->add_option("--wait", a->wait_s, "wait up to S s for a matched reader before starting (0 = do not wait)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 3600.0));
+  sub->add_option("--settle", a->settle_s,
+                  "after a reader matched, wait S s more (discovery completes in both directions)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 60.0));
+  sub->add_option("--log", a->log, "write every sent sample to FILE (CSV: pass,kind,demo,label,index,stamp,x,y,z)")
+      ->type_name("FILE");
+  sub->add_flag("--loopback", a->loopback, "force the loopback-only Cyclone DDS configuration");
+  sub->add_flag("-v,--verbose", a->verbose, "print each demo as it starts");
+  sub->callback([a]() { run(*a); });
+}
+
+}  // namespace mf::apps

@@ -1,0 +1,514 @@
+// End to end over a real Cyclone DDS on loopback only: motionflow-node, `motionflow record` and
+// `motionflow replay` as separate processes, one DDS domain per test case (150-159), every
+// process with CYCLONEDDS_URI = the loopback-only configuration of its domain (and --loopback).
+//
+// Waits are on conditions (files the recorder flushes every 100 ms) with generous deadlines, so
+// a loaded 2-core machine only makes the tests slower. Children die with the driver
+// (PR_SET_PDEATHSIG) and are killed at the end of each test case.
+//
+// The demos replayed are chosen by an offline run of the controller's recognizer on the test
+// demos (at the replay speed): for each mode the first demo recognised correctly with a margin,
+// so the tests do not depend on the exact numbers of the fixture model.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "common/demos_csv.hpp"
+#include "e2e_support.hpp"
+#include "motionflow/dds/loopback.hpp"
+#include "motionflow/port/model_file.hpp"
+#include "motionflow/recognizer.hpp"
+
+using namespace mf::e2e;
+
+namespace {
+
+const std::string kSource = MF_SOURCE_DIR;
+const std::string kDemos = kSource + "/fixtures/demos/test.csv";
+
+std::string model_path() {
+  const char* env = std::getenv("MF_NODE_TEST_MODEL");
+  return env && *env ? std::string(env) : kSource + "/fixtures/models/baxter-sbc-double.mfm";
+}
+
+struct Loaded {
+  mf::port::ModelFile file;
+  mf::Model<mf::SbcDouble> model;
+  mf::apps::DemoSet demos;
+};
+
+const Loaded& loaded() {
+  static const std::unique_ptr<Loaded> l = [] {
+    auto x = std::make_unique<Loaded>();
+    std::string err;
+    if (!mf::port::load_model_file<mf::SbcDouble>(model_path(), &x->file, &x->model, &err))
+      throw std::runtime_error(err);
+    mf::apps::ReadOptions ro;
+    ro.require_robot = false;
+    x->demos = mf::apps::read_demos_csv(kDemos, ro);
+    return x;
+  }();
+  return *l;
+}
+
+struct Pick {
+  std::string id, label;
+};
+
+// For each mode, the first test demo that the recognizer labels correctly, with a margin of
+// 0.05 over the runner-up, when played at `speed`.
+std::vector<Pick> pick_demos(double speed) {
+  const Loaded& L = loaded();
+  auto rec = std::make_unique<mf::Recognizer<mf::SbcDouble>>();
+  REQUIRE(rec->bind(L.model) == mf::Status::kOk);
+  std::vector<Pick> out;
+  std::set<std::string> have;
+  for (const mf::apps::Demo& d : L.demos.demos) {
+    if (have.count(d.label)) continue;
+    rec->reset();
+    for (std::size_t k = 0; k < d.t.size(); ++k) {
+      const double x[3] = {d.h[k].x(), d.h[k].y(), d.h[k].z()};
+      rec->push(1.7e9 + (d.t[k] - d.t.front()) / speed, x);
+    }
+    const int b = rec->most_likely();
+    if (b < 0 || d.label != L.model.cluster_label(b)) continue;
+    double second = 0;
+    for (int k = 0; k < rec->clusters(); ++k)
+      if (k != b) second = std::max(second, static_cast<double>(rec->descriptor()[k]));
+    if (static_cast<double>(rec->descriptor()[b]) - second < 0.05) continue;
+    out.push_back({d.id, d.label});
+    have.insert(d.label);
+  }
+  return out;
+}
+
+std::string num(double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%g", v);
+  return b;
+}
+
+struct Sent {
+  std::vector<std::string> stamps;  // good samples, in order
+  std::vector<std::string> demo;    // their demo ids
+  std::vector<std::string> label;
+  std::vector<double> x, y, z;
+  std::size_t bad = 0;
+};
+
+Sent read_sent(const std::string& path) {
+  const Csv c = read_csv(path);
+  Sent s;
+  const int kind = c.col("kind"), demo = c.col("demo"), label = c.col("label"), stamp = c.col("stamp");
+  REQUIRE(kind >= 0);
+  for (const auto& r : c.rows) {
+    if (r[static_cast<std::size_t>(kind)] != "good") {
+      ++s.bad;
+      continue;
+    }
+    s.stamps.push_back(r[static_cast<std::size_t>(stamp)]);
+    s.demo.push_back(r[static_cast<std::size_t>(demo)]);
+    s.label.push_back(r[static_cast<std::size_t>(label)]);
+    s.x.push_back(std::stod(r[6]));
+    s.y.push_back(std::stod(r[7]));
+    s.z.push_back(std::stod(r[8]));
+  }
+  return s;
+}
+
+// One test case's processes: the node and the recorder (started and seen to talk), replays.
+class Session {
+ public:
+  explicit Session(int domain, const std::vector<std::string>& node_args = {}) : domain_(domain) {
+    REQUIRE(mf::dds::set_loopback_env(domain).ok());  // inherited by every child
+    dir_ = std::string(MF_TEST_TMP_DIR) + "/e2e-" + std::to_string(domain);
+    make_clean_dir(dir_);
+    std::vector<std::string> n = {MF_NODE_EXE, "--model", model_path(), "--domain", std::to_string(domain),
+                                  "--loopback", "--verbose"};
+    n.insert(n.end(), node_args.begin(), node_args.end());
+    node_ = std::make_unique<Proc>(n, dir_ + "/node.log");
+    rec_ = std::make_unique<Proc>(std::vector<std::string>{MF_TOOL_EXE, "record", "--out", dir_ + "/rec", "--domain",
+                                                          std::to_string(domain), "--loopback", "--model",
+                                                          model_path()},
+                                  dir_ + "/record.log");
+    REQUIRE(node_->started());
+    REQUIRE(rec_->started());
+    // The recorder has the node's (latched) status: both are up and matched.
+    const bool up = wait_for([this] { return csv_rows(status_csv()) >= 1 || !node_->running(); }, 90);
+    INFO("node log:\n" << node_->log() << "\nrecord log:\n" << rec_->log());
+    REQUIRE(up);
+    REQUIRE(node_->running());
+  }
+  ~Session() = default;
+
+  std::string path(const std::string& name) const { return dir_ + "/" + name; }
+  std::string status_csv() const { return dir_ + "/rec/status.csv"; }
+  std::string intentions_csv() const { return dir_ + "/rec/intentions.csv"; }
+  std::string plans_csv() const { return dir_ + "/rec/plans.csv"; }
+  Proc& node() { return *node_; }
+
+  std::vector<std::string> replay_args(const std::vector<std::string>& extra, const std::string& sent_log) const {
+    std::vector<std::string> a = {MF_TOOL_EXE, "replay", kDemos, "--domain", std::to_string(domain_), "--loopback",
+                                  "--log", sent_log, "--wait", "60", "--settle", "1"};
+    a.insert(a.end(), extra.begin(), extra.end());
+    return a;
+  }
+  /// Runs a replay to its end; its exit code.
+  int replay(const std::vector<std::string>& extra, const std::string& sent_log, double timeout_s = 180) {
+    Proc p(replay_args(extra, sent_log), sent_log + ".out");
+    const int rc = p.wait(timeout_s);
+    INFO("replay output:\n" << p.log());
+    CHECK(rc == 0);
+    return rc;
+  }
+
+  /// The last status row, as fields (empty if none).
+  std::vector<std::string> last_status() const {
+    const Csv c = read_csv(status_csv());
+    return c.rows.empty() ? std::vector<std::string>() : c.rows.back();
+  }
+
+  /// Stops the node (SIGINT: exit 0 with the summary), lets its final status reach the
+  /// recorder, stops the recorder.
+  void finish() {
+    const int node_rc = node_->stop(SIGINT, 60);
+    const std::string nlog = node_->log();
+    INFO("node log:\n" << nlog);
+    CHECK(node_rc == 0);
+    CHECK(nlog.find("cycle times over the run") != std::string::npos);
+    wait_for([this] {
+      const auto s = last_status();
+      return !s.empty() && s.back().find("shutting down") != std::string::npos;
+    }, 10);
+    const int rec_rc = rec_->stop(SIGINT, 30);
+    INFO("record log:\n" << rec_->log());
+    CHECK(rec_rc == 0);
+  }
+
+ private:
+  int domain_;
+  std::string dir_;
+  std::unique_ptr<Proc> node_, rec_;
+};
+
+struct IntentionRow {
+  double recv = 0, stamp = 0;
+  std::uint32_t seq = 0, sample_count = 0;
+  int most_likely = -1;
+  std::string label;
+  std::vector<double> p;
+};
+
+std::map<std::string, IntentionRow> intentions_by_stamp(const std::string& path, std::size_t* rows = nullptr) {
+  const Csv c = read_csv(path);
+  std::map<std::string, IntentionRow> m;
+  const int p0 = c.col("p0");
+  for (const auto& r : c.rows) {
+    IntentionRow x;
+    x.recv = std::stod(r[0]);
+    x.stamp = std::stod(r[1]);
+    x.seq = static_cast<std::uint32_t>(std::stoul(r[2]));
+    x.sample_count = static_cast<std::uint32_t>(std::stoul(r[3]));
+    x.most_likely = std::stoi(r[4]);
+    x.label = r[5];
+    for (std::size_t k = static_cast<std::size_t>(p0); p0 >= 0 && k < r.size(); ++k) x.p.push_back(std::stod(r[k]));
+    m[r[1]] = x;
+  }
+  if (rows) *rows = c.rows.size();
+  return m;
+}
+
+bool all_present(const std::map<std::string, IntentionRow>& m, const std::vector<std::string>& stamps) {
+  for (const std::string& s : stamps)
+    if (!m.count(s)) return false;
+  return true;
+}
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  std::size_t r = static_cast<std::size_t>(std::ceil(q * static_cast<double>(v.size())));
+  if (r < 1) r = 1;
+  return v[std::min(r, v.size()) - 1];
+}
+
+// Plan stamps (one per plan) from plans.csv.
+std::vector<double> plan_stamps(const std::string& path) {
+  const Csv c = read_csv(path);
+  std::vector<double> out;
+  std::string last_plan;
+  const int pc = c.col("plan");
+  for (const auto& r : c.rows) {
+    if (pc < 0 || r[static_cast<std::size_t>(pc)] == last_plan) continue;
+    last_plan = r[static_cast<std::size_t>(pc)];
+    out.push_back(std::stod(r[1]));
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("e2e: an intention for every sample, the demo's mode recognised, a plan within its period", "[e2e]") {
+  const double speed = 2;
+  const std::vector<Pick> picks = pick_demos(speed);
+  REQUIRE(picks.size() >= 2);
+  Session s(150);
+  std::vector<std::string> extra = {"--speed", num(speed), "--gap", "1.5"};
+  for (const Pick& p : picks) {
+    extra.push_back("--demo");
+    extra.push_back(p.id);
+  }
+  const std::string sent_path = s.path("sent.csv");
+  s.replay(extra, sent_path);
+  const Sent sent = read_sent(sent_path);
+  REQUIRE(sent.stamps.size() > 20 * picks.size());
+  REQUIRE(sent.bad == 0);
+
+  // (1) Every sample gets an intention (matched by stamp), and nothing else does.
+  std::map<std::string, IntentionRow> ints;
+  const bool all = wait_for([&] {
+    ints = intentions_by_stamp(s.intentions_csv());
+    return all_present(ints, sent.stamps);
+  }, 60);
+  std::size_t rows = 0;
+  ints = intentions_by_stamp(s.intentions_csv(), &rows);
+  CHECK(all);
+  CHECK(rows == sent.stamps.size());
+  CHECK(ints.size() == sent.stamps.size());
+  // Sequence numbers without gaps: no intention lost.
+  std::vector<std::uint32_t> seqs;
+  for (const auto& kv : ints) seqs.push_back(kv.second.seq);
+  std::sort(seqs.begin(), seqs.end());
+  for (std::size_t i = 0; i < seqs.size(); ++i) CHECK(seqs[i] == i + 1);
+
+  // (2) The most likely cluster at the end of each demo is the demo's mode, and the node's
+  // posterior is the offline recognizer's on the very samples that went over the wire.
+  const Loaded& L = loaded();
+  auto rec = std::make_unique<mf::Recognizer<mf::SbcDouble>>();
+  REQUIRE(rec->bind(L.model) == mf::Status::kOk);
+  std::vector<double> latency_ms;
+  for (const Pick& p : picks) {
+    rec->reset();
+    std::string last;
+    std::size_t first_index = sent.stamps.size(), n = 0;
+    for (std::size_t i = 0; i < sent.stamps.size(); ++i) {
+      if (sent.demo[i] != p.id) continue;
+      if (first_index == sent.stamps.size()) first_index = i;
+      ++n;
+      const double x[3] = {sent.x[i], sent.y[i], sent.z[i]};
+      rec->push(ints.count(sent.stamps[i]) ? ints[sent.stamps[i]].stamp : std::stod(sent.stamps[i]), x);
+      last = sent.stamps[i];
+    }
+    REQUIRE(ints.count(last));
+    const IntentionRow& end = ints[last];
+    INFO("demo " << p.id);
+    CHECK(end.label == p.label);
+    CHECK(end.sample_count == n);
+    CHECK(ints[sent.stamps[first_index]].sample_count == 1);  // a new motion per demo (gap > hold)
+    REQUIRE(end.p.size() == static_cast<std::size_t>(rec->clusters()));
+    for (int k = 0; k < rec->clusters(); ++k) CHECK(end.p[static_cast<std::size_t>(k)] == Approx(rec->descriptor()[k]).margin(2e-6));
+  }
+  for (const auto& kv : ints) latency_ms.push_back((kv.second.recv - kv.second.stamp) * 1e3);
+
+  // (3) A plan arrives within replan period (2 s) + 1 s slack of each motion's start.
+  const std::vector<double> plans = plan_stamps(s.plans_csv());
+  CHECK(!plans.empty());
+  for (const Pick& p : picks) {
+    double first = 0;
+    for (std::size_t i = 0; i < sent.stamps.size(); ++i)
+      if (sent.demo[i] == p.id) {
+        first = std::stod(sent.stamps[i]);
+        break;
+      }
+    const bool planned = std::any_of(plans.begin(), plans.end(), [&](double t) { return t >= first && t <= first + 3.0; });
+    INFO("demo " << p.id << " starts at " << num(first));
+    CHECK(planned);
+  }
+  const std::vector<std::string> st = s.last_status();
+  REQUIRE(st.size() > 7);
+  CHECK(st[6] == "0");  // rejected
+  std::printf("e2e latency hand sample -> intention over %zu samples (speed %g): median %.3f ms, p99 %.3f ms, "
+              "max %.3f ms\n",
+              latency_ms.size(), speed, quantile(latency_ms, 0.5), quantile(latency_ms, 0.99),
+              quantile(latency_ms, 1.0));
+  s.finish();
+}
+
+TEST_CASE("e2e: a replay killed mid-demo and started again is picked up", "[e2e]") {
+  const std::vector<Pick> picks = pick_demos(2);
+  REQUIRE(picks.size() >= 2);
+  Session s(151);
+  // First publisher: plays a demo over and over; killed (SIGKILL) once the node is busy with it.
+  const std::string sent_a = s.path("sent-a.csv");
+  {
+    Proc a(s.replay_args({"--speed", "2", "--loop", "--gap", "0.2", "--demo", picks[0].id}, sent_a), sent_a + ".out");
+    const bool busy = wait_for([&] { return csv_rows(s.intentions_csv()) >= 15 || !a.running(); }, 90);
+    INFO("replay output:\n" << a.log());
+    REQUIRE(busy);
+    REQUIRE(a.running());
+    a.signal(SIGKILL);
+    CHECK(a.wait(30) == 128 + SIGKILL);
+  }
+  // The node notices the silence: HOLDING in its status.
+  const bool holding = wait_for([&] {
+    const auto st = s.last_status();
+    return st.size() > 3 && st[3] == "HOLDING";
+  }, 30);
+  CHECK(holding);
+  // Second publisher (a new process, a new DDS participant and writer), another mode.
+  const std::string sent_b = s.path("sent-b.csv");
+  s.replay({"--speed", "2", "--demo", picks[1].id}, sent_b);
+  const Sent a = read_sent(sent_a), b = read_sent(sent_b);
+  REQUIRE(!b.stamps.empty());
+  std::map<std::string, IntentionRow> ints;
+  const bool resumed = wait_for([&] {
+    ints = intentions_by_stamp(s.intentions_csv());
+    return all_present(ints, b.stamps);
+  }, 60);
+  CHECK(resumed);
+  CHECK(all_present(ints, a.stamps));
+  // A killed replay may have sent one sample it had no time to log.
+  CHECK(ints.size() >= a.stamps.size() + b.stamps.size());
+  CHECK(ints.size() <= a.stamps.size() + b.stamps.size() + 1);
+  REQUIRE(ints.count(b.stamps.front()));
+  CHECK(ints[b.stamps.front()].sample_count == 1);  // after the hold: a new motion
+  CHECK(ints[b.stamps.back()].label == picks[1].label);
+  const auto st = s.last_status();
+  REQUIRE(st.size() > 7);
+  CHECK(st[6] == "0");
+  s.finish();
+}
+
+TEST_CASE("e2e: bad samples over the wire are rejected and counted - intentions still match", "[e2e]") {
+  const std::vector<Pick> picks = pick_demos(2);
+  REQUIRE(!picks.empty());
+  Session s(152);
+  const int n_bad = 6;
+  const std::string sent_path = s.path("sent.csv");
+  s.replay({"--speed", "2", "--inject-bad", std::to_string(n_bad), "--demo", picks[0].id}, sent_path);
+  const Sent sent = read_sent(sent_path);
+  CHECK(sent.bad == static_cast<std::size_t>(n_bad));
+  std::map<std::string, IntentionRow> ints;
+  const bool all = wait_for([&] {
+    ints = intentions_by_stamp(s.intentions_csv());
+    return all_present(ints, sent.stamps);
+  }, 60);
+  CHECK(all);
+  CHECK(ints.size() == sent.stamps.size());
+  // The node's status (1 Hz and on state changes) reports the rejections, per reason in its
+  // message, once it has received everything that was sent.
+  const std::size_t sent_total = sent.stamps.size() + static_cast<std::size_t>(n_bad);
+  std::vector<std::string> st;
+  const bool counted = wait_for([&] {
+    st = s.last_status();
+    return st.size() > 20 && std::stoull(st[5]) >= sent_total;
+  }, 30);
+  REQUIRE(counted);
+  CHECK(std::stoull(st[5]) == sent_total);  // received
+  CHECK(std::stoull(st[6]) == static_cast<unsigned long long>(n_bad));
+  INFO("status message: " << st[20]);
+  CHECK(st[20].find("non_finite=2") != std::string::npos);
+  CHECK(st[20].find("backwards=2") != std::string::npos);
+  CHECK(st[20].find("malformed=2") != std::string::npos);
+  CHECK(ints[sent.stamps.back()].label == picks[0].label);
+  s.finish();
+}
+
+TEST_CASE("e2e: boot failures give one clear line and exit code 2 - --duration ends cleanly", "[e2e]") {
+  REQUIRE(mf::dds::set_loopback_env(153).ok());
+  const std::string dir = std::string(MF_TEST_TMP_DIR) + "/e2e-153";
+  make_clean_dir(dir);
+  {
+    Proc p({MF_NODE_EXE, "--model", dir + "/missing.mfm", "--domain", "153", "--loopback"}, dir + "/missing.log");
+    CHECK(p.wait(60) == 2);
+    const std::string log = p.log();
+    CHECK(log.find("missing.mfm") != std::string::npos);
+    CHECK(std::count(log.begin(), log.end(), '\n') == 1);
+  }
+  // A truncated and a corrupted copy of the model.
+  {
+    std::ifstream in(model_path(), std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    REQUIRE(bytes.size() > 100000);
+    std::ofstream(dir + "/truncated.mfm", std::ios::binary).write(bytes.data(), 4096);
+    bytes[bytes.size() / 2] = static_cast<char>(bytes[bytes.size() / 2] ^ 0x5a);
+    std::ofstream(dir + "/corrupt.mfm", std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  }
+  for (const char* name : {"truncated.mfm", "corrupt.mfm"}) {
+    Proc p({MF_NODE_EXE, "--model", dir + "/" + name, "--domain", "153", "--loopback"}, dir + "/" + name + ".log");
+    CHECK(p.wait(60) == 2);
+    const std::string log = p.log();
+    INFO(log);
+    CHECK(log.find(name) != std::string::npos);
+    CHECK(log.find("kModel") != std::string::npos);
+    CHECK(std::count(log.begin(), log.end(), '\n') == 1);
+  }
+  {
+    Proc p({MF_NODE_EXE, "--model", model_path(), "--queue", "0"}, dir + "/badarg.log");
+    const int rc = p.wait(60);
+    CHECK(rc != 0);
+    CHECK(rc != -1);
+  }
+  {
+    Proc p({MF_NODE_EXE, "--model", model_path(), "--domain", "153", "--loopback", "--duration", "1"},
+           dir + "/duration.log");
+    CHECK(p.wait(90) == 0);
+    const std::string log = p.log();
+    INFO(log);
+    CHECK(log.find("ready") != std::string::npos);
+    CHECK(log.find("cycle times over the run") != std::string::npos);
+  }
+}
+
+// Not run by ctest: `test_e2e "[measure]"` (MF_E2E_SPEED, default 1; MF_E2E_NODE_ARGS, e.g.
+// "--rt-priority 10 --lock-memory"). Replays all 40 test demos and prints the hand sample ->
+// intention latency and the node's cycle times.
+TEST_CASE("e2e measure: latency over all test demos", "[.][measure]") {
+  const char* sp = std::getenv("MF_E2E_SPEED");
+  const double speed = sp && *sp ? std::atof(sp) : 1.0;
+  std::vector<std::string> node_args;  // MF_E2E_NODE_ARGS: extra node arguments, space separated
+  if (const char* na = std::getenv("MF_E2E_NODE_ARGS")) {
+    std::istringstream is(na);
+    for (std::string w; is >> w;) node_args.push_back(w);
+  }
+  Session s(159, node_args);
+  const std::string sent_path = s.path("sent.csv");
+  s.replay({"--speed", num(speed), "--gap", "1.5"}, sent_path, 1200);
+  const Sent sent = read_sent(sent_path);
+  std::map<std::string, IntentionRow> ints;
+  CHECK(wait_for([&] {
+    ints = intentions_by_stamp(s.intentions_csv());
+    return all_present(ints, sent.stamps);
+  }, 60));
+  std::vector<double> lat;
+  std::size_t correct = 0, demos = 0;
+  for (std::size_t i = 0; i < sent.stamps.size(); ++i) {
+    const auto it = ints.find(sent.stamps[i]);
+    if (it == ints.end()) continue;
+    lat.push_back((it->second.recv - it->second.stamp) * 1e3);
+    if (i + 1 == sent.stamps.size() || sent.demo[i + 1] != sent.demo[i]) {
+      ++demos;
+      if (it->second.label == sent.label[i]) ++correct;
+    }
+  }
+  std::printf("measure: %zu samples of %zu demos at speed %g: %zu intentions; latency hand sample -> intention "
+              "median %.3f ms, p90 %.3f ms, p99 %.3f ms, max %.3f ms; final label correct %zu/%zu\n",
+              sent.stamps.size(), demos, speed, ints.size(), quantile(lat, 0.5), quantile(lat, 0.9),
+              quantile(lat, 0.99), quantile(lat, 1.0), correct, demos);
+  const std::vector<double> plans = plan_stamps(s.plans_csv());
+  std::printf("measure: %zu plans\n", plans.size());
+  s.finish();
+  const std::string log = s.node().log();
+  const std::size_t at = log.find("motionflow-node: summary");
+  std::printf("%s\n", at == std::string::npos ? log.c_str() : log.substr(at).c_str());
+}
