@@ -96,3 +96,54 @@ TEST_CASE("FK/IK round trips on random reachable targets", "[kinematics][ik]") {
     CHECK(ok >= 95);
   }
 }
+
+#include "motionflow/kinematics.hpp"
+
+TEST_CASE("the position Jacobian matches finite differences of the forward kinematics", "[kinematics]") {
+  for (const char* name : {"baxter", "manipulator-x"}) {
+    const auto r = mf::apps::bundled_robot(name);
+    std::vector<std::uint32_t> types;
+    std::vector<double> data;
+    for (const auto& f : r.chain) {
+      types.push_back(static_cast<std::uint32_t>(f.type));
+      double v[mf::format::kChainStride] = {};
+      for (int i = 0; i < 9; ++i) v[mf::format::kChainR + i] = f.R(i / 3, i % 3);
+      for (int i = 0; i < 3; ++i) v[mf::format::kChainP + i] = f.p(i);
+      for (int i = 0; i < 3; ++i) v[mf::format::kChainAxis + i] = f.axis(i);
+      v[mf::format::kChainLower] = f.lower;
+      v[mf::format::kChainUpper] = f.upper;
+      data.insert(data.end(), v, v + mf::format::kChainStride);
+    }
+    using Ch = mf::Chain<double, 7, 16>;
+    Ch ch;
+    const int pts[4] = {r.points[0], r.points[1], r.points[2], r.points[3]};
+    REQUIRE(ch.bind(types.data(), data.data(), static_cast<int>(r.chain.size()), pts) == mf::Status::kOk);
+    std::mt19937 rng(17);
+    std::uniform_real_distribution<double> u(-1.2, 1.2);
+    mf::FramePose<double> fr[16], fr2[16];
+    double worst = 0;
+    for (int k = 0; k < 50; ++k) {
+      Ch::JointVec q;
+      for (int j = 0; j < 7; ++j) q[j] = u(rng);
+      ch.forward(q, fr);
+      for (int a = 0; a < 4; ++a) {
+        const int e = ch.point_frame(a);
+        Ch::Jacobian J;
+        ch.position_jacobian(fr, e, J);
+        for (int j = 0; j < 7; ++j) {
+          Ch::JointVec qp = q, qm = q;
+          const double h = 1e-6;
+          qp[j] += h;
+          qm[j] -= h;
+          ch.forward(qp, fr2);
+          const Vector3d pp = fr2[e].p;
+          ch.forward(qm, fr2);
+          const Vector3d fd = (pp - fr2[e].p) / (2 * h);
+          worst = std::max(worst, (fd - J.col(j)).norm());
+        }
+      }
+    }
+    INFO(name << ": worst |J - finite difference| = " << worst);
+    CHECK(worst < 1e-7);
+  }
+}
