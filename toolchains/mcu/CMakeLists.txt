@@ -1,0 +1,65 @@
+# Cortex-M7 image for QEMU's mps2-an500 board (configured with toolchains/cortex-m7.cmake).
+#
+#   mf_mcu_demo.elf             startup.c + mcu_main.cpp + motionflow::core, semihosting stdio
+#   mf_mcu_exit_status_check.elf   exits 3 on purpose (guards the test harness, see below)
+#
+# Tests (ctest in the build dir):
+#   mcu_demo                    runs mf_mcu_demo.elf under qemu-system-arm; passes on exit 0
+#   mcu_exit_status_propagates  passes only if QEMU exits with exactly the image's status 3
+if(NOT MF_BARE_METAL)
+  message(FATAL_ERROR "toolchains/mcu is only for the bare-metal (Cortex-M7) build")
+endif()
+
+set(MF_MCU_LINKER_SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/mps2_an500.ld)
+set(MF_MCU_QEMU_TIMEOUT 60 CACHE STRING "Seconds before a hung QEMU run fails its test")
+
+# Reset handler + vector table; shared by both images.
+add_library(mf_mcu_startup OBJECT startup.c)
+target_compile_options(mf_mcu_startup PRIVATE -Wall -Wextra)
+
+# Semihosting (librdimon) instead of nosys stubs; our own startup instead of rdimon-crt0.
+function(mf_mcu_image name)
+  add_executable(${name} ${ARGN} $<TARGET_OBJECTS:mf_mcu_startup>)
+  set_target_properties(${name} PROPERTIES SUFFIX ".elf" LINK_DEPENDS ${MF_MCU_LINKER_SCRIPT})
+  target_link_options(${name} PRIVATE
+    --specs=rdimon.specs -nostartfiles
+    -T${MF_MCU_LINKER_SCRIPT}
+    -Wl,-Map=$<TARGET_FILE_DIR:${name}>/${name}.map
+    -Wl,--print-memory-usage)
+endfunction()
+
+mf_mcu_image(mf_mcu_demo mcu_main.cpp)
+target_link_libraries(mf_mcu_demo PRIVATE motionflow::core)
+target_compile_options(mf_mcu_demo PRIVATE ${MF_WARNINGS})
+if(MF_WERROR)
+  target_compile_options(mf_mcu_demo PRIVATE -Werror)
+endif()
+
+mf_mcu_image(mf_mcu_exit_status_check exit_status_check.c)
+
+# Image size (Berkeley format: text = code + rodata + vectors, data, bss) after every link.
+get_filename_component(_mf_cc_dir ${CMAKE_CXX_COMPILER} DIRECTORY)
+find_program(MF_ARM_SIZE NAMES arm-none-eabi-size HINTS ${_mf_cc_dir} REQUIRED)
+add_custom_command(TARGET mf_mcu_demo POST_BUILD
+  COMMAND ${MF_ARM_SIZE} $<TARGET_FILE:mf_mcu_demo>
+  VERBATIM)
+
+# ---- tests under qemu-system-arm -------------------------------------------------------------
+find_program(MF_QEMU_SYSTEM_ARM qemu-system-arm)
+if(NOT MF_QEMU_SYSTEM_ARM)
+  message(WARNING "qemu-system-arm not found: the Cortex-M7 image is built but not run (install it with toolchains/setup.sh)")
+  return()
+endif()
+
+# (The top-level CMakeLists calls enable_testing() before adding this directory.)
+set(MF_MCU_QEMU ${MF_QEMU_SYSTEM_ARM} -M mps2-an500 -nographic -monitor none -serial none
+    -semihosting-config enable=on,target=native)
+
+add_test(NAME mcu_demo COMMAND ${MF_MCU_QEMU} -kernel $<TARGET_FILE:mf_mcu_demo>)
+# Pass/fail is the exit status alone (a PASS_REGULAR_EXPRESSION would make ctest ignore it).
+set_tests_properties(mcu_demo PROPERTIES TIMEOUT ${MF_MCU_QEMU_TIMEOUT})
+
+add_test(NAME mcu_exit_status_propagates
+  COMMAND sh -c "\"$0\" \"$@\"; rc=$?; echo \"qemu exit status: $rc (expected 3)\"; test $rc -eq 3"
+          ${MF_MCU_QEMU} -kernel $<TARGET_FILE:mf_mcu_exit_status_check>)
+set_tests_properties(mcu_exit_status_propagates PROPERTIES TIMEOUT ${MF_MCU_QEMU_TIMEOUT})
