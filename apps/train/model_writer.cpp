@@ -84,7 +84,7 @@ class Writer {
     // Layout: header, table, then payload shifted so every section offset is 64-aligned.
     const std::uint64_t table_end = format::kHeaderSize + sections_.size() * format::kEntrySize;
     const std::uint64_t base = (table_end + format::kAlign - 1) / format::kAlign * format::kAlign;
-    std::vector<unsigned char> out(base, 0);
+    std::vector<unsigned char> out(static_cast<std::size_t>(base), 0);
     std::memcpy(out.data(), format::kMagic, 8);
     auto put32 = [&](std::size_t off, std::uint32_t v) {
       for (int i = 0; i < 4; ++i) out[off + static_cast<std::size_t>(i)] = static_cast<unsigned char>(v >> (8 * i));

@@ -28,7 +28,19 @@ function(mf_mcu_image name)
     -Wl,--print-memory-usage)
 endfunction()
 
+# The model and demo samples linked into the image (generated from fixtures/).
+set(MF_MCU_MODEL ${PROJECT_SOURCE_DIR}/fixtures/models/mcu-float.mfm)
+set(MF_MCU_DEMOS ${PROJECT_SOURCE_DIR}/fixtures/demos/test.csv)
+set(MF_MCU_DATA ${CMAKE_CURRENT_BINARY_DIR}/gen/mcu_data.hpp)
+add_custom_command(OUTPUT ${MF_MCU_DATA}
+  COMMAND ${CMAKE_COMMAND} -DMODEL=${MF_MCU_MODEL} -DDEMOS=${MF_MCU_DEMOS} -DOUT=${MF_MCU_DATA}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_data.cmake
+  DEPENDS ${MF_MCU_MODEL} ${MF_MCU_DEMOS} ${CMAKE_CURRENT_SOURCE_DIR}/embed_data.cmake)
+add_custom_target(mf_mcu_data DEPENDS ${MF_MCU_DATA})
+
 mf_mcu_image(mf_mcu_demo mcu_main.cpp)
+add_dependencies(mf_mcu_demo mf_mcu_data)
+target_include_directories(mf_mcu_demo PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/gen)
 target_link_libraries(mf_mcu_demo PRIVATE motionflow::core)
 target_compile_options(mf_mcu_demo PRIVATE ${MF_WARNINGS})
 if(MF_WERROR)
