@@ -17,6 +17,18 @@ Capacities preset_capacities(const std::string& name) {
   throw ModelError("unknown preset '" + name + "' (expected sbc or mcu)");
 }
 
+void pack_chain_frame(const ChainFrame& f, double* v) {
+  using namespace format;
+  for (int i = 0; i < kChainStride; ++i) v[i] = 0.0;
+  for (int i = 0; i < 9; ++i) v[kChainR + i] = f.R(i / 3, i % 3);
+  for (int i = 0; i < 3; ++i) v[kChainP + i] = f.p(i);
+  for (int i = 0; i < 3; ++i) v[kChainAxis + i] = f.axis(i);
+  v[kChainLower] = f.lower;
+  v[kChainUpper] = f.upper;
+  v[kChainRest] = f.rest;
+  v[kChainGain] = f.gain;
+}
+
 GpData fit_gp(const Eigen::MatrixXd& X, const Eigen::MatrixXd& Y, double len, double sf2, double sw2) {
   const Eigen::Index n = X.rows();
   Eigen::MatrixXd K(n, n);
@@ -322,14 +334,8 @@ std::vector<unsigned char> serialize_model(const TrainedModel& m, const Capaciti
     for (int f = 0; f < NF; ++f) {
       ChainFrame fr;
       if (f < static_cast<int>(m.chain.size())) fr = m.chain[static_cast<std::size_t>(f)];
-      double v[kChainStride] = {};
-      for (int i = 0; i < 9; ++i) v[kChainR + i] = fr.R(i / 3, i % 3);
-      for (int i = 0; i < 3; ++i) v[kChainP + i] = fr.p(i);
-      for (int i = 0; i < 3; ++i) v[kChainAxis + i] = fr.axis(i);
-      v[kChainLower] = fr.lower;
-      v[kChainUpper] = fr.upper;
-      v[kChainRest] = fr.rest;
-      v[kChainGain] = fr.gain;
+      double v[kChainStride];
+      pack_chain_frame(fr, v);
       for (double x : v) wr.scalar(x);
     }
     wr.end();

@@ -69,6 +69,9 @@ struct ChainFrame {
   double lower = 0, upper = 0, rest = 0, gain = 0;
 };
 
+/// The model file's kChainStride values of one frame (rotation, translation, axis, limits, rest, gain).
+void pack_chain_frame(const ChainFrame& f, double* out);
+
 struct TrainedModel {
   // Recognition.
   double rate = 10.0;

@@ -30,24 +30,11 @@ void pack_chain(const RobotDescription& r, std::vector<std::uint32_t>& types, st
   data.clear();
   for (const ChainFrame& f : r.chain) {
     types.push_back(static_cast<std::uint32_t>(f.type));
-    double v[format::kChainStride] = {};
-    for (int i = 0; i < 9; ++i) v[format::kChainR + i] = f.R(i / 3, i % 3);
-    for (int i = 0; i < 3; ++i) v[format::kChainP + i] = f.p(i);
-    for (int i = 0; i < 3; ++i) v[format::kChainAxis + i] = f.axis(i);
-    v[format::kChainLower] = f.lower;
-    v[format::kChainUpper] = f.upper;
-    v[format::kChainRest] = f.rest;
-    v[format::kChainGain] = f.gain;
+    double v[format::kChainStride];
+    pack_chain_frame(f, v);
     data.insert(data.end(), v, v + format::kChainStride);
   }
 }
-
-struct DeskArmImpl {
-  std::vector<std::uint32_t> types;
-  std::vector<double> data;
-  DeskChain chain;
-  std::vector<mf::FramePose<double>> frames = std::vector<mf::FramePose<double>>(kDeskF);
-};
 
 }  // namespace
 

@@ -106,12 +106,8 @@ TEST_CASE("the position Jacobian matches finite differences of the forward kinem
     std::vector<double> data;
     for (const auto& f : r.chain) {
       types.push_back(static_cast<std::uint32_t>(f.type));
-      double v[mf::format::kChainStride] = {};
-      for (int i = 0; i < 9; ++i) v[mf::format::kChainR + i] = f.R(i / 3, i % 3);
-      for (int i = 0; i < 3; ++i) v[mf::format::kChainP + i] = f.p(i);
-      for (int i = 0; i < 3; ++i) v[mf::format::kChainAxis + i] = f.axis(i);
-      v[mf::format::kChainLower] = f.lower;
-      v[mf::format::kChainUpper] = f.upper;
+      double v[mf::format::kChainStride];
+      mf::apps::pack_chain_frame(f, v);
       data.insert(data.end(), v, v + mf::format::kChainStride);
     }
     using Ch = mf::Chain<double, 7, 16>;
