@@ -182,6 +182,13 @@ EvalSummary run_eval(const EvalOptions& opt) {
   std::map<double, int> correct;
   std::map<std::pair<std::string, double>, int> correct_by;  // per variant (ablation table)
   std::vector<double> plan_ms;
+  // Diagnostics (ablation table): where the default's error comes from. `iaal_prior_mean`: the
+  // plan's prior mean path before GRP sampling and reward weighting; `label_mean_oracle`: the
+  // mean normalised-time robot path of the training demos with the test demo's label (a
+  // recogniser that is always right and a prior without per-demo weights).
+  std::map<std::string, std::vector<const Demo*>> train_by_label;
+  for (const Demo& d : train.demos)
+    if (!d.label.empty()) train_by_label[d.label].push_back(&d);
   // Predictions kept for the plots: demo index -> method -> path (ratio 0.6 or the middle one).
   const double plot_ratio = opt.ratios[opt.ratios.size() / 2];
   std::map<std::size_t, std::map<std::string, Eigen::MatrixXd>> kept;
@@ -204,6 +211,26 @@ EvalSummary run_eval(const EvalOptions& opt) {
             rms_csv << line;
             rms[{v.name, r}].push_back(e);
             plan_ms.push_back(p.plan_ms);
+            if (v.name == "iaal" && opt.ablation) {
+              const Plan<Iaal::Cfg>& pl = pred.last_plan();
+              Eigen::MatrixXd prior(NT, 3);
+              for (int k = 0; k < NT; ++k)
+                prior.row(k) = pred.to_data(Eigen::Vector3d(pl.prior_ee[k][0], pl.prior_ee[k][1], pl.prior_ee[k][2])).transpose();
+              const double ep = path_rms(prior, target);
+              std::snprintf(line, sizeof line, "iaal_prior_mean,%.2f,%s,%s,%.6f\n", r, d.id.c_str(), d.label.c_str(), ep);
+              abl_csv << line;
+              rms[{"iaal_prior_mean", r}].push_back(ep);
+              const auto it = train_by_label.find(d.label);
+              if (it != train_by_label.end()) {
+                Eigen::MatrixXd mean = Eigen::MatrixXd::Zero(NT, 3);
+                for (const Demo* td : it->second) mean += robot_target(*td, NT);
+                mean /= static_cast<double>(it->second.size());
+                const double eo = path_rms(mean, target);
+                std::snprintf(line, sizeof line, "label_mean_oracle,%.2f,%s,%s,%.6f\n", r, d.id.c_str(), d.label.c_str(), eo);
+                abl_csv << line;
+                rms[{"label_mean_oracle", r}].push_back(eo);
+              }
+            }
             if (v.name == "iaal") {
               const char* cl = pred.model().cluster_label(p.cluster);
               std::snprintf(line, sizeof line, "%.2f,%s,%s,%d,%s,%.6f\n", r, d.id.c_str(), d.label.c_str(), p.cluster, cl,
@@ -260,6 +287,13 @@ EvalSummary run_eval(const EvalOptions& opt) {
     print_table({"iaal", "ours+no_rest_gate", "ours+full_window", "ours+paper_weights", "ours+paper_prior", "ours+paper_tau",
                  "iaal_paper"},
                 "Ablation: the project's default (iaal) with one choice of the paper at a time");
+    table << "\n";
+    std::vector<std::string> diag = {"iaal", "iaal_prior_mean"};
+    if (rms.count({"label_mean_oracle", opt.ratios.front()})) diag.push_back("label_mean_oracle");
+    diag.push_back("mip");
+    print_table(diag,
+                "Where the error comes from: the default, its prior mean before sampling, the mean robot path of the "
+                "test demo's own label (an always-right recogniser), MIP");
   }
   if (test.has_labels && opt.ablation) {
     table << "\nRecognition accuracy per variant (most likely cluster's label = the demo's label):\n";
@@ -290,7 +324,7 @@ EvalSummary run_eval(const EvalOptions& opt) {
   table << line;
   for (const std::string m :
        {"iaal", "iaal_paper", "mip", "ours+no_rest_gate", "ours+full_window", "ours+paper_weights", "ours+paper_prior",
-        "ours+paper_tau"})
+        "ours+paper_tau", "iaal_prior_mean", "label_mean_oracle"})
     for (double r : opt.ratios)
       if (rms.count({m, r})) {
         const Stats s = stats(rms[{m, r}]);

@@ -62,6 +62,8 @@ class Iaal {
   void reset(const IaalVariant& v = IaalVariant::ours());
   Status push(double t, const Eigen::Vector3d& h) { return rec_->push_vec(t, h); }
   const Recognizer<Cfg>& recognizer() const { return *rec_; }
+  /// The planner's full output of the last predict() (prior mean path, target, weights' ESS, ...).
+  const Plan<Cfg>& last_plan() const { return *plan_; }
 
   Eigen::Vector3d to_robot(const Eigen::Vector3d& p) const { return scale_ * (R_ * p) + t_; }
   Eigen::Vector3d to_data(const Eigen::Vector3d& p) const { return R_.transpose() * (p - t_) / scale_; }
