@@ -1,5 +1,7 @@
 #include "demos_csv.hpp"
 
+#include "atomic_file.hpp"
+
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -199,10 +201,9 @@ std::string format_demos_csv(const std::vector<Demo>& demos) {
 }
 
 void write_demos_csv(const std::string& path, const std::vector<Demo>& demos) {
-  std::ofstream f(path, std::ios::binary);
-  if (!f) throw DataError(path + ": cannot create file");
-  f << format_demos_csv(demos);
-  if (!f) throw DataError(path + ": write failed");
+  const std::string text = format_demos_csv(demos);
+  const std::string err = write_file_atomic(path, text.data(), text.size());
+  if (!err.empty()) throw DataError(err);
 }
 
 }  // namespace mf::apps

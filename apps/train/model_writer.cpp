@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "common/atomic_file.hpp"
 #include "motionflow/math.hpp"
 
 namespace mf::apps {
@@ -355,14 +356,8 @@ std::vector<unsigned char> serialize_model(const TrainedModel& m, const Capaciti
 }
 
 void write_file(const std::string& path, const std::vector<unsigned char>& bytes) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) throw ModelError(path + ": cannot create file");
-    f.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
-    if (!f) throw ModelError(path + ": write failed");
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) throw ModelError(path + ": cannot rename " + tmp + " into place");
+  const std::string err = write_file_atomic(path, reinterpret_cast<const char*>(bytes.data()), bytes.size());
+  if (!err.empty()) throw ModelError(err);
 }
 
 std::vector<unsigned char> read_file(const std::string& path) {

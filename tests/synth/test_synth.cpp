@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <map>
 #include <regex>
@@ -347,6 +348,39 @@ TEST_CASE("synth: the CSV round-trips through read_demos_csv", "[synth]") {
   for (const Demo& d : demos)
     for (const auto& h : d.h)
       for (int k = 0; k < 3; ++k) REQUIRE(std::round(h[k] * 1e6) / 1e6 == h[k]);
+}
+
+TEST_CASE("demos CSV writer: replaces a file whole, or leaves what was there untouched", "[synth][csv]") {
+  const auto demos = mf::synth::synthesize(defaults());
+  const std::vector<Demo> one(demos.begin(), demos.begin() + 1);
+  const std::string path = "csv_atomic_test.csv";
+  {
+    std::ofstream(path) << "old contents\n";
+  }
+  mf::apps::write_demos_csv(path, one);
+  REQUIRE(slurp(path) == mf::apps::format_demos_csv(one));
+  REQUIRE(!std::ifstream(path + ".tmp").good());
+  std::remove(path.c_str());
+
+  // The target is a directory holding a file: the rename fails, the error names the path, the
+  // directory and its file are as they were and no temporary file is left behind.
+  const std::string dir = "csv_atomic_test_dir";
+  std::remove((dir + "/keep").c_str());
+  std::remove(dir.c_str());
+  REQUIRE(std::system(("mkdir -p " + dir).c_str()) == 0);
+  {
+    std::ofstream(dir + "/keep") << "kept\n";
+  }
+  try {
+    mf::apps::write_demos_csv(dir, one);
+    FAIL("writing over a directory did not fail");
+  } catch (const mf::apps::DataError& e) {
+    REQUIRE(std::string(e.what()).find(dir) != std::string::npos);
+  }
+  REQUIRE(slurp(dir + "/keep") == "kept\n");
+  REQUIRE(!std::ifstream(dir + ".tmp").good());
+  std::remove((dir + "/keep").c_str());
+  std::remove(dir.c_str());
 }
 
 TEST_CASE("synth: bad options are rejected with the option's name", "[synth]") {
