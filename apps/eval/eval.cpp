@@ -334,8 +334,9 @@ EvalSummary run_eval(const EvalOptions& opt) {
   // ---- obstacle experiment ----
   {
     std::ofstream oc = open_out(opt.out + "/obstacle.csv");
-    oc << "run,demo,label,min_distance_m,clearance_m,rms_free,rms_obstacle,rms_increase,rounds,hand_m,wrist_m,elbow_m,shoulder_m\n";
-    int avoided = 0;
+    oc << "run,demo,label,min_distance_m,clearance_m,rms_free,rms_obstacle,rms_increase,rounds,hand_m,wrist_m,elbow_m,shoulder_m,status,"
+          "chosen_sample\n";
+    int avoided = 0, held = 0, single = 0;
     double min_d = 1e300, min_c = 1e300, inc = 0;
     const int runs = std::min<int>(opt.obstacle_runs, static_cast<int>(test.demos.size()) > 0 ? opt.obstacle_runs : 0);
     for (int k = 0; k < runs; ++k) {
@@ -356,25 +357,32 @@ EvalSummary run_eval(const EvalOptions& opt) {
           per[a] = std::min(per[a], (p.points[static_cast<std::size_t>(a)].row(t).transpose() - ob.center).norm());
       }
       const double ef = path_rms(free.path, target), eo = path_rms(p.path, target);
-      std::snprintf(line, sizeof line, "%d,%s,%s,%.6f,%.6f,%.6f,%.6f,%.6f,%d,%.6f,%.6f,%.6f,%.6f\n", k, d.id.c_str(),
+      std::snprintf(line, sizeof line, "%d,%s,%s,%.6f,%.6f,%.6f,%.6f,%.6f,%d,%.6f,%.6f,%.6f,%.6f,%s,%d\n", k, d.id.c_str(),
                     d.label.c_str(), p.min_distance, p.min_distance - ob.radius, ef, eo, eo - ef, p.rounds, per[0], per[1],
-                    per[2], per[3]);
+                    per[2], per[3], status_name(p.status), p.chosen_sample);
       oc << line;
-      avoided += p.min_distance > ob.radius;
+      if (p.status == Status::kObstacleNotCleared) {
+        ++held;
+      } else {
+        avoided += p.min_distance > ob.radius;
+        single += p.chosen_sample >= 0;
+      }
       min_d = std::min(min_d, p.min_distance);
       min_c = std::min(min_c, p.min_distance - ob.radius);
       inc += eo - ef;
     }
     sum.obstacle_runs = runs;
     sum.obstacle_avoided = avoided;
+    sum.obstacle_held = held;
     sum.obstacle_min_distance_min = runs ? min_d : 0;
     sum.obstacle_min_clearance_min = runs ? min_c : 0;
     sum.obstacle_rms_increase_mean = runs ? inc / runs : 0;
     std::snprintf(line, sizeof line,
                   "\nObstacle experiment (%d runs, sphere of radius %.3f at the middle of the target path, full "
-                  "observation):\n  %d of %d plans keep hand, wrist, elbow and shoulder outside the sphere; minimum "
-                  "centre distance over runs %.1f mm (clearance %.1f mm); mean RMS increase %.4f\n",
-                  runs, opt.obstacle_radius, avoided, runs, 1000 * sum.obstacle_min_distance_min,
+                  "observation):\n  %d of %d plans keep hand, wrist, elbow and shoulder outside the sphere (%d of them "
+                  "the best clearing sample, the weighted plan touching it); %d held the start pose (no sample "
+                  "cleared it); minimum centre distance over runs %.1f mm (clearance %.1f mm); mean RMS increase %.4f\n",
+                  runs, opt.obstacle_radius, avoided, runs, single, held, 1000 * sum.obstacle_min_distance_min,
                   1000 * sum.obstacle_min_clearance_min, sum.obstacle_rms_increase_mean);
     table << line;
   }

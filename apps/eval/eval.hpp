@@ -42,6 +42,7 @@ struct EvalSummary {
   double obstacle_min_distance_min = 0;    ///< over runs, m (centre distance)
   double obstacle_min_clearance_min = 0;   ///< over runs, m (distance - radius)
   int obstacle_avoided = 0, obstacle_runs = 0;
+  int obstacle_held = 0;                   ///< runs where no sample cleared the sphere (kObstacleNotCleared: hold)
   double obstacle_rms_increase_mean = 0;
   std::vector<std::string> switch_lines;   ///< intention switch results, one line per case
   double seconds = 0;

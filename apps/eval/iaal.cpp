@@ -80,6 +80,7 @@ IaalPrediction Iaal::predict(const std::vector<double>& t, const std::vector<Eig
   out.entropy = plan_->entropy;
   out.tau = plan_->tau;
   out.rounds = plan_->rounds;
+  out.chosen_sample = plan_->chosen_sample;
   return out;
 }
 

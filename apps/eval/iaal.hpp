@@ -41,6 +41,7 @@ struct IaalPrediction {
   double ess = 0, entropy = 0, tau = 0;
   double min_distance = 0;         ///< min over the four points of the distance to the obstacle centre (data frame)
   int rounds = 0;
+  int chosen_sample = -1;          ///< Plan::chosen_sample (>= 0: the weighted plan touched the obstacle)
   double plan_ms = 0;
 };
 

@@ -43,6 +43,8 @@ constexpr Entry kTable[] = {
     {Status::kUnreachable, "kUnreachable", "target is out of the arm's reach; closest reachable pose used"},
     {Status::kEmptyObservation, "kEmptyObservation", "no human motion observed; holding the current pose"},
     {Status::kOutOfJointLimits, "kOutOfJointLimits", "joint configuration is outside the joint limits"},
+    {Status::kObstacleNotCleared, "kObstacleNotCleared",
+     "no sampled plan keeps the arm outside every obstacle; holding the current pose"},
 };
 }  // namespace
 

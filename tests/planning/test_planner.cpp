@@ -225,6 +225,65 @@ TEST_CASE("a sphere on the plan is avoided by all four arm points; a far one cha
   CHECK(avoided == total);
 }
 
+TEST_CASE("a plan never passes through an obstacle: fallback to the best clearing sample, else hold",
+          "[obstacle]") {
+  mf::test::PlanningFixture<> fx;
+  auto free_plan = std::make_unique<mf::Plan<Cfg>>();
+  auto plan = std::make_unique<mf::Plan<Cfg>>();
+  const auto& ch = fx.planner->chain();
+  auto holds = [&](const T* q) {
+    for (int t = 0; t < NT; ++t)
+      for (int j = 0; j < ch.joints(); ++j)
+        if (plan->q[t][j] != q[j]) return false;
+    return true;
+  };
+  SECTION("a sphere around the start pose: nothing clears it, the plan holds the start pose") {
+    auto rq = fx.observe(4, 1.0);
+    REQUIRE(fx.planner->plan(rq, free_plan.get()) == mf::Status::kOk);
+    rq.num_obstacles = 1;
+    for (int c = 0; c < 3; ++c) rq.obstacles[0].center[c] = free_plan->ee[0][c];
+    rq.obstacles[0].radius = 0.1;
+    CHECK(fx.planner->plan(rq, plan.get()) == mf::Status::kObstacleNotCleared);
+    CHECK(plan->status == mf::Status::kObstacleNotCleared);
+    CHECK(plan->rounds == rq.max_rounds);
+    CHECK(holds(rq.q_now));
+    CHECK(plan->min_clearance < 0);
+    CHECK(finite_and_within_limits(*plan, *fx.planner));
+  }
+  SECTION("one round only: every result clears the sphere or holds, and some weighted plans needed the fallback") {
+    int fallbacks = 0, cleared = 0, held = 0;
+    for (std::size_t i = 0; i < fx.test.demos.size(); i += 2)
+      for (double radius : {0.05, 0.08, 0.12}) {
+        auto rq = fx.observe(i, 1.0);
+        REQUIRE(fx.planner->plan(rq, free_plan.get()) == mf::Status::kOk);
+        rq.num_obstacles = 1;
+        rq.max_rounds = 1;
+        for (int c = 0; c < 3; ++c) rq.obstacles[0].center[c] = free_plan->ee[NT / 2][c];
+        rq.obstacles[0].radius = radius;
+        const mf::Status st = fx.planner->plan(rq, plan.get());
+        INFO(fx.test.demos[i].id << " radius " << radius << ": " << mf::status_name(st) << ", clearance "
+                                 << plan->min_clearance << ", chosen sample " << plan->chosen_sample);
+        CHECK(finite_and_within_limits(*plan, *fx.planner));
+        if (st == mf::Status::kObstacleNotCleared) {
+          CHECK(holds(rq.q_now));
+          ++held;
+          continue;
+        }
+        REQUIRE(st == mf::Status::kOk);
+        CHECK(plan->min_clearance > 0);
+        ++cleared;
+        if (plan->chosen_sample >= 0) {
+          ++fallbacks;
+          const auto* smp = fx.planner->samples()[plan->chosen_sample];
+          CHECK(std::memcmp(plan->q, smp, sizeof plan->q) == 0);
+        }
+      }
+    INFO(cleared << " cleared (" << fallbacks << " by the fallback), " << held << " held");
+    CHECK(fallbacks > 0);
+    CHECK(cleared > held);
+  }
+}
+
 TEST_CASE("the same seed gives bit-identical plans; another seed another plan", "[planner]") {
   mf::test::PlanningFixture<> fx;
   auto a = std::make_unique<mf::Plan<Cfg>>();

@@ -17,9 +17,13 @@
 //
 // Cost of plan(): T IK solves (kDemo) + R rounds of S * T * (FK + 4 * obstacles distances + N_U
 // exponentials) + S * J * T^2 / 2 multiply-adds, R = 1 without obstacles and at most
-// PlanRequest::max_rounds (3) with them (a further round only while the plan touches one). Memory: sizeof(Planner<Cfg>), dominated by the
-// S x T x J samples. Bad inputs give a status and a safe plan (hold q_now, or the rest posture if
-// q_now is not finite): never a non-finite or out-of-limit output.
+// PlanRequest::max_rounds (3) with them (a further round only while the plan touches one).
+// If the last round's weighted plan still touches an obstacle, the plan is that round's
+// best-scoring sample that clears them all (Plan::chosen_sample); if no sample clears,
+// kObstacleNotCleared and hold q_now: a plan never passes through an obstacle. Memory:
+// sizeof(Planner<Cfg>), dominated by the S x T x J samples. Bad inputs give a status and a safe
+// plan (hold q_now, or the rest posture if q_now is not finite): never a non-finite or
+// out-of-limit output.
 #pragma once
 
 #include <cmath>
@@ -80,6 +84,8 @@ struct Plan {
   T min_clearance = T(0);  ///< min over the four points and obstacles of (distance - radius), m
   T reward = T(0);         ///< R(plan | xi_O)
   int best_sample = -1;
+  int chosen_sample = -1;  ///< >= 0: the weighted plan touched an obstacle, so the plan is this
+                           ///< sample of the last round (the best-scoring one that clears them all)
   int rounds = 0;          ///< sampling rounds used
 };
 
@@ -112,7 +118,8 @@ class Planner {
   Status plan(const PlanRequest<Cfg>& rq, Plan<Cfg>* out) noexcept {
     if (out == nullptr) return Status::kInvalidArgument;
     Plan<Cfg>& P = *out;
-    P.best_sample = -1;
+    P.best_sample = P.chosen_sample = -1;
+    P.rounds = 0;
     P.entropy = P.ess = P.tau = P.reward = P.ik_error = T(0);
     if (m_ == nullptr) {
       P.status = Status::kNotReady;
@@ -239,9 +246,32 @@ class Planner {
       sample_round(rq, rng, gain_scale, P);
       P.rounds = round + 1;
       if (rq.num_obstacles == 0 || P.min_clearance > T(0)) break;
+      if (round + 1 == rounds) break;  // the last round's samples stay for the fallback below
       for (int t = 0; t < NT; ++t)
         for (int j = 0; j < J; ++j) mean_[t][j] = P.q[t][j];
       gain_scale *= T(2);
+    }
+    if (rq.num_obstacles > 0 && !(P.min_clearance > T(0))) {
+      // The weighted plan still touches an obstacle: take the best-scoring sample of the last
+      // round that clears every obstacle; if none does, hold (never a plan through an obstacle).
+      int pick = -1;
+      for (int s = 0; s < S; ++s)
+        if (clear_[s] > T(0) && (pick < 0 || score_[s] > score_[pick])) pick = s;
+      if (pick < 0) {
+        hold(q_now, P);
+        T reward = T(0), dmin = T(0);
+        evaluate(P.q, rq, &reward, &dmin, nullptr);
+        P.reward = reward;
+        P.min_clearance = dmin;  // of the held pose (negative if the arm is already inside one)
+        return finish(P, Status::kObstacleNotCleared);
+      }
+      for (int t = 0; t < NT; ++t)
+        for (int j = 0; j < J; ++j) P.q[t][j] = samples_[pick][t][j];
+      T reward = T(0), dmin = T(0);
+      evaluate(P.q, rq, &reward, &dmin, &P);
+      P.reward = reward;
+      P.min_clearance = dmin;
+      P.chosen_sample = pick;
     }
     for (int t = 0; t < NT; ++t)
       for (int j = 0; j < J; ++j)
@@ -278,6 +308,7 @@ class Planner {
       const T cost = rq.num_obstacles > 0 ? barrier(dmin) : T(0);
       feasible_[s] = cost < kInfeasible;
       score_[s] = feasible_[s] ? reward - cost : dmin;  // infeasible: keep the depth for a fallback
+      clear_[s] = rq.num_obstacles > 0 ? dmin : T(1);
       if (feasible_[s]) ++feasible_count;
     }
     if (feasible_count == 0) {
@@ -457,6 +488,7 @@ class Planner {
   JointVec mean_[NT];
   T samples_[S][NT][J] = {};
   T score_[S] = {};
+  T clear_[S] = {};  // min clearance of each sample (m), with obstacles
   bool feasible_[S] = {};
   T logit_[S] = {};
   T w_[S] = {};

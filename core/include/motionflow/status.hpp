@@ -48,6 +48,7 @@ enum class Status : std::uint16_t {
   kUnreachable,
   kEmptyObservation,
   kOutOfJointLimits,
+  kObstacleNotCleared,
 };
 
 /// Static message for a code; never null, never allocates.
