@@ -17,7 +17,10 @@ void* __libc_memalign(std::size_t, std::size_t);
 namespace {
 std::atomic<bool> g_counting{false};
 std::atomic<std::size_t> g_allocs{0}, g_frees{0}, g_eigen{0};
+thread_local bool t_counting = false;
+thread_local std::size_t t_allocs = 0;
 inline void count_alloc() {
+  if (t_counting) ++t_allocs;
   if (g_counting.load(std::memory_order_relaxed)) g_allocs.fetch_add(1, std::memory_order_relaxed);
 }
 inline void count_free(void* p) {
@@ -39,6 +42,15 @@ AllocStats alloc_guard_end() {
   return AllocStats{g_allocs.load(), g_frees.load(), g_eigen.load()};
 }
 void eigen_assert_failed() { g_eigen.fetch_add(1); }
+ThreadAllocCount::ThreadAllocCount() {
+  t_allocs = 0;
+  t_counting = true;
+}
+ThreadAllocCount::~ThreadAllocCount() { t_counting = false; }
+std::size_t ThreadAllocCount::stop() {
+  t_counting = false;
+  return t_allocs;
+}
 }  // namespace mf::test
 
 extern "C" {

@@ -1,6 +1,6 @@
 // Heap-allocation counting for the no-allocation tests. alloc_counter.cpp interposes malloc,
 // calloc, realloc, free, posix_memalign, aligned_alloc, memalign, valloc and every operator new /
-// delete; it is linked only into the allocation test binary (never together with ASan or valgrind).
+// delete; it is linked only into the allocation test binaries (never together with ASan or valgrind).
 //
 // Eigen's own check: this binary defines EIGEN_RUNTIME_NO_MALLOC and an eigen_assert that counts
 // failures instead of aborting (and is active regardless of NDEBUG), so a dynamic Eigen
@@ -21,4 +21,14 @@ void alloc_guard_begin();
 AllocStats alloc_guard_end();
 /// Called by the eigen_assert of this binary.
 void eigen_assert_failed();
+
+/// Counts the allocations of the calling thread only, from construction to stop(): for code
+/// whose libraries run threads of their own (Cyclone DDS's receive and delivery threads).
+/// Leaves Eigen's check alone; not to be nested.
+class ThreadAllocCount {
+ public:
+  ThreadAllocCount();
+  ~ThreadAllocCount();
+  std::size_t stop();
+};
 }  // namespace mf::test

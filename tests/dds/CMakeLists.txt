@@ -31,5 +31,7 @@ target_compile_definitions(test_dds_wire PRIVATE MF_DDS_TEST_PEER="$<TARGET_FILE
 add_dependencies(test_dds_wire mf_dds_test_peer)
 # The malloc interposer must not meet ASan's.
 if(NOT MF_SANITIZE)
-  mf_add_dds_test(test_dds_alloc SOURCES test_dds_alloc.cpp)
+  mf_add_dds_test(test_dds_alloc SOURCES test_dds_alloc.cpp ${PROJECT_SOURCE_DIR}/tests/alloc/alloc_counter.cpp)
+  target_include_directories(test_dds_alloc PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  target_link_libraries(test_dds_alloc PRIVATE Eigen3::Eigen)
 endif()

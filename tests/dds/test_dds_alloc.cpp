@@ -1,6 +1,6 @@
-// Heap allocations on the hot path, counted by a malloc interposer in this binary only.
+// Heap allocations on the hot path, counted by the tests' malloc interposer (tests/alloc).
 //
-// Counting is per thread (thread_local switch and counter), so Cyclone's own threads (receive,
+// Counting is per thread (ThreadAllocCount), so Cyclone's own threads (receive,
 // delivery, timed events) do not disturb the numbers of the thread under test.
 // Domain ids 141..149; loopback configuration forced.
 #include <catch2/catch.hpp>
@@ -13,65 +13,10 @@
 #include <string>
 #include <vector>
 
+#include "alloc/alloc_counter.hpp"
 #include "motionflow/dds/dds.hpp"
 
-extern "C" {
-void* __libc_malloc(std::size_t);
-void* __libc_calloc(std::size_t, std::size_t);
-void* __libc_realloc(void*, std::size_t);
-void __libc_free(void*);
-void* __libc_memalign(std::size_t, std::size_t);
-}
-
-namespace {
-thread_local bool t_counting = false;
-thread_local long t_allocs = 0;
-inline void count() {
-  if (t_counting) ++t_allocs;
-}
-
-struct Count {
-  Count() {
-    t_allocs = 0;
-    t_counting = true;
-  }
-  long stop() {
-    t_counting = false;
-    return t_allocs;
-  }
-};
-}  // namespace
-
-extern "C" {
-void* malloc(std::size_t n) {
-  count();
-  return __libc_malloc(n);
-}
-void* calloc(std::size_t a, std::size_t b) {
-  count();
-  return __libc_calloc(a, b);
-}
-void* realloc(void* p, std::size_t n) {
-  count();
-  return __libc_realloc(p, n);
-}
-void free(void* p) { __libc_free(p); }
-int posix_memalign(void** out, std::size_t align, std::size_t n) {
-  count();
-  void* p = __libc_memalign(align, n);
-  if (p == nullptr) return 12;  // ENOMEM
-  *out = p;
-  return 0;
-}
-void* aligned_alloc(std::size_t align, std::size_t n) {
-  count();
-  return __libc_memalign(align, n);
-}
-void* memalign(std::size_t align, std::size_t n) {
-  count();
-  return __libc_memalign(align, n);
-}
-}
+using Count = mf::test::ThreadAllocCount;
 
 namespace mfd = mf::dds;
 using mfd::msg::JointTrajectory;
@@ -129,7 +74,7 @@ TEST_CASE("converters and validation allocate nothing", "[dds][alloc]") {
   mfd::NodeStatusView sv;
   sv.message = "a status message";
   const bool st_ok = sb.fill(sv).ok() && mfd::validate(sb.msg()).ok();
-  const long n = c.stop();
+  const std::size_t n = c.stop();
   CHECK(plan_ok);
   CHECK(plan_valid);
   CHECK(plan_refused);
@@ -143,7 +88,7 @@ TEST_CASE("converters and validation allocate nothing", "[dds][alloc]") {
 namespace {
 // Allocations of this thread per take() once the reader's slots are warm, and per write().
 template <typename T, typename Fill>
-void measure(int domain, const char* topic, Fill fill, double& per_write, long& first_take, long& per_take_steady) {
+void measure(int domain, const char* topic, Fill fill, double& per_write, std::size_t& first_take, std::size_t& per_take_steady) {
   REQUIRE(mfd::set_loopback_env(domain));
   const std::string cfg = mfd::loopback_config(domain);
   mfd::Participant p(domain, cfg.c_str());
@@ -152,16 +97,16 @@ void measure(int domain, const char* topic, Fill fill, double& per_write, long& 
   mfd::Reader<T> r(p, topic, mfd::QosProfile::reliable_latest(16), 4);
   REQUIRE(w.wait_for_readers(1, 5 * kSecond));
   const int kRounds = 50;
-  long writes = 0, takes = 0;
+  std::size_t writes = 0, takes = 0;
   for (int i = 0; i < kRounds + 5; ++i) {
     const T& m = fill(i);
     Count cw;
     REQUIRE(w.write(m));
-    const long nw = cw.stop();
+    const std::size_t nw = cw.stop();
     REQUIRE(r.wait(5 * kSecond));
     Count ct;
     const bool ok = r.take().ok();
-    const long nt = ct.stop();
+    const std::size_t nt = ct.stop();
     REQUIRE(ok);
     REQUIRE(r.count() == 1);
     if (i == 0) first_take = nt;
@@ -177,7 +122,7 @@ void measure(int domain, const char* topic, Fill fill, double& per_write, long& 
 
 TEST_CASE("Reader::take into preallocated samples allocates nothing in steady state", "[dds][alloc]") {
   double pw = 0;
-  long first = 0, pt = 0;
+  std::size_t first = 0, pt = 0;
   mfd::PointStampedBuffer pb;
   measure<PointStamped>(141, "rt/test/alloc_hand", [&](int i) -> const PointStamped& {
     REQUIRE(pb.fill(i, 0.1 * i, 0, 0, "world"));

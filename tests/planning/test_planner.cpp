@@ -28,6 +28,13 @@ Eigen::MatrixXd weighted_demo_path(const mf::Model<Cfg>& m, const T* w) {
       for (int c = 0; c < 3; ++c) p(t, c) += w[i] / ws * m.demo_robot[i * mf::Model<Cfg>::kDemoRobotStride + 3 * t + c];
   return p;
 }
+// Every step of the plan is q (the plan holds q).
+bool holds(const mf::Plan<Cfg>& p, const mf::Planner<Cfg>& pl, const T* q) {
+  for (int t = 0; t < NT; ++t)
+    for (int j = 0; j < pl.chain().joints(); ++j)
+      if (p.q[t][j] != q[j]) return false;
+  return true;
+}
 bool finite_and_within_limits(const mf::Plan<Cfg>& p, const mf::Planner<Cfg>& pl) {
   const auto& ch = pl.chain();
   for (int t = 0; t < NT; ++t)
@@ -230,13 +237,6 @@ TEST_CASE("a plan never passes through an obstacle: fallback to the best clearin
   mf::test::PlanningFixture<> fx;
   auto free_plan = std::make_unique<mf::Plan<Cfg>>();
   auto plan = std::make_unique<mf::Plan<Cfg>>();
-  const auto& ch = fx.planner->chain();
-  auto holds = [&](const T* q) {
-    for (int t = 0; t < NT; ++t)
-      for (int j = 0; j < ch.joints(); ++j)
-        if (plan->q[t][j] != q[j]) return false;
-    return true;
-  };
   SECTION("a sphere around the start pose: nothing clears it, the plan holds the start pose") {
     auto rq = fx.observe(4, 1.0);
     REQUIRE(fx.planner->plan(rq, free_plan.get()) == mf::Status::kOk);
@@ -246,7 +246,7 @@ TEST_CASE("a plan never passes through an obstacle: fallback to the best clearin
     CHECK(fx.planner->plan(rq, plan.get()) == mf::Status::kObstacleNotCleared);
     CHECK(plan->status == mf::Status::kObstacleNotCleared);
     CHECK(plan->rounds == rq.max_rounds);
-    CHECK(holds(rq.q_now));
+    CHECK(holds(*plan, *fx.planner, rq.q_now));
     CHECK(plan->min_clearance < 0);
     CHECK(finite_and_within_limits(*plan, *fx.planner));
   }
@@ -265,7 +265,7 @@ TEST_CASE("a plan never passes through an obstacle: fallback to the best clearin
                                  << plan->min_clearance << ", chosen sample " << plan->chosen_sample);
         CHECK(finite_and_within_limits(*plan, *fx.planner));
         if (st == mf::Status::kObstacleNotCleared) {
-          CHECK(holds(rq.q_now));
+          CHECK(holds(*plan, *fx.planner, rq.q_now));
           ++held;
           continue;
         }
@@ -304,23 +304,17 @@ TEST_CASE("bad inputs give a status and a safe plan: finite, within limits, hold
   mf::test::PlanningFixture<> fx;
   auto plan = std::make_unique<mf::Plan<Cfg>>();
   const auto& ch = fx.planner->chain();
-  auto held = [&](const T* q) {
-    for (int t = 0; t < NT; ++t)
-      for (int j = 0; j < ch.joints(); ++j)
-        if (plan->q[t][j] != q[j]) return false;
-    return true;
-  };
   auto rq = fx.observe(3, 0.5);
   SECTION("non-finite start") {
     rq.q_now[2] = std::numeric_limits<T>::quiet_NaN();
     CHECK(fx.planner->plan(rq, plan.get()) == mf::Status::kNonFiniteInput);
     const auto rest = ch.rest_posture();
-    CHECK(held(rest.data()));
+    CHECK(holds(*plan, *fx.planner, rest.data()));
   }
   SECTION("empty observation") {
     rq.demo_weights = nullptr;
     CHECK(fx.planner->plan(rq, plan.get()) == mf::Status::kEmptyObservation);
-    CHECK(held(rq.q_now));
+    CHECK(holds(*plan, *fx.planner, rq.q_now));
     T zeros[Cfg::kDemos] = {};
     rq.demo_weights = zeros;
     CHECK(fx.planner->plan(rq, plan.get()) == mf::Status::kEmptyObservation);
@@ -331,7 +325,7 @@ TEST_CASE("bad inputs give a status and a safe plan: finite, within limits, hold
     bad[1] = std::numeric_limits<T>::infinity();
     rq.descriptor = bad;
     CHECK(fx.planner->plan(rq, plan.get()) == mf::Status::kNonFiniteInput);
-    CHECK(held(rq.q_now));
+    CHECK(holds(*plan, *fx.planner, rq.q_now));
   }
   SECTION("garbage of every kind never gives garbage") {
     std::mt19937 rng(5);
