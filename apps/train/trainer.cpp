@@ -194,7 +194,8 @@ TrainResult train_model(const DemoSet& set, const TrainOptions& opt, const Capac
   if (n < K) throw DataError(set.path + ": " + std::to_string(n) + " demos are too few for " + std::to_string(K) + " clusters");
   if (n > caps.demos())
     throw ModelError("preset '" + caps.name + "' holds at most " + std::to_string(caps.demos()) + " training demos, " +
-                     set.path + " has " + std::to_string(n));
+                     set.path + " has " + std::to_string(n) + " (motionflow split --max-train " +
+                     std::to_string(caps.demos()) + " keeps that many, label proportions kept)");
   if (opt.planning && !set.has_robot) throw DataError(set.path + ": no robot columns rx,ry,rz (needed for planning)");
   const int W = caps.vel_window();
   m.rate = opt.rate;
