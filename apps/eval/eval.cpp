@@ -388,28 +388,50 @@ EvalSummary run_eval(const EvalOptions& opt) {
   }
 
   // ---- intention switch: stitched trajectories, replanning every replan_period ----
+  int switch_cases = 0;
   {
+    // Each segment's intention: its label when the test file has labels, otherwise the cluster
+    // the recogniser gives the whole demo (so any data, labelled or not, gets the experiment).
+    auto mode_of_demo = [&](std::size_t i) -> std::string {
+      if (test.has_labels) return test.demos[i].label;
+      iaal.reset();
+      for (std::size_t k = 0; k < test.demos[i].t.size(); ++k) iaal.push(test.demos[i].t[k], test.demos[i].h[k]);
+      return "cluster " + std::to_string(iaal.recognizer().most_likely());
+    };
+    auto mode_of_belief = [&](int ml) -> std::string {
+      return test.has_labels ? std::string(model.cluster_label(ml)) : "cluster " + std::to_string(ml);
+    };
+    std::vector<std::string> mode(test.demos.size());
+    for (std::size_t i = 0; i < test.demos.size(); ++i) mode[i] = mode_of_demo(i);
     std::map<std::string, std::size_t> first_of;
     for (std::size_t i = 0; i < test.demos.size(); ++i)
-      if (!test.demos[i].label.empty() && !first_of.count(test.demos[i].label)) first_of[test.demos[i].label] = i;
-    std::vector<std::vector<std::string>> cases;
+      if (!first_of.count(mode[i])) first_of[mode[i]] = i;
+    std::vector<std::vector<std::size_t>> cases;
     auto has = [&](const char* l) { return first_of.count(l) > 0; };
-    if (has("left_swipe") && has("center_handover")) cases.push_back({"left_swipe", "center_handover"});
+    if (has("left_swipe") && has("center_handover"))
+      cases.push_back({first_of["left_swipe"], first_of["center_handover"]});
     if (has("center_handover") && has("right_handover"))
-      cases.push_back({"center_handover", "right_handover", "center_handover"});
-    if (cases.empty() && test.demos.size() >= 2) {
-      // Unlabelled data: stitch the first two demos whose recognised clusters differ.
-      cases.push_back({"#0", "#1"});
+      cases.push_back({first_of["center_handover"], first_of["right_handover"], first_of["center_handover"]});
+    if (cases.empty() && first_of.size() >= 2) {
+      // Other data: the first demo, then the first demo of another intention.
+      for (std::size_t i = 1; i < test.demos.size(); ++i)
+        if (mode[i] != mode[0]) {
+          cases.push_back({0, i});
+          break;
+        }
     }
+    switch_cases = static_cast<int>(cases.size());
     std::ofstream sc = open_out(opt.out + "/intention_switch.csv");
     sc << "case,t,segment,segment_label,most_likely,cluster_label,confidence,replan";
     for (int k = 0; k < model.num_clusters; ++k) sc << ",p" << k;
     sc << "\n";
-    table << "\nIntention switch (stitched test demos, replanning every " << fmt("%.1f", opt.replan_period)
-          << " s of trajectory time):\n";
+    if (cases.empty())
+      table << "\nIntention switch: skipped (the test demos show only one intention)\n";
+    else
+      table << "\nIntention switch (stitched test demos, replanning every " << fmt("%.1f", opt.replan_period)
+            << " s of trajectory time):\n";
     for (std::size_t c = 0; c < cases.size(); ++c) {
-      std::vector<std::size_t> idx;
-      for (const auto& l : cases[c]) idx.push_back(l[0] == '#' ? static_cast<std::size_t>(l[1] - '0') : first_of[l]);
+      const std::vector<std::size_t>& idx = cases[c];
       // Segment s: from 25% (s > 0) to 60% (s < last) of its demo's duration; it starts where the
       // previous segment ended, with an offset that fades out linearly over the segment, so the
       // hand ends where the new demo ends (the human changes their mind and goes to the other
@@ -455,7 +477,7 @@ EvalSummary run_eval(const EvalOptions& opt) {
         iaal.push(T[k], H[k]);
         const auto& rec = iaal.recognizer();
         const int ml = rec.most_likely();
-        const std::string cl = model.cluster_label(ml);
+        const std::string cl = mode_of_belief(ml);
         bool replan = false;
         if (T[k] >= next_replan) {
           replan = true;
@@ -463,7 +485,7 @@ EvalSummary run_eval(const EvalOptions& opt) {
           next_replan += opt.replan_period;
         }
         const int s = seg[k];
-        const std::string want = test.demos[idx[static_cast<std::size_t>(s)]].label;
+        const std::string& want = mode[idx[static_cast<std::size_t>(s)]];
         if (s > 0) {
           const std::size_t w = static_cast<std::size_t>(s - 1);
           if (detect[w] < 0 && cl == want) detect[w] = T[k] - switch_time[w];
@@ -476,7 +498,7 @@ EvalSummary run_eval(const EvalOptions& opt) {
         sc << "\n";
       }
       std::string desc;
-      for (std::size_t s = 0; s < idx.size(); ++s) desc += (s ? " -> " : "") + test.demos[idx[s]].label;
+      for (std::size_t s = 0; s < idx.size(); ++s) desc += (s ? " -> " : "") + mode[idx[s]];
       std::string res = "  case " + std::to_string(c) + " (" + desc + "):";
       for (std::size_t w = 0; w < switch_time.size(); ++w) {
         res += " switch " + std::to_string(w + 1) + " at " + fmt("%.1f", switch_time[w] - T.front()) + " s: recognised after ";
@@ -606,11 +628,11 @@ EvalSummary run_eval(const EvalOptions& opt) {
         gp.close();
         run_gnuplot(o + "/obstacle.gp", opt);
       }
-      {
+      if (switch_cases > 0) {
         std::ofstream gp = open_out(o + "/intention_switch.gp");
-        gp << "set terminal pngcairo size 1100,700 noenhanced\nset output '" << o
-           << "/intention_switch.png'\nset datafile separator ','\nset multiplot layout 2,1\n";
-        for (int c = 0; c < 2; ++c) {
+        gp << "set terminal pngcairo size 1100," << 350 * switch_cases << " noenhanced\nset output '" << o
+           << "/intention_switch.png'\nset datafile separator ','\nset multiplot layout " << switch_cases << ",1\n";
+        for (int c = 0; c < switch_cases; ++c) {
           gp << "set title 'Intention switch case " << c << ": cluster probabilities over trajectory time (x: replans)'\n"
              << "set xlabel 't (s)'\nset ylabel 'p'\nset yrange [0:1.05]\nset grid\nplot ";
           for (int k = 0; k < model.num_clusters; ++k)
@@ -626,7 +648,10 @@ EvalSummary run_eval(const EvalOptions& opt) {
   }
   sum.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   table << "\nOutputs in " << opt.out << ": rms.csv, recognition.csv, ablation.csv, obstacle.csv, intention_switch.csv"
-        << (opt.plots ? ", rms_vs_ratio.png, flow_fields.png, obstacle.png, intention_switch.png" : "") << " ("
+        << (opt.plots ? std::string(", rms_vs_ratio.png, flow_fields.png, obstacle.png") +
+                            (switch_cases > 0 ? ", intention_switch.png" : "")
+                      : std::string())
+        << " ("
         << fmt("%.1f", sum.seconds) << " s)\n";
   std::ofstream(opt.out + "/summary.txt") << table.str();
   std::fputs(table.str().c_str(), stdout);
