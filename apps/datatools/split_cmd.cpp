@@ -1,9 +1,9 @@
 // `motionflow split`: divides one demonstrations CSV (e.g. recorded data from elsewhere) into a
 // train and a test file for `motionflow train` / `motionflow eval`: per label (all demos as one
 // group when the file has no labels), a seeded shuffle, then the test fraction of each group
-// (at least one demo each side when a group has two or more). --max-train caps the train file
-// (e.g. at a preset's demo capacity) keeping the groups' proportions; demos left out of both
-// files are reported.
+// (at least one demo each side when a group has two or more; a single demo goes to train).
+// --max-train caps the train file (e.g. at a preset's demo capacity) keeping the groups'
+// proportions; demos left out of both files are reported.
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -59,14 +59,18 @@ void run(const Args& a) {
     std::vector<std::size_t> v = groups[order[g]];
     shuffle(v, rng);
     std::size_t nt = static_cast<std::size_t>(std::lround(a.test_fraction * static_cast<double>(v.size())));
-    if (v.size() >= 2) nt = std::min(std::max<std::size_t>(nt, 1), v.size() - 1);
+    if (v.size() >= 2)
+      nt = std::min(std::max<std::size_t>(nt, 1), v.size() - 1);
+    else
+      nt = 0;  // a single demo of an intention can only be learnt from: it goes to train
     test_of[g].assign(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(nt));
     train_of[g].assign(v.begin() + static_cast<std::ptrdiff_t>(nt), v.end());
     n_train += train_of[g].size();
   }
   std::size_t left_out = 0;
   if (a.max_train > 0 && n_train > static_cast<std::size_t>(a.max_train)) {
-    // Largest-remainder apportionment of max_train over the groups, at least one per group.
+    // Each group keeps its proportional share rounded down (at least one), the remainder goes
+    // one demo at a time to the groups in order of first appearance.
     const double f = static_cast<double>(a.max_train) / static_cast<double>(n_train);
     std::vector<std::size_t> keep(order.size());
     std::size_t kept = 0;

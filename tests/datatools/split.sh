@@ -37,6 +37,13 @@ cmp -s "$W/a/test.csv" "$W/c/test.csv" && fail "another seed gave the same test 
 [ "$(ids "$W/d/train.csv" | wc -l)" -eq 22 ] || fail "--max-train 22 did not cap the train file at 22"
 grep -q "18 left out" "$W/d.txt" || fail "the demos left out are not reported"
 
+# A label with a single demo goes to train; the others still split.
+awk -F, 'NR == 1 || $1 !~ /^left_swipe_/ || $1 == "left_swipe_01"' "$W/all.csv" >"$W/one.csv"
+[ "$(ids "$W/one.csv" | grep -c '^left_swipe')" -eq 1 ] || fail "expected one left swipe in one.csv"
+"$MF" split "$W/one.csv" -o "$W/f" --test-fraction 0.5 >/dev/null
+[ "$(ids "$W/f/train.csv" | grep -c '^left_swipe')" -eq 1 ] || fail "the single left swipe is not in train.csv"
+[ "$(ids "$W/f/test.csv" | grep -c '^left_swipe' || true)" -eq 0 ] || fail "the single left swipe is in test.csv"
+
 expect_error() {  # expect_error TEXT ARGS...: non-zero exit, TEXT in stderr
   local text="$1"; shift
   if "$MF" "$@" >"$W/out.txt" 2>"$W/err.txt"; then fail "'$*' succeeded"; fi
