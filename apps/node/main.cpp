@@ -45,21 +45,6 @@ struct Args {
 
 constexpr const char* kProg = "motionflow-node";
 
-// A DDS topic from a command-line value: "rt/..." as is, a ROS 2 name ("/a/b" or "a/b") mapped.
-bool dds_topic(const std::string& value, std::string* out, std::string* err) {
-  if (value.rfind("rt/", 0) == 0) {
-    *out = value;
-    return true;
-  }
-  char buf[512];
-  const mf::dds::Result r = mf::dds::ros_topic_to_dds(value.c_str(), buf, sizeof buf);
-  if (!r.ok()) {
-    *err = "topic '" + value + "': " + r.message();
-    return false;
-  }
-  *out = buf;
-  return true;
-}
 
 template <class Cfg>
 int run(const Args& a, const mf::Model<Cfg>& model) {
@@ -73,16 +58,16 @@ int run(const Args& a, const mf::Model<Cfg>& model) {
     std::fprintf(stderr, "%s: error: --namespace '%s': %s\n", kProg, a.ns.c_str(), ns_status.message());
     return 1;
   }
-  std::string err;
   const std::pair<const std::string*, std::string*> overrides[4] = {{&a.hand_topic, &topics.hand},
                                                                     {&a.intention_topic, &topics.intention},
                                                                     {&a.plan_topic, &topics.plan},
                                                                     {&a.status_topic, &topics.status}};
   for (const auto& o : overrides)
-    if (!o.first->empty() && !dds_topic(*o.first, o.second, &err)) {
-      std::fprintf(stderr, "%s: error: %s\n", kProg, err.c_str());
-      return 1;
-    }
+    if (!o.first->empty())
+      if (const mf::dds::Result r = mf::dds::dds_topic_name(*o.first, o.second); !r.ok()) {
+        std::fprintf(stderr, "%s: error: topic '%s': %s\n", kProg, o.first->c_str(), r.message());
+        return 1;
+      }
 
   // Node state (allocated here, at boot) and the model.
   Options opt = a.opt;

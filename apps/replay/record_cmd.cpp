@@ -45,11 +45,10 @@ struct RecordArgs {
 }
 
 std::string dds_topic_name(const std::string& v, const char* what) {
-  if (v.rfind("rt/", 0) == 0) return v;
-  char buf[512];
-  const mfd::Result r = mfd::ros_topic_to_dds(v.c_str(), buf, sizeof buf);
+  std::string out;
+  const mfd::Result r = mfd::dds_topic_name(v, &out);
   if (!r.ok()) fail(std::string(what) + " '" + v + "': " + r.message());
-  return buf;
+  return out;
 }
 
 // Cluster labels and id of a model file (any scalar of the sbc preset).

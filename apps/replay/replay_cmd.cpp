@@ -71,11 +71,10 @@ struct Item {
 }
 
 std::string dds_topic_name(const std::string& v) {
-  if (v.rfind("rt/", 0) == 0) return v;
-  char buf[512];
-  const mfd::Result r = mfd::ros_topic_to_dds(v.c_str(), buf, sizeof buf);
+  std::string out;
+  const mfd::Result r = mfd::dds_topic_name(v, &out);
   if (!r.ok()) fail("--topic '" + v + "': " + r.message());
-  return buf;
+  return out;
 }
 
 // Sleeps until monotonic time t_ns (absolute); false if a signal asked us to stop.

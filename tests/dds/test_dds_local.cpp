@@ -83,6 +83,19 @@ TEST_CASE("topic names follow the ROS 2 rt/ convention", "[dds][topics]") {
     CHECK(mfd::ros_topic_to_dds(bad, buf, sizeof buf).code() == Errc::bad_parameter);
   }
   CHECK(mfd::ros_topic_to_dds("/abcdef", buf, 6).code() == Errc::capacity_exceeded);
+  // As users give them: a DDS name is kept, a ROS 2 name mapped; both checked.
+  std::string t = "unchanged";
+  REQUIRE(mfd::dds_topic_name("rt/robot1/hand", &t));
+  CHECK(t == "rt/robot1/hand");
+  REQUIRE(mfd::dds_topic_name("/robot1/hand", &t));
+  CHECK(t == "rt/robot1/hand");
+  REQUIRE(mfd::dds_topic_name("robot1/hand", &t));
+  CHECK(t == "rt/robot1/hand");
+  for (const char* bad : {"rt/", "rt//a", "rt/a b", "a/", ""}) {
+    INFO(bad);
+    CHECK(mfd::dds_topic_name(bad, &t).code() == Errc::bad_parameter);
+    CHECK(t == "rt/robot1/hand");
+  }
 
   const mfd::TopicNames d;
   CHECK(d.hand == "rt/motionflow/hand");

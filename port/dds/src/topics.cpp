@@ -36,6 +36,15 @@ Result ros_topic_to_dds(const char* ros_name, char* buf, std::size_t size) noexc
   return Result();
 }
 
+Result dds_topic_name(const std::string& name, std::string* out) {
+  if (out == nullptr) return Result::error(Errc::bad_parameter, "dds_topic_name: null argument");
+  const std::string ros = name.rfind("rt/", 0) == 0 ? name.substr(2) : name;  // "rt/a/b" -> "/a/b"
+  char buf[512];
+  const Result r = ros_topic_to_dds(ros.c_str(), buf, sizeof buf);
+  if (r) *out = buf;
+  return r;
+}
+
 TopicNames TopicNames::in_namespace(const char* ns, Result* status) {
   TopicNames names;
   std::string base = ns == nullptr ? std::string() : std::string(ns);

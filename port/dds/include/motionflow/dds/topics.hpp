@@ -31,4 +31,9 @@ struct TopicNames {
 /// not allow (only [A-Za-z0-9_/] and no leading digit in a token). Writes into buf (NUL terminated).
 Result ros_topic_to_dds(const char* ros_name, char* buf, std::size_t size) noexcept;
 
+/// A topic name as users give it (command lines, configuration): a DDS name "rt/a/b", kept, or
+/// a ROS 2 name "/a/b" or "a/b", mapped to "rt/a/b". Either way the ROS 2 part is checked as in
+/// ros_topic_to_dds. On error *out is left as it was.
+Result dds_topic_name(const std::string& name, std::string* out);
+
 }  // namespace mf::dds
