@@ -1,7 +1,5 @@
 #include "demos_csv.hpp"
 
-#include "atomic_file.hpp"
-
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -9,6 +7,8 @@
 #include <fstream>
 #include <map>
 #include <sstream>
+
+#include "atomic_file.hpp"
 
 namespace mf::apps {
 namespace {
@@ -19,10 +19,34 @@ std::string where(const std::string& path, std::size_t line, std::size_t col) {
   return s;
 }
 
-// Splits one CSV line; supports double-quoted fields with "" escapes. Returns field start columns.
-std::vector<std::string> split_csv(const std::string& line, std::vector<std::size_t>& cols, const std::string& path,
-                                   std::size_t lineno) {
+std::string trim(const std::string& s) {
+  std::size_t a = 0, b = s.size();
+  while (a < b && (s[a] == ' ' || s[a] == '\t')) ++a;
+  while (b > a && (s[b - 1] == ' ' || s[b - 1] == '\t' || s[b - 1] == '\r')) --b;
+  return s.substr(a, b - a);
+}
+
+double parse_number(const std::string& field, const std::string& name, const std::string& path, std::size_t line,
+                    std::size_t col) {
+  std::string f = trim(field);
+  if (f.empty()) throw DataError(where(path, line, col) + ": column '" + name + "' is empty, expected a number");
+  errno = 0;
+  char* end = nullptr;
+  double v = std::strtod(f.c_str(), &end);
+  if (end == f.c_str() || *end != '\0')
+    throw DataError(where(path, line, col) + ": column '" + name + "' is '" + f + "', expected a number");
+  if (!std::isfinite(v))
+    throw DataError(where(path, line, col) + ": column '" + name + "' is '" + f + "', expected a finite number");
+  return v;
+}
+
+}  // namespace
+
+std::vector<std::string> split_csv_line(const std::string& line, const std::string& path, std::size_t lineno,
+                                        std::vector<std::size_t>* columns) {
   std::vector<std::string> out;
+  std::vector<std::size_t> scratch;
+  std::vector<std::size_t>& cols = columns ? *columns : scratch;
   cols.clear();
   std::string cur;
   bool quoted = false;
@@ -57,28 +81,6 @@ std::vector<std::string> split_csv(const std::string& line, std::vector<std::siz
   return out;
 }
 
-std::string trim(const std::string& s) {
-  std::size_t a = 0, b = s.size();
-  while (a < b && (s[a] == ' ' || s[a] == '\t')) ++a;
-  while (b > a && (s[b - 1] == ' ' || s[b - 1] == '\t' || s[b - 1] == '\r')) --b;
-  return s.substr(a, b - a);
-}
-
-double parse_number(const std::string& field, const std::string& name, const std::string& path, std::size_t line,
-                    std::size_t col) {
-  std::string f = trim(field);
-  if (f.empty()) throw DataError(where(path, line, col) + ": column '" + name + "' is empty, expected a number");
-  errno = 0;
-  char* end = nullptr;
-  double v = std::strtod(f.c_str(), &end);
-  if (end == f.c_str() || *end != '\0')
-    throw DataError(where(path, line, col) + ": column '" + name + "' is '" + f + "', expected a number");
-  if (!std::isfinite(v))
-    throw DataError(where(path, line, col) + ": column '" + name + "' is '" + f + "', expected a finite number");
-  return v;
-}
-
-}  // namespace
 
 DemoSet parse_demos_csv(const std::string& text, const std::string& path, const ReadOptions& opt) {
   DemoSet set;
@@ -93,7 +95,7 @@ DemoSet parse_demos_csv(const std::string& text, const std::string& path, const 
     ++lineno;
     if (trim(line).empty()) continue;
     if (lineno == 1 && line.size() >= 3 && static_cast<unsigned char>(line[0]) == 0xEF) line = line.substr(3);  // BOM
-    header = split_csv(line, cols, path, lineno);
+    header = split_csv_line(line, path, lineno, &cols);
     break;
   }
   if (header.empty()) throw DataError(path + ": file is empty, expected a header line 'demo,label,t,hx,hy,hz,rx,ry,rz'");
@@ -127,7 +129,7 @@ DemoSet parse_demos_csv(const std::string& text, const std::string& path, const 
   while (std::getline(in, line)) {
     ++lineno;
     if (trim(line).empty()) continue;
-    std::vector<std::string> f = split_csv(line, cols, path, lineno);
+    std::vector<std::string> f = split_csv_line(line, path, lineno, &cols);
     if (f.size() < header.size())
       throw DataError(where(path, lineno, 0) + ": row has " + std::to_string(f.size()) + " fields, header has " +
                       std::to_string(header.size()));

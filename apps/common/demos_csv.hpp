@@ -38,6 +38,11 @@ struct ReadOptions {
   std::size_t min_samples = 2;
 };
 
+/// Splits one CSV line into fields; double-quoted fields with "" escapes. columns (optional):
+/// each field's 1-based start column. Throws DataError naming path:line:column on an
+/// unterminated quoted field.
+std::vector<std::string> split_csv_line(const std::string& line, const std::string& path = "<line>",
+                                        std::size_t lineno = 0, std::vector<std::size_t>* columns = nullptr);
 /// Reads a demonstrations CSV. Throws DataError naming file:line:column and the problem.
 DemoSet read_demos_csv(const std::string& path, const ReadOptions& opt = {});
 /// Parses CSV text (path used in messages only).

@@ -20,6 +20,8 @@
 #include <thread>
 #include <vector>
 
+#include "common/demos_csv.hpp"
+
 namespace mf::e2e {
 
 /// A child process with stdout and stderr in a log file. The child gets SIGKILL if the driver
@@ -132,34 +134,6 @@ struct Csv {
   }
 };
 
-inline std::vector<std::string> split_csv_line(const std::string& line) {
-  std::vector<std::string> out;
-  std::string cur;
-  bool quoted = false;
-  for (std::size_t i = 0; i < line.size(); ++i) {
-    const char c = line[i];
-    if (quoted) {
-      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
-        cur += '"';
-        ++i;
-      } else if (c == '"') {
-        quoted = false;
-      } else {
-        cur += c;
-      }
-    } else if (c == '"') {
-      quoted = true;
-    } else if (c == ',') {
-      out.push_back(cur);
-      cur.clear();
-    } else {
-      cur += c;
-    }
-  }
-  out.push_back(cur);
-  return out;
-}
-
 inline Csv read_csv(const std::string& path) {
   Csv csv;
   std::ifstream f(path);
@@ -176,10 +150,10 @@ inline Csv read_csv(const std::string& path) {
     pos = nl + 1;
     if (line.empty() || line[0] == '#') continue;
     if (first) {
-      csv.header = split_csv_line(line);
+      csv.header = mf::apps::split_csv_line(line, path);
       first = false;
     } else {
-      csv.rows.push_back(split_csv_line(line));
+      csv.rows.push_back(mf::apps::split_csv_line(line, path));
     }
   }
   return csv;
