@@ -259,18 +259,12 @@ class Planner {
         if (clear_[s] > T(0) && (pick < 0 || score_[s] > score_[pick])) pick = s;
       if (pick < 0) {
         hold(q_now, P);
-        T reward = T(0), dmin = T(0);
-        evaluate(P.q, rq, &reward, &dmin, nullptr);
-        P.reward = reward;
-        P.min_clearance = dmin;  // of the held pose (negative if the arm is already inside one)
+        score_plan(rq, P, false);  // clearance of the held pose (negative if the arm is inside one)
         return finish(P, Status::kObstacleNotCleared);
       }
       for (int t = 0; t < NT; ++t)
         for (int j = 0; j < J; ++j) P.q[t][j] = samples_[pick][t][j];
-      T reward = T(0), dmin = T(0);
-      evaluate(P.q, rq, &reward, &dmin, &P);
-      P.reward = reward;
-      P.min_clearance = dmin;
+      score_plan(rq, P, true);
       P.chosen_sample = pick;
     }
     for (int t = 0; t < NT; ++t)
@@ -282,6 +276,39 @@ class Planner {
     return finish(P, Status::kOk);
   }
 
+  /// Reward r(phi, x) of one end-effector position for a descriptor (for tests and tools).
+  T reward_at(const T* descriptor, const T* x) const noexcept {
+    const Model<Cfg>& m = *m_;
+    T feat[F];
+    for (int k = 0; k < K; ++k) feat[k] = k < m.num_clusters ? scale_feature(descriptor[k], k) : T(0);
+    for (int c = 0; c < 3; ++c) feat[K + c] = scale_feature(x[c], K + c);
+    T r = T(0);
+    for (int u = 0; u < m.num_inducing; ++u) {
+      const T* xu = m.reward_u + u * F;
+      T dp = T(0), dx = T(0);
+      for (int k = 0; k < K; ++k) dp += sqr(feat[k] - xu[k]);
+      for (int c = 0; c < 3; ++c) dx += sqr(feat[K + c] - xu[K + c]);
+      r += m.reward_alpha[u] * std::exp(-dp * m.reward_inv2l2_phi - dx * m.reward_inv2l2_x);
+    }
+    return r;
+  }
+
+  /// The paper's log-barrier C(d_min) (d in metres, constants in mm); kInfeasible inside.
+  T barrier(T dmin_m) const noexcept {
+    const Model<Cfg>& m = *m_;
+    const T arg = m.obs_gamma * (dmin_m * T(1000) - m.obs_alpha) + m.obs_epsilon;
+    if (!(arg > T(0))) return kInfeasible;
+    return -std::log(arg) + m.obs_beta;
+  }
+
+  /// The last round's samples (S x T x J) and weights; the prior mean of the last plan (T joint
+  /// vectors; with several rounds, the mean of the last round).
+  const T (*samples() const noexcept)[NT][J] { return samples_; }
+  const JointVec* prior_mean() const noexcept { return mean_; }
+  const T* weights() const noexcept { return w_; }
+  static constexpr T kInfeasible = T(1e6);
+
+ private:
   /// One round of steps 4-6 around mean_ with the chain's gains times gain_scale.
   void sample_round(const PlanRequest<Cfg>& rq, Rng& rng, T gain_scale, Plan<Cfg>& P) noexcept {
     const Model<Cfg>& m = *m_;
@@ -341,45 +368,17 @@ class Planner {
       chain_.clamp_to_limits(q);  // rounding only: a convex combination is inside the limits
       for (int j = 0; j < J; ++j) P.q[t][j] = q[j];
     }
+    score_plan(rq, P, true);
+  }
+
+  /// P.reward and P.min_clearance of the joint path P.q; its FK paths into P when write_paths.
+  void score_plan(const PlanRequest<Cfg>& rq, Plan<Cfg>& P, bool write_paths) noexcept {
     T reward = T(0), dmin = T(0);
-    evaluate(P.q, rq, &reward, &dmin, &P);
+    evaluate(P.q, rq, &reward, &dmin, write_paths ? &P : nullptr);
     P.reward = reward;
     P.min_clearance = rq.num_obstacles > 0 ? dmin : T(0);
   }
 
-  /// Reward r(phi, x) of one end-effector position for a descriptor (for tests and tools).
-  T reward_at(const T* descriptor, const T* x) const noexcept {
-    const Model<Cfg>& m = *m_;
-    T feat[F];
-    for (int k = 0; k < K; ++k) feat[k] = k < m.num_clusters ? scale_feature(descriptor[k], k) : T(0);
-    for (int c = 0; c < 3; ++c) feat[K + c] = scale_feature(x[c], K + c);
-    T r = T(0);
-    for (int u = 0; u < m.num_inducing; ++u) {
-      const T* xu = m.reward_u + u * F;
-      T dp = T(0), dx = T(0);
-      for (int k = 0; k < K; ++k) dp += sqr(feat[k] - xu[k]);
-      for (int c = 0; c < 3; ++c) dx += sqr(feat[K + c] - xu[K + c]);
-      r += m.reward_alpha[u] * std::exp(-dp * m.reward_inv2l2_phi - dx * m.reward_inv2l2_x);
-    }
-    return r;
-  }
-
-  /// The paper's log-barrier C(d_min) (d in metres, constants in mm); kInfeasible inside.
-  T barrier(T dmin_m) const noexcept {
-    const Model<Cfg>& m = *m_;
-    const T arg = m.obs_gamma * (dmin_m * T(1000) - m.obs_alpha) + m.obs_epsilon;
-    if (!(arg > T(0))) return kInfeasible;
-    return -std::log(arg) + m.obs_beta;
-  }
-
-  /// The last round's samples (S x T x J) and weights; the prior mean of the last plan (T joint
-  /// vectors; with several rounds, the mean of the last round).
-  const T (*samples() const noexcept)[NT][J] { return samples_; }
-  const JointVec* prior_mean() const noexcept { return mean_; }
-  const T* weights() const noexcept { return w_; }
-  static constexpr T kInfeasible = T(1e6);
-
- private:
   T ik_tolerance() const noexcept { return T(0.02) * chain_.reach_scale() + T(1e-3); }
 
   T scale_feature(T v, int f) const noexcept {
