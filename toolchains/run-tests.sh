@@ -108,8 +108,37 @@ cpu_since() { cpu_now; DCPU=$((CPU - $1)); }
 
 banner() { printf '\n======== %s ========\n' "$*"; }
 
+# Sets P, F and LINE from a stage's log and exit status $2: the ctest result line's counts (a
+# non-zero exit without a failed test counts one failure); without such a line, one test that
+# passed or failed by the exit status if $3 is 1 (hooks), else one failure (ctest said nothing).
+stage_counts() {
+  local counts
+  counts="$(ctest_counts "$1")"
+  if [ -n "$counts" ]; then
+    read -r P F LINE <<<"$counts"
+    if [ "$2" -ne 0 ] && [ "$F" -eq 0 ]; then F=1; fi
+  elif [ "$3" = 1 ]; then
+    if [ "$2" -eq 0 ]; then P=1 F=0; else P=0 F=1; fi
+    LINE="exit $2"
+  else
+    P=0 F=1 LINE="ctest printed no result line (exit $2)"
+  fi
+}
+
+# Adds a finished stage's summary row (PASS if its exit status $2 is 0, with P and F) and stops
+# the run on a failure unless MF_KEEP_GOING. Args: name, rc, build s, test s, CPU mark, line.
+record() {
+  cpu_since "$5"
+  if [ "$2" -eq 0 ]; then
+    add_row "$1" PASS "$P" "$F" "$3" "$4" "$DCPU" "$6"
+  else
+    add_row "$1" FAIL "$P" "$F" "$3" "$4" "$DCPU" "$6"
+    failed_stage
+  fi
+}
+
 run_target() {
-  local t="$1" dir="${DIR[$1]}" log="$LOG_DIR/$1.log" t0 t1 c0 rc counts p f line
+  local t="$1" dir="${DIR[$1]}" log="$LOG_DIR/$1.log" t0 t1 c0 rc
   banner "$t: ${DESC[$t]} -> $dir"
   [ "${MF_CLEAN:-0}" = 1 ] && rm -rf "${ROOT:?}/$dir"
   : >"$log"
@@ -125,57 +154,30 @@ run_target() {
   ctest --preset "$t" 2>&1 | tee "$LOG_DIR/$t.ctest.log"
   rc=${PIPESTATUS[0]}
   cat "$LOG_DIR/$t.ctest.log" >>"$log"
-  counts="$(ctest_counts "$LOG_DIR/$t.ctest.log")"
-  if [ -n "$counts" ]; then
-    read -r p f line <<<"$counts"
-  else
-    p=0 f=1 line="ctest printed no result line (exit $rc)"
-  fi
-  if [ "$rc" -ne 0 ] && [ "$f" -eq 0 ]; then f=1; fi  # ctest failed without a failed test
+  stage_counts "$LOG_DIR/$t.ctest.log" "$rc" 0
   if [ "$t" = mcu ] && [ -f "$dir/toolchains/mcu/mf_mcu_demo.elf" ]; then
     local sz
     sz="$(arm-none-eabi-size "$dir/toolchains/mcu/mf_mcu_demo.elf" | awk 'NR == 2 { printf "text %d, data %d, bss %d bytes (flash %d, static RAM %d)", $1, $2, $3, $1 + $2, $2 + $3 }')"
     MCU_SIZE="$sz"
     echo "Cortex-M7 image size: $sz"
   fi
-  if [ "$rc" -eq 0 ]; then
-    cpu_since "$c0"
-    add_row "$t: ${DESC[$t]}" PASS "$p" "$f" $((t1 - t0)) $((SECONDS - t1)) "$DCPU" "$line"
-  else
-    cpu_since "$c0"
-    add_row "$t: ${DESC[$t]}" FAIL "$p" "$f" $((t1 - t0)) $((SECONDS - t1)) "$DCPU" "$line"
-    failed_stage
-  fi
+  record "$t: ${DESC[$t]}" "$rc" $((t1 - t0)) $((SECONDS - t1)) "$c0" "$LINE"
 }
 
 # A hook passes or fails by its exit status. If it prints ctest result lines, their counts are
 # used; otherwise it counts as one test.
 run_hook() {
-  local h="$1" name log t0 c0 rc counts p f line
+  local h="$1" name log t0 c0 rc
   name="tests.d/$(basename "$h")"
   log="$LOG_DIR/hook-$(basename "$h" .sh).log"
   banner "$name $ROOT/${DIR[ci]}"
   t0=$SECONDS
   cpu_now; c0=$CPU
-  "$h" "$ROOT/${DIR[ci]}" 2>&1 | tee "$log"
+  bash "$h" "$ROOT/${DIR[ci]}" 2>&1 | tee "$log"
   rc=${PIPESTATUS[0]}
-  counts="$(ctest_counts "$log")"
-  if [ -n "$counts" ]; then
-    read -r p f line <<<"$counts"
-    if [ "$rc" -ne 0 ] && [ "$f" -eq 0 ]; then f=1; fi
-  elif [ "$rc" -eq 0 ]; then
-    p=1 f=0 line="exit 0"
-  else
-    p=0 f=1 line="exit $rc"
-  fi
-  if [ "$rc" -eq 0 ]; then
-    cpu_since "$c0"
-    add_row "$name" PASS "$p" "$f" - $((SECONDS - t0)) "$DCPU" "$line"
-  else
-    cpu_since "$c0"
-    add_row "$name" FAIL "$p" "$f" - $((SECONDS - t0)) "$DCPU" "$line (see build-logs/$(basename "$log"))"
-    failed_stage
-  fi
+  stage_counts "$log" "$rc" 1
+  [ "$rc" -eq 0 ] || LINE="$LINE (see build-logs/$(basename "$log"))"
+  record "$name" "$rc" - $((SECONDS - t0)) "$c0" "$LINE"
 }
 
 # ---- setup -----------------------------------------------------------------------------------
@@ -214,11 +216,7 @@ if [ "${MF_SKIP_HOOKS:-0}" != 1 ]; then
   mapfile -t hooks < <(printf '%s\n' "${hooks[@]}" | LC_ALL=C sort)
   for h in "${hooks[@]}"; do
     [ -n "$h" ] || continue
-    if [ -x "$h" ]; then
-      run_hook "$h"
-    else
-      echo "run-tests: skipping $(basename "$h") (not executable)"
-    fi
+    run_hook "$h"
   done
 fi
 

@@ -5,8 +5,8 @@
 # toolchains/tests.d/50-fuzz.sh builds and runs them (build-fuzz/, seeds made from fixtures/ at run
 # time). It configures with -DMF_SANITIZE=ON and -DCMAKE_CXX_FLAGS=-fsanitize=fuzzer-no-link so
 # the libraries under test (core, CSV reader) carry ASan/UBSan and coverage instrumentation too.
-# Self-contained (no Catch2, no mf_add_test): it may also be added directly by the top level.
-if(NOT MF_BUILD_FUZZ OR TARGET fuzz_model_load)
+# Self-contained (no Catch2, no mf_add_test): the top level adds it directly when tests are off.
+if(NOT MF_BUILD_FUZZ)
   return()
 endif()
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")

@@ -26,11 +26,11 @@ if ! command -v clang++ >/dev/null || ! command -v clang >/dev/null; then
 fi
 case "$SECS" in '' | *[!0-9]*) echo "50-fuzz: MF_FUZZ_SECONDS must be a whole number of seconds" >&2; exit 1 ;; esac
 
-# Tests must be ON for CMake to enter tests/ (where tests/fuzz lives); only the fuzz targets are built.
+# Tests OFF: the top level then adds tests/fuzz alone (no Catch2 tree); only the fuzz targets are built.
 echo "== configure $BUILD (clang, ASan + UBSan + libFuzzer)"
 mkdir -p "$BUILD"
 if ! CC=clang CXX=clang++ cmake -S "$ROOT" -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DMF_BUILD_FUZZ=ON -DMF_BUILD_TESTS=ON -DMF_BUILD_APPS=OFF -DMF_BUILD_DDS=OFF -DMF_SANITIZE=ON \
+  -DMF_BUILD_FUZZ=ON -DMF_BUILD_TESTS=OFF -DMF_BUILD_APPS=OFF -DMF_BUILD_DDS=OFF -DMF_SANITIZE=ON \
   "-DCMAKE_CXX_FLAGS=-fsanitize=fuzzer-no-link" >"$BUILD/configure.log" 2>&1; then
   cat "$BUILD/configure.log"
   echo "50-fuzz: configure failed" >&2
@@ -93,8 +93,9 @@ VALID=$(MF_FUZZ_VERBOSE=1 "$FZ/fuzz_model_load" "$SEEDS"/model-small/*-full "$SE
   awk '/^fuzz_model_load: seed/ { print "   " $0; if ($NF == "kOk") n++ } END { print "   " n + 0 " (seed, preset) pairs load" }')
 echo "$VALID"
 case "$VALID" in *" 0 (seed, preset) pairs load"*)
-  echo "50-fuzz: warning: no seed model validates (stale fixtures? run toolchains/regenerate-fixtures.sh);" \
-    "the recognizer and planner paths are not reached" ;;
+  echo "50-fuzz: no seed model validates (stale fixtures? run toolchains/regenerate-fixtures.sh):" \
+    "the recognizer and planner paths would not be fuzzed" >&2
+  exit 1 ;;
 esac
 
 # ---- runs --------------------------------------------------------------------------------------
