@@ -185,18 +185,37 @@ DemoSet read_demos_csv(const std::string& path, const ReadOptions& opt) {
   return parse_demos_csv(ss.str(), path, opt);
 }
 
+namespace {
+// A field as the reader takes it back: quoted (with "" escapes) if it holds a comma or a quote.
+std::string csv_field(const std::string& v) {
+  if (v.find_first_of(",\"\n\r") == std::string::npos) return v;
+  std::string q = "\"";
+  for (char c : v) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+}  // namespace
+
 std::string format_demos_csv(const std::vector<Demo>& demos) {
-  std::string out = "demo,label,t,hx,hy,hz,rx,ry,rz\n";
+  bool labels = false, robot = !demos.empty();
+  for (const Demo& d : demos) {
+    labels = labels || !d.label.empty();
+    robot = robot && !d.r.empty();
+  }
+  for (const Demo& d : demos)
+    if (!d.r.empty() && !robot)
+      throw DataError("demo '" + d.id + "' has robot samples but others have none: cannot write one file");
+  std::string out = std::string("demo,") + (labels ? "label," : "") + "t,hx,hy,hz" + (robot ? ",rx,ry,rz" : "") + "\n";
   char buf[512];
   for (const Demo& d : demos) {
+    const std::string head = csv_field(d.id) + (labels ? "," + csv_field(d.label) : std::string());
     for (std::size_t i = 0; i < d.t.size(); ++i) {
-      const Eigen::Vector3d r = d.r.empty() ? Eigen::Vector3d::Zero() : d.r[i];
-      std::snprintf(buf, sizeof buf, ",%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", d.t[i], d.h[i].x(), d.h[i].y(),
-                    d.h[i].z(), r.x(), r.y(), r.z());
-      out += d.id;
-      out += ',';
-      out += d.label;
+      int n = std::snprintf(buf, sizeof buf, ",%.9g,%.9g,%.9g,%.9g", d.t[i], d.h[i].x(), d.h[i].y(), d.h[i].z());
+      if (robot)
+        n += std::snprintf(buf + n, sizeof buf - static_cast<std::size_t>(n), ",%.9g,%.9g,%.9g", d.r[i].x(), d.r[i].y(),
+                           d.r[i].z());
+      out += head;
       out += buf;
+      out += '\n';
     }
   }
   return out;

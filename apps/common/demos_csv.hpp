@@ -47,7 +47,9 @@ std::vector<std::string> split_csv_line(const std::string& line, const std::stri
 DemoSet read_demos_csv(const std::string& path, const ReadOptions& opt = {});
 /// Parses CSV text (path used in messages only).
 DemoSet parse_demos_csv(const std::string& text, const std::string& path, const ReadOptions& opt = {});
-/// Writes demos in the canonical column order with 9 significant digits (%.9g).
+/// Writes demos in the canonical column order with 9 significant digits (%.9g): the label
+/// column only if some demo has a label, rx,ry,rz only if the demos have robot samples (all or
+/// none; mixed throws DataError); ids and labels with a comma or quote are quoted.
 void write_demos_csv(const std::string& path, const std::vector<Demo>& demos);
 std::string format_demos_csv(const std::vector<Demo>& demos);
 

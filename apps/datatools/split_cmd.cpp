@@ -69,24 +69,30 @@ void run(const Args& a) {
   }
   std::size_t left_out = 0;
   if (a.max_train > 0 && n_train > static_cast<std::size_t>(a.max_train)) {
-    // Each group keeps its proportional share rounded down (at least one), the remainder goes
-    // one demo at a time to the groups in order of first appearance.
-    const double f = static_cast<double>(a.max_train) / static_cast<double>(n_train);
-    std::vector<std::size_t> keep(order.size());
-    std::size_t kept = 0;
-    for (std::size_t g = 0; g < order.size(); ++g) {
-      keep[g] = std::max<std::size_t>(1, static_cast<std::size_t>(std::floor(f * static_cast<double>(train_of[g].size()))));
-      keep[g] = std::min(keep[g], train_of[g].size());
-      kept += keep[g];
-    }
-    for (std::size_t g = 0; kept < static_cast<std::size_t>(a.max_train) && g < order.size(); ++g)
-      if (keep[g] < train_of[g].size()) {
-        ++keep[g];
-        ++kept;
-      }
-    if (kept > static_cast<std::size_t>(a.max_train))
+    // One train demo per group first, then the rest shared in proportion to the groups' train
+    // sizes by largest remainder (ties to the group seen first).
+    if (static_cast<std::size_t>(a.max_train) < order.size())
       throw CLI::ValidationError("--max-train", std::to_string(a.max_train) + " is fewer than the " +
                                                     std::to_string(order.size()) + " labels (one train demo each)");
+    const std::size_t spare = static_cast<std::size_t>(a.max_train) - order.size();
+    const double f = static_cast<double>(spare) / static_cast<double>(n_train - order.size());
+    std::vector<std::size_t> keep(order.size());
+    std::vector<double> rest(order.size());
+    std::size_t kept = 0;
+    for (std::size_t g = 0; g < order.size(); ++g) {
+      const double share = f * static_cast<double>(train_of[g].size() - 1);
+      keep[g] = 1 + static_cast<std::size_t>(std::floor(share));
+      rest[g] = share - std::floor(share);
+      kept += keep[g];
+    }
+    std::vector<std::size_t> by_rest(order.size());
+    for (std::size_t g = 0; g < order.size(); ++g) by_rest[g] = g;
+    std::stable_sort(by_rest.begin(), by_rest.end(), [&](std::size_t x, std::size_t y) { return rest[x] > rest[y]; });
+    for (std::size_t k = 0; kept < static_cast<std::size_t>(a.max_train) && k < by_rest.size(); ++k)
+      if (keep[by_rest[k]] < train_of[by_rest[k]].size()) {
+        ++keep[by_rest[k]];
+        ++kept;
+      }
     for (std::size_t g = 0; g < order.size(); ++g) {
       left_out += train_of[g].size() - keep[g];
       train_of[g].resize(keep[g]);
@@ -102,6 +108,8 @@ void run(const Args& a) {
     return out;
   };
   const std::vector<Demo> train = collect(train_of), test = collect(test_of);
+  if (test.empty())
+    throw DataError(a.in + ": no label has two or more demos, so nothing is left for the test file");
   std::error_code ec;
   std::filesystem::create_directories(a.out_dir, ec);
   if (ec) throw DataError(a.out_dir + ": cannot create directory: " + ec.message());

@@ -44,6 +44,14 @@ awk -F, 'NR == 1 || $1 !~ /^left_swipe_/ || $1 == "left_swipe_01"' "$W/all.csv" 
 [ "$(ids "$W/f/train.csv" | grep -c '^left_swipe')" -eq 1 ] || fail "the single left swipe is not in train.csv"
 [ "$(ids "$W/f/test.csv" | grep -c '^left_swipe' || true)" -eq 0 ] || fail "the single left swipe is in test.csv"
 
+# --max-train as small as the number of labels: one train demo each, however unequal the labels.
+awk -F, 'NR == 1 || $1 ~ /^center_handover_/ || $1 ~ /_01$/' "$W/all.csv" >"$W/uneven.csv"
+"$MF" split "$W/uneven.csv" -o "$W/g" --max-train 4 >/dev/null
+[ "$(ids "$W/g/train.csv" | wc -l)" -eq 4 ] || fail "--max-train 4 over 4 unequal labels did not give 4 train demos"
+for l in center_handover right_handover right_swipe left_swipe; do
+  [ "$(ids "$W/g/train.csv" | grep -c "^$l")" -eq 1 ] || fail "label $l has not exactly one train demo"
+done
+
 expect_error() {  # expect_error TEXT ARGS...: non-zero exit, TEXT in stderr
   local text="$1"; shift
   if "$MF" "$@" >"$W/out.txt" 2>"$W/err.txt"; then fail "'$*' succeeded"; fi
@@ -55,4 +63,10 @@ expect_error "--max-train" split "$W/all.csv" -o "$W/e" --max-train 3
 expect_error "no_such.csv" split "$W/no_such.csv" -o "$W/e"
 printf 'demo,label,t,hx,hy,hz\nd1,a,0,0,0,0\nd1,a,0.1,0,0,x\n' >"$W/bad.csv"
 expect_error "bad.csv:3" split "$W/bad.csv" -o "$W/e"
+awk -F, 'NR == 1 || $1 ~ /_01$/' "$W/all.csv" >"$W/singles.csv"
+expect_error "nothing is left for the test file" split "$W/singles.csv" -o "$W/e"
+# Without labels or robot columns the files keep the input's columns.
+cut -d, -f1,3-6 "$W/all.csv" >"$W/hand.csv"
+"$MF" split "$W/hand.csv" -o "$W/h" >/dev/null
+[ "$(head -1 "$W/h/train.csv")" = "demo,t,hx,hy,hz" ] || fail "split added columns: $(head -1 "$W/h/train.csv")"
 echo "split: all checks passed"

@@ -383,6 +383,26 @@ TEST_CASE("demos CSV writer: replaces a file whole, or leaves what was there unt
   std::remove(dir.c_str());
 }
 
+TEST_CASE("demos CSV writer: writes only the columns the demos have; quotes ids", "[synth][csv]") {
+  const auto demos = mf::synth::synthesize(defaults());
+  std::vector<Demo> bare(demos.begin(), demos.begin() + 2);
+  for (Demo& d : bare) {
+    d.label.clear();
+    d.r.clear();
+  }
+  bare[0].id = "a,\"b\"";
+  const std::string text = mf::apps::format_demos_csv(bare);
+  REQUIRE(text.substr(0, text.find('\n')) == "demo,t,hx,hy,hz");
+  const mf::apps::DemoSet back = mf::apps::parse_demos_csv(text, "bare.csv", mf::apps::ReadOptions{false, 2});
+  CHECK_FALSE(back.has_labels);
+  CHECK_FALSE(back.has_robot);
+  REQUIRE(back.demos.size() == 2);
+  CHECK(back.demos[0].id == bare[0].id);
+  CHECK(back.demos[1].h == bare[1].h);
+  bare[1].r = demos[1].r;  // one demo with robot samples, one without: no single file holds both
+  CHECK_THROWS_AS(mf::apps::format_demos_csv(bare), mf::apps::DataError);
+}
+
 TEST_CASE("synth: bad options are rejected with the option's name", "[synth]") {
   auto msg = [](SynthOptions o) -> std::string {
     try {
