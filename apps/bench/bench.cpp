@@ -1,6 +1,6 @@
 // motionflow-bench: cost of the run-time path at a preset, as figures (not a pass/fail test).
 //
-//   motionflow-bench [--model FILE] [--demos FILE] [--pushes N] [--plans N] [--callgrind]
+//   motionflow-bench [--model FILE] [--float] [--demos FILE] [--pushes N] [--plans N] [--callgrind]
 //
 // Prints: per-sample recognizer update (push + descriptor + demo weights) in ns (median, p99,
 // max), one replan (final pose + GRP sampling + reward + softmax) in ns with and without an
@@ -206,7 +206,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    const auto demos = mf::apps::read_demos_csv(demos_path);
+    const auto demos = mf::apps::read_demos_csv(demos_path, mf::apps::ReadOptions{false, 2});  // hand samples only
     if (fl && model == src + "/fixtures/models/baxter-sbc-double.mfm") model = src + "/fixtures/models/baxter-sbc-float.mfm";
     return fl ? run<mf::SbcFloat>(model, demos, pushes, plans, callgrind) : run<mf::SbcDouble>(model, demos, pushes, plans, callgrind);
   } catch (const std::exception& e) {

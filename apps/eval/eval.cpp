@@ -179,16 +179,23 @@ EvalSummary run_eval(const EvalOptions& opt) {
   std::ofstream abl_csv = open_out(opt.out + "/ablation.csv");
   abl_csv << "method,ratio,demo,label,rms\n";
   std::map<std::pair<std::string, double>, std::vector<double>> rms;
-  std::map<double, int> correct;
   std::map<std::pair<std::string, double>, int> correct_by;  // per variant (ablation table)
   std::vector<double> plan_ms;
   // Diagnostics (ablation table): where the default's error comes from. `iaal_prior_mean`: the
   // plan's prior mean path before GRP sampling and reward weighting; `label_mean_oracle`: the
   // mean normalised-time robot path of the training demos with the test demo's label (a
   // recogniser that is always right and a prior without per-demo weights).
-  std::map<std::string, std::vector<const Demo*>> train_by_label;
-  for (const Demo& d : train.demos)
-    if (!d.label.empty()) train_by_label[d.label].push_back(&d);
+  std::map<std::string, Eigen::MatrixXd> label_mean;  // mean robot target path per training label
+  {
+    std::map<std::string, int> count;
+    for (const Demo& d : train.demos)
+      if (!d.label.empty() && !d.r.empty()) {
+        auto it = label_mean.try_emplace(d.label, Eigen::MatrixXd::Zero(NT, 3)).first;
+        it->second += robot_target(d, NT);
+        ++count[d.label];
+      }
+    for (auto& [label, mean] : label_mean) mean /= static_cast<double>(count[label]);
+  }
   // Predictions kept for the plots: demo index -> method -> path (ratio 0.6 or the middle one).
   const double plot_ratio = opt.ratios[opt.ratios.size() / 2];
   std::map<std::size_t, std::map<std::string, Eigen::MatrixXd>> kept;
@@ -220,12 +227,9 @@ EvalSummary run_eval(const EvalOptions& opt) {
               std::snprintf(line, sizeof line, "iaal_prior_mean,%.2f,%s,%s,%.6f\n", r, d.id.c_str(), d.label.c_str(), ep);
               abl_csv << line;
               rms[{"iaal_prior_mean", r}].push_back(ep);
-              const auto it = train_by_label.find(d.label);
-              if (it != train_by_label.end()) {
-                Eigen::MatrixXd mean = Eigen::MatrixXd::Zero(NT, 3);
-                for (const Demo* td : it->second) mean += robot_target(*td, NT);
-                mean /= static_cast<double>(it->second.size());
-                const double eo = path_rms(mean, target);
+              const auto it = label_mean.find(d.label);
+              if (it != label_mean.end()) {
+                const double eo = path_rms(it->second, target);
                 std::snprintf(line, sizeof line, "label_mean_oracle,%.2f,%s,%s,%.6f\n", r, d.id.c_str(), d.label.c_str(), eo);
                 abl_csv << line;
                 rms[{"label_mean_oracle", r}].push_back(eo);
@@ -236,7 +240,6 @@ EvalSummary run_eval(const EvalOptions& opt) {
               std::snprintf(line, sizeof line, "%.2f,%s,%s,%d,%s,%.6f\n", r, d.id.c_str(), d.label.c_str(), p.cluster, cl,
                             p.confidence);
               rec_csv << line;
-              if (!d.label.empty() && d.label == cl) ++correct[r];
             }
             if (r == plot_ratio) kept[i][v.name] = p.path;
           } else {
@@ -311,7 +314,7 @@ EvalSummary run_eval(const EvalOptions& opt) {
   if (test.has_labels) {
     table << "\nRecognition accuracy of the most likely cluster's label (iaal):";
     for (double r : opt.ratios) {
-      const double acc = static_cast<double>(correct[r]) / static_cast<double>(test.demos.size());
+      const double acc = static_cast<double>(correct_by[{"iaal", r}]) / static_cast<double>(test.demos.size());
       sum.accuracy.push_back(acc);
       std::snprintf(line, sizeof line, "  r=%.1f: %.3f", r, acc);
       table << line;

@@ -185,7 +185,7 @@ void register_train_command(CLI::App& app) {
   c->add_option("--lengthscale", a->lengthscale, "Flow GP lengthscale (default: maximum marginal likelihood)");
   c->add_option("--ess-fraction", a->ess, "Target effective sample size of the plan softmax, as a fraction of S")
       ->capture_default_str();
-  c->add_option("--window", a->window, "Recognition window in seconds (default: the mean demo duration)");
+  c->add_option("--window", a->window, "Recognition window in seconds (default: chosen by leave-one-out with the final-pose temperature; the mean demo duration without robot data)");
   c->add_flag("--no-rest-gate", a->no_rest_gate, "Window every sample, also at rest (the paper's similarity)");
   c->add_flag("--no-planning", a->no_planning, "Recognition-only model (no robot columns needed)");
   c->add_flag("-q,--quiet", a->quiet, "No progress or summary");
