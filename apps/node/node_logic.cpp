@@ -225,6 +225,10 @@ Status Node<Cfg>::bind(const Model<Cfg>& model) noexcept {
   have_last_ = false;
   have_plan_ = false;
   if (planning_ && opt_.plan_async && !worker_.joinable()) {
+    {
+      std::lock_guard<std::mutex> lk(mu_);
+      quit_ = false;  // a rebind after stop() starts a fresh worker
+    }
     try {
       worker_ = std::thread([this] { worker_main(); });
     } catch (...) {

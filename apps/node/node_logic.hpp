@@ -67,7 +67,6 @@ class SampleQueue {
   void push(const HandSample& s) noexcept { push_slot() = s; }
   const HandSample& front() const noexcept { return buf_[head_]; }
   void pop() noexcept;
-  void clear() noexcept { head_ = size_ = 0; }
   std::uint64_t dropped() const noexcept { return dropped_; }
 
  private:
@@ -312,11 +311,8 @@ class Node {
   const Counters& counters() const noexcept { return c_; }
   TimingStats& recognise_stats() noexcept { return rec_stats_; }
   TimingStats& plan_stats() noexcept { return plan_stats_; }
-  const Options& options() const noexcept { return opt_; }
   const char* model_id() const noexcept { return model_id_; }
   const Recognizer<Cfg>& recognizer() const noexcept { return rec_; }
-  const Plan<Cfg>& last_plan() const noexcept { return plan_; }
-  int committed_cluster() const noexcept { return hyst_.committed(); }
   double plan_duration_s() const noexcept { return duration_s_; }
   /// The configuration the node assumes the arm is at (published plans followed in time).
   void current_configuration(double* q) noexcept;

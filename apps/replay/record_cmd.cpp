@@ -184,8 +184,7 @@ void run(const RecordArgs& a) {
           std::fprintf(fi,
                        "recv_time,stamp,sequence,sample_count,most_likely,label,confidence,goal_valid,goal_x,goal_y,"
                        "goal_z,model_id");
-          const std::size_t kk = info.labels.empty() ? K : info.labels.size();
-          for (std::size_t k = 0; k < kk; ++k) std::fprintf(fi, ",p%zu", k);
+          for (std::uint32_t k = 0; k < K; ++k) std::fprintf(fi, ",p%u", k);  // as many as each row has
           std::fputc('\n', fi);
           intention_header = true;
         }
@@ -274,9 +273,9 @@ void run(const RecordArgs& a) {
     }
     if (t_end && now >= t_end) break;
   }
-  std::fclose(fi);
-  std::fclose(fp);
-  std::fclose(fs);
+  bool write_ok = true;
+  for (std::FILE* f : {fi, fp, fs}) write_ok = !std::ferror(f) && std::fclose(f) == 0 && write_ok;
+  if (!write_ok) fail("writing the CSV files in " + a.out + " failed (disk full?): the record is incomplete", 1);
   std::printf("motionflow record: %zu intentions, %zu plans, %zu status messages%s%s into %s\n", n_int, n_plan,
               n_status, n_invalid ? ", invalid skipped: " : "", n_invalid ? std::to_string(n_invalid).c_str() : "",
               a.out.c_str());

@@ -194,8 +194,9 @@ void run(const ReplayArgs& a) {
   std::size_t write_errors = 0;
   double last_good = std::numeric_limits<double>::quiet_NaN();
   const std::int64_t t_begin = mf::port::monotonic_ns();
-  int pass = 0;
+  int pass = 0, passes = 0;  // index of the current pass; passes started
   for (; !g_replay_stop; ++pass) {
+    ++passes;
     const std::int64_t t0 = mf::port::monotonic_ns();
     int demo_seen = -1;
     for (const Item& it : items) {
@@ -234,8 +235,8 @@ void run(const ReplayArgs& a) {
   const std::size_t bad = sent[1] + sent[2] + sent[3];
   std::printf("motionflow replay: sent %zu samples (%zu good, %zu bad: %zu nan, %zu backwards, %zu malformed) from "
               "%zu demos in %d pass%s, %.2f s, on '%s' (domain %d)%s%s\n",
-              sent[0] + bad, sent[0], bad, sent[1], sent[2], sent[3], sel.size(), pass + (a.loop ? 0 : 1),
-              pass + (a.loop ? 0 : 1) == 1 ? "" : "es", secs, topic.c_str(), a.domain,
+              sent[0] + bad, sent[0], bad, sent[1], sent[2], sent[3], sel.size(), passes,
+              passes == 1 ? "" : "es", secs, topic.c_str(), a.domain,
               g_replay_stop ? ", stopped by a signal" : "",
               write_errors ? (", " + std::to_string(write_errors) + " write errors").c_str() : "");
   std::fflush(stdout);
