@@ -36,23 +36,13 @@ struct RecognizeArgs {
   throw CommandExit{2};
 }
 
-// Preset ("sbc" / "mcu") and scalar bytes from the file header alone (the controller's loader
-// then validates everything). false if the header is short or matches no preset of this build.
+// Preset and scalar bytes from the file header alone (the controller's loader then validates
+// everything).
 bool header_config(const std::string& path, std::string* preset, int* scalar_bytes) {
   std::ifstream f(path, std::ios::binary);
-  unsigned char h[format::kHeaderSize];
-  if (!f.read(reinterpret_cast<char*>(h), sizeof h)) return false;
-  *scalar_bytes = static_cast<int>(format::read_u32(h + format::kOffScalarBytes));
-  auto same = [&](auto cfg) {
-    using Cfg = decltype(cfg);
-    for (int i = 0; i < kCapacityFieldCount; ++i)
-      if (format::read_u32(h + format::kOffCapacities + 4 * i) != Cfg::capacity(i)) return false;
-    return true;
-  };
-  if (same(SbcDouble{})) *preset = "sbc";
-  else if (same(McuFloat{})) *preset = "mcu";
-  else return false;
-  return true;
+  std::vector<unsigned char> h(format::kHeaderSize);
+  if (!f.read(reinterpret_cast<char*>(h.data()), static_cast<std::streamsize>(h.size()))) return false;
+  return header_preset(h, preset, scalar_bytes);
 }
 
 template <class Cfg>
