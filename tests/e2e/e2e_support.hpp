@@ -12,9 +12,9 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <functional>
-#include <map>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -58,8 +58,6 @@ class Proc {
   Proc& operator=(const Proc&) = delete;
 
   bool started() const { return pid_ > 0; }
-  pid_t pid() const { return pid_; }
-  const std::string& log_path() const { return log_; }
 
   /// True while the child runs (reaps it when it has ended).
   bool running() {
@@ -162,10 +160,9 @@ inline Csv read_csv(const std::string& path) {
 inline std::size_t csv_rows(const std::string& path) { return read_csv(path).rows.size(); }
 
 inline void make_clean_dir(const std::string& dir) {
-  const std::string cmd = "rm -rf '" + dir + "'";
-  if (std::system(cmd.c_str()) != 0) {
-  }
-  mkdir(dir.c_str(), 0755);
+  std::error_code ec;
+  std::filesystem::remove_all(dir, ec);
+  std::filesystem::create_directories(dir, ec);
 }
 
 }  // namespace mf::e2e

@@ -26,7 +26,6 @@ class FakeClock final : public Clock {
   double wall_s() noexcept override { return wall_base_ + static_cast<double>(peek()) * 1e-9; }
   std::int64_t peek() const noexcept { return now_.load(std::memory_order_relaxed); }
   void set(std::int64_t t) noexcept { now_.store(t, std::memory_order_relaxed); }
-  void advance(std::int64_t d) noexcept { now_.fetch_add(d, std::memory_order_relaxed); }
   void set_tick(std::int64_t t) noexcept { tick_ = t; }
   double wall_at(std::int64_t mono) const noexcept { return wall_base_ + static_cast<double>(mono) * 1e-9; }
 
@@ -80,7 +79,6 @@ class FakeTransport final : public Transport {
   }
 
   // ---- script ----
-  void add(std::int64_t at_ns, const HandSample& s) { script_.push_back({at_ns, s}); }
   /// A sample arriving at at_ns, stamped `latency` s before its arrival (wall clock).
   HandSample& add_point(std::int64_t at_ns, double x, double y, double z, double latency = 0.001) {
     Arrival a;
@@ -103,12 +101,9 @@ class FakeTransport final : public Transport {
     }
     return last;
   }
-  std::size_t remaining() const { return script_.size() - next_; }
-  std::int64_t next_arrival() const { return next_ < script_.size() ? script_[next_].at_ns : -1; }
 
   // ---- Transport ----
   PollResult poll(std::int64_t timeout_ns, SampleQueue& queue) noexcept override {
-    ++polls;
     PollResult r;
     const std::int64_t now = clock_.peek();
     if (!(next_ < script_.size() && script_[next_].at_ns <= now)) {
@@ -178,7 +173,6 @@ class FakeTransport final : public Transport {
   std::vector<RecIntention> intentions;
   std::vector<RecPlan> plans;
   std::vector<RecStatus> statuses;
-  std::size_t polls = 0;
   bool fail_publish = false;
 
  private:

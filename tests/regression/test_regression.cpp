@@ -30,6 +30,7 @@
 #include "motionflow/port/model_file.hpp"
 #include "motionflow/recognizer.hpp"
 #include "recognize/replay.hpp"
+#include "support/synthetic_model.hpp"
 #include "train/model_writer.hpp"
 #include "train/trainer.hpp"
 
@@ -164,10 +165,9 @@ TEST_CASE("regression: four-mode training clusters the modes and recognizes them
 
   // Through the model file and the core, as on the controller.
   const std::vector<unsigned char> bytes = mf::apps::serialize_model(r.model, caps, 8);
-  std::vector<std::uint64_t> aligned(bytes.size() / 8 + 1);
-  std::memcpy(aligned.data(), bytes.data(), bytes.size());
+  mf::test::AlignedBytes aligned(bytes);
   auto model = std::make_unique<mf::Model<Cfg>>();
-  REQUIRE(mf::load_model<Cfg>(aligned.data(), bytes.size(), model.get()) == mf::Status::kOk);
+  REQUIRE(mf::load_model<Cfg>(aligned.data(), aligned.size, model.get()) == mf::Status::kOk);
   auto rec = std::make_unique<mf::Recognizer<Cfg>>();
   REQUIRE(rec->bind(*model) == mf::Status::kOk);
 

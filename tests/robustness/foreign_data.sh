@@ -21,7 +21,9 @@ done
 rows=$(($(wc -l <"$W/eval/rms.csv") - 1))
 expected=$((3 * 5 * 16))  # methods x ratios x test demos
 [ "$rows" -eq "$expected" ] || { echo "rms.csv has $rows rows, expected $expected"; exit 1; }
-awk -F, 'NR > 1 && !($5 + 0 == $5 + 0 && $5 >= 0 && $5 < 10) { bad = 1; print "bad RMS: " $0 } END { exit bad }' "$W/eval/rms.csv"
+# Every RMS a plain finite number in [0, 10) (a NaN or inf fails the pattern, not only the range).
+awk -F, 'NR > 1 && !($5 ~ /^[0-9]+(\.[0-9]+)?([eE][-+]?[0-9]+)?$/ && $5 + 0 < 10) { bad = 1; print "bad RMS: " $0 }
+         END { exit bad }' "$W/eval/rms.csv"
 # Recognition at full observation: the cluster's majority label equals the demo's label for at
 # least half of the test demos (chance: a quarter).
 awk -F, 'NR > 1 && $1 == "1.00" { n++; if ($3 == $5) ok++ } END { printf "full-observation accuracy %d/%d\n", ok, n; exit !(ok * 2 >= n) }' \
