@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <cstring>
 
 #include "motionflow/model_format.hpp"
@@ -236,6 +237,7 @@ Status Node<Cfg>::bind(const Model<Cfg>& model) noexcept {
     }
   }
   set_state(State::kWaiting);
+  publish_status();
   return Status::kOk;
 }
 
@@ -549,7 +551,8 @@ template <class Cfg>
 void Node<Cfg>::set_state(State s) noexcept {
   if (s == state_) return;
   state_ = s;
-  publish_status();
+  // Due at once, published by tick(): not inside a sample's cycle (its timing and deadline).
+  next_status_ns_ = std::numeric_limits<std::int64_t>::min();
 }
 
 template <class Cfg>

@@ -569,7 +569,7 @@ TEST_CASE("node: cycles over their deadline are counted", "[node]") {
   r.clock.set_tick(11 * kMs);  // every clock read advances 11 ms: each cycle takes >= 11 ms
   const mf::apps::Demo& d = demo("center_handover_13");
   const std::int64_t end = r.tr.add_demo(d, 2 * kS, 0.5);
-  r.run_until(end);
+  r.run_until(end + 100 * kMs);  // a few ticking steps past the last arrival, so it is polled
   r.clock.set_tick(0);
   const Counters& c = r.node->counters();
   CHECK(c.accepted == d.t.size());
