@@ -354,19 +354,10 @@ template <class Cfg>
 void Node<Cfg>::compute_goal(IntentionOut* out) noexcept {
   out->goal_valid = false;
   if (model_ == nullptr || inv_scale_ == 0 || rec_.demo_weights(weights_) != Status::kOk) return;
-  const Model<Cfg>& m = *model_;
-  const int stride = Model<Cfg>::kDemoRobotStride;
-  double x[3] = {0, 0, 0};
-  double wsum = 0;
-  for (int i = 0; i < m.num_demos; ++i) {
-    const double w = static_cast<double>(weights_[i]);
-    const T* d = m.demo_robot + i * stride + 3 * NT;  // final robot position of demo i
-    for (int c = 0; c < 3; ++c) x[c] += w * static_cast<double>(d[c]);
-    wsum += w;
-  }
-  if (!(wsum > 0)) return;
+  T x[3], xdot[3];
+  if (final_pose(*model_, weights_, x, xdot) != Status::kOk) return;
   double v[3];
-  for (int c = 0; c < 3; ++c) v[c] = x[c] / wsum - to_data_[9 + c];
+  for (int c = 0; c < 3; ++c) v[c] = static_cast<double>(x[c]) - to_data_[9 + c];
   for (int r = 0; r < 3; ++r) {
     out->goal[r] = inv_scale_ * (to_data_[3 * r] * v[0] + to_data_[3 * r + 1] * v[1] + to_data_[3 * r + 2] * v[2]);
     if (!std::isfinite(out->goal[r])) return;

@@ -3,9 +3,11 @@
 #include <catch2/catch.hpp>
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <random>
+#include <vector>
 
 #include "planning_fixture.hpp"
 
@@ -282,6 +284,26 @@ TEST_CASE("a plan never passes through an obstacle: fallback to the best clearin
     CHECK(fallbacks > 0);
     CHECK(cleared > held);
   }
+}
+
+TEST_CASE("final_pose is the plan's target; bad weights give their status and leave the outputs", "[planner]") {
+  mf::test::PlanningFixture<> fx;
+  auto plan = std::make_unique<mf::Plan<Cfg>>();
+  const auto rq = fx.observe(5, 0.8);
+  REQUIRE(fx.planner->plan(rq, plan.get()) == mf::Status::kOk);
+  T x[3] = {}, xd[3] = {};
+  REQUIRE(mf::final_pose(*fx.model, rq.demo_weights, x, xd) == mf::Status::kOk);
+  for (int c = 0; c < 3; ++c) {
+    CHECK(x[c] == plan->target[c]);
+    CHECK(xd[c] == plan->target_velocity[c]);
+  }
+  std::vector<T> w(rq.demo_weights, rq.demo_weights + fx.model->num_demos);
+  const T x0[3] = {x[0], x[1], x[2]};
+  w[2] = -0.1;
+  CHECK(mf::final_pose(*fx.model, w.data(), x, xd) == mf::Status::kInvalidArgument);
+  std::fill(w.begin(), w.end(), T(0));
+  CHECK(mf::final_pose(*fx.model, w.data(), x, xd) == mf::Status::kEmptyObservation);
+  for (int c = 0; c < 3; ++c) CHECK(x[c] == x0[c]);
 }
 
 TEST_CASE("the same seed gives bit-identical plans; another seed another plan", "[planner]") {

@@ -63,6 +63,39 @@ struct PlanRequest {
   int max_rounds = 3;                  ///< sampling rounds while the plan still touches an obstacle
 };
 
+/// Step 1, also for callers that only report the goal (the node's intention): the final robot
+/// position x and normalised-time velocity xdot of the training demos, weighted by w (the
+/// recognizer's demo_weights). O(M). kInvalidArgument for a negative weight, kEmptyObservation
+/// if they sum to zero, kNonFiniteInput for a non-finite result; x and xdot are written only on kOk.
+template <class Cfg>
+Status final_pose(const Model<Cfg>& m, const typename Cfg::Scalar* w, typename Cfg::Scalar* x,
+                  typename Cfg::Scalar* xdot) noexcept {
+  using T = typename Cfg::Scalar;
+  T wsum = T(0);
+  for (int i = 0; i < m.num_demos; ++i) {
+    if (w[i] < T(0)) return Status::kInvalidArgument;
+    wsum += w[i];
+  }
+  if (!(wsum > T(0))) return Status::kEmptyObservation;
+  const int stride = Model<Cfg>::kDemoRobotStride;
+  T xs[3] = {T(0), T(0), T(0)}, vs[3] = {T(0), T(0), T(0)};
+  for (int i = 0; i < m.num_demos; ++i) {
+    const T wi = w[i] / wsum;
+    const T* d = m.demo_robot + i * stride;
+    for (int c = 0; c < 3; ++c) {
+      xs[c] += wi * d[3 * Cfg::kSteps + c];
+      vs[c] += wi * d[3 * Cfg::kSteps + 3 + c];
+    }
+  }
+  for (int c = 0; c < 3; ++c)
+    if (!std::isfinite(xs[c]) || !std::isfinite(vs[c])) return Status::kNonFiniteInput;
+  for (int c = 0; c < 3; ++c) {
+    x[c] = xs[c];
+    xdot[c] = vs[c];
+  }
+  return Status::kOk;
+}
+
 template <class Cfg>
 struct Plan {
   using T = typename Cfg::Scalar;
@@ -147,25 +180,13 @@ class Planner {
         return finish(P, Status::kNonFiniteInput);
     if (rq.temperature == Temperature::kFixed && !(rq.tau > T(0) && std::isfinite(rq.tau)))
       return finish(P, Status::kInvalidArgument);
-    T wsum = T(0);
-    for (int i = 0; i < m.num_demos; ++i) {
-      if (rq.demo_weights[i] < T(0)) return finish(P, Status::kInvalidArgument);
-      wsum += rq.demo_weights[i];
-    }
-    if (!(wsum > T(0))) return finish(P, Status::kEmptyObservation);
-
     // 1. Final pose and heading (normalised-time velocity) from the demos.
+    Vec3 x_hat, xd_hat;
+    if (const Status fs = final_pose(m, rq.demo_weights, x_hat.data(), xd_hat.data()); fs != Status::kOk)
+      return finish(P, fs);
+    T wsum = T(0);  // checked by final_pose: non-negative weights, positive sum (for the demo prior)
+    for (int i = 0; i < m.num_demos; ++i) wsum += rq.demo_weights[i];
     const int stride = Model<Cfg>::kDemoRobotStride;
-    Vec3 x_hat = Vec3::Zero(), xd_hat = Vec3::Zero();
-    for (int i = 0; i < m.num_demos; ++i) {
-      const T w = rq.demo_weights[i] / wsum;
-      const T* d = m.demo_robot + i * stride;
-      for (int c = 0; c < 3; ++c) {
-        x_hat[c] += w * d[3 * NT + c];
-        xd_hat[c] += w * d[3 * NT + 3 + c];
-      }
-    }
-    if (!all_finite(x_hat.data(), 3) || !all_finite(xd_hat.data(), 3)) return finish(P, Status::kNonFiniteInput);
     for (int c = 0; c < 3; ++c) {
       P.target[c] = x_hat[c];
       P.target_velocity[c] = xd_hat[c];
