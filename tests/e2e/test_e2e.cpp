@@ -28,38 +28,15 @@
 #include "motionflow/dds/loopback.hpp"
 #include "motionflow/port/model_file.hpp"
 #include "motionflow/recognizer.hpp"
+#include "node/node_fixture.hpp"
 
 using namespace mf::e2e;
 
 namespace {
 
-const std::string kSource = MF_SOURCE_DIR;
-const std::string kDemos = kSource + "/fixtures/demos/test.csv";
-
-std::string model_path() {
-  const char* env = std::getenv("MF_NODE_TEST_MODEL");
-  return env && *env ? std::string(env) : kSource + "/fixtures/models/baxter-sbc-double.mfm";
-}
-
-struct Loaded {
-  mf::port::ModelFile file;
-  mf::Model<mf::SbcDouble> model;
-  mf::apps::DemoSet demos;
-};
-
-const Loaded& loaded() {
-  static const std::unique_ptr<Loaded> l = [] {
-    auto x = std::make_unique<Loaded>();
-    std::string err;
-    if (!mf::port::load_model_file<mf::SbcDouble>(model_path(), &x->file, &x->model, &err))
-      throw std::runtime_error(err);
-    mf::apps::ReadOptions ro;
-    ro.require_robot = false;
-    x->demos = mf::apps::read_demos_csv(kDemos, ro);
-    return x;
-  }();
-  return *l;
-}
+using mf::node::test::fixture;
+using mf::node::test::fixture_model_path;
+const std::string kDemos = mf::node::test::fixture_demos_path();
 
 struct Pick {
   std::string id, label;
@@ -68,7 +45,7 @@ struct Pick {
 // For each mode, the first test demo that the recognizer labels correctly, with a margin of
 // 0.05 over the runner-up, when played at `speed`.
 std::vector<Pick> pick_demos(double speed) {
-  const Loaded& L = loaded();
+  const mf::node::test::Fixture& L = fixture();
   auto rec = std::make_unique<mf::Recognizer<mf::SbcDouble>>();
   REQUIRE(rec->bind(L.model) == mf::Status::kOk);
   std::vector<Pick> out;
@@ -133,13 +110,13 @@ class Session {
     REQUIRE(mf::dds::set_loopback_env(domain).ok());  // inherited by every child
     dir_ = std::string(MF_TEST_TMP_DIR) + "/e2e-" + std::to_string(domain);
     make_clean_dir(dir_);
-    std::vector<std::string> n = {MF_NODE_EXE, "--model", model_path(), "--domain", std::to_string(domain),
+    std::vector<std::string> n = {MF_NODE_EXE, "--model", fixture_model_path(), "--domain", std::to_string(domain),
                                   "--loopback", "--verbose"};
     n.insert(n.end(), node_args.begin(), node_args.end());
     node_ = std::make_unique<Proc>(n, dir_ + "/node.log");
     rec_ = std::make_unique<Proc>(std::vector<std::string>{MF_TOOL_EXE, "record", "--out", dir_ + "/rec", "--domain",
                                                           std::to_string(domain), "--loopback", "--model",
-                                                          model_path()},
+                                                          fixture_model_path()},
                                   dir_ + "/record.log");
     REQUIRE(node_->started());
     REQUIRE(rec_->started());
@@ -293,7 +270,7 @@ TEST_CASE("e2e: an intention for every sample, the demo's mode recognised, a pla
 
   // (2) The most likely cluster at the end of each demo is the demo's mode, and the node's
   // posterior is the offline recognizer's on the very samples that went over the wire.
-  const Loaded& L = loaded();
+  const mf::node::test::Fixture& L = fixture();
   auto rec = std::make_unique<mf::Recognizer<mf::SbcDouble>>();
   REQUIRE(rec->bind(L.model) == mf::Status::kOk);
   std::vector<double> latency_ms;
@@ -437,7 +414,7 @@ TEST_CASE("e2e: boot failures give one clear line and exit code 2 - --duration e
   }
   // A truncated and a corrupted copy of the model.
   {
-    std::ifstream in(model_path(), std::ios::binary);
+    std::ifstream in(fixture_model_path(), std::ios::binary);
     std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     REQUIRE(bytes.size() > 100000);
     std::ofstream(dir + "/truncated.mfm", std::ios::binary).write(bytes.data(), 4096);
@@ -454,13 +431,13 @@ TEST_CASE("e2e: boot failures give one clear line and exit code 2 - --duration e
     CHECK(std::count(log.begin(), log.end(), '\n') == 1);
   }
   {
-    Proc p({MF_NODE_EXE, "--model", model_path(), "--queue", "0"}, dir + "/badarg.log");
+    Proc p({MF_NODE_EXE, "--model", fixture_model_path(), "--queue", "0"}, dir + "/badarg.log");
     const int rc = p.wait(60);
     CHECK(rc != 0);
     CHECK(rc != -1);
   }
   {
-    Proc p({MF_NODE_EXE, "--model", model_path(), "--domain", "153", "--loopback", "--duration", "1"},
+    Proc p({MF_NODE_EXE, "--model", fixture_model_path(), "--domain", "153", "--loopback", "--duration", "1"},
            dir + "/duration.log");
     CHECK(p.wait(90) == 0);
     const std::string log = p.log();

@@ -19,18 +19,23 @@ struct Fixture {
   mf::apps::DemoSet demos;
 };
 
+/// The model file the tests use; MF_NODE_TEST_MODEL runs them against another (e.g. a freshly
+/// trained one).
+inline std::string fixture_model_path() {
+  const char* env = std::getenv("MF_NODE_TEST_MODEL");
+  return env && *env ? std::string(env) : std::string(MF_SOURCE_DIR) + "/fixtures/models/baxter-sbc-double.mfm";
+}
+inline std::string fixture_demos_path() { return std::string(MF_SOURCE_DIR) + "/fixtures/demos/test.csv"; }
+
 inline const Fixture& fixture() {
   static const std::unique_ptr<Fixture> f = [] {
     auto x = std::make_unique<Fixture>();
     std::string err;
-    // MF_NODE_TEST_MODEL: run the tests against another model file (e.g. a freshly trained one).
-    const char* env = std::getenv("MF_NODE_TEST_MODEL");
-    const std::string path =
-        env && *env ? std::string(env) : std::string(MF_SOURCE_DIR) + "/fixtures/models/baxter-sbc-double.mfm";
-    if (!mf::port::load_model_file<mf::SbcDouble>(path, &x->file, &x->model, &err)) throw std::runtime_error(err);
+    if (!mf::port::load_model_file<mf::SbcDouble>(fixture_model_path(), &x->file, &x->model, &err))
+      throw std::runtime_error(err);
     mf::apps::ReadOptions ro;
     ro.require_robot = false;
-    x->demos = mf::apps::read_demos_csv(std::string(MF_SOURCE_DIR) + "/fixtures/demos/test.csv", ro);
+    x->demos = mf::apps::read_demos_csv(fixture_demos_path(), ro);
     return x;
   }();
   return *f;
