@@ -7,22 +7,18 @@
 #include <cstring>
 
 #include "motionflow/rng.hpp"
+#include "support/rng_golden.hpp"
 
 TEST_CASE("the generator gives the same bits on every platform", "[rng]") {
-  const std::uint64_t golden_normal[] = {
-      0x4005cd143578949aull, 0xbff80b021f536a74ull, 0xbff40fed12ec7abbull, 0xbff00f2b6697a543ull,
-      0x3ff54e77ec3db802ull, 0x3ff30e19896b804dull, 0x3ffb73885bfeb103ull, 0xbfe22d78c3089ee8ull,
-  };
-  mf::Rng r(12345);
-  for (std::uint64_t g : golden_normal) {
+  mf::Rng r(mf::test::kRngGoldenNormalSeed);
+  for (std::uint64_t g : mf::test::kRngGoldenNormal) {
     const double x = r.normal();
     std::uint64_t b;
     std::memcpy(&b, &x, 8);
     CHECK(b == g);
   }
-  const std::uint32_t golden_u32[] = {0x6b5a8e41u, 0x5ca521a4u, 0xb262844au, 0xd5eb7f3cu};
-  mf::Rng u(7);
-  for (std::uint32_t g : golden_u32) CHECK(u.next_u32() == g);
+  mf::Rng u(mf::test::kRngGoldenU32Seed);
+  for (std::uint32_t g : mf::test::kRngGoldenU32) CHECK(u.next_u32() == g);
 }
 
 TEST_CASE("portable_log agrees with the C library to a few ulp", "[rng]") {

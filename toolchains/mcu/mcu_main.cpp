@@ -21,6 +21,7 @@
 #include "motionflow/planner.hpp"
 #include "motionflow/recognizer.hpp"
 #include "motionflow/rng.hpp"
+#include "support/rng_golden.hpp"
 
 namespace {
 
@@ -46,18 +47,17 @@ mf::Planner<Cfg> g_planner;
 mf::Plan<Cfg> g_plan;
 
 void check_rng_golden() {
-  const std::uint64_t golden[] = {0x4005cd143578949aull, 0xbff80b021f536a74ull, 0xbff40fed12ec7abbull,
-                                  0xbff00f2b6697a543ull};
-  mf::Rng r(12345);
+  mf::Rng r(mf::test::kRngGoldenNormalSeed);
   int same = 0;
-  for (std::uint64_t g : golden) {
+  constexpr int n = static_cast<int>(sizeof mf::test::kRngGoldenNormal / sizeof mf::test::kRngGoldenNormal[0]);
+  for (std::uint64_t g : mf::test::kRngGoldenNormal) {
     const double x = r.normal();
     std::uint64_t b;
     std::memcpy(&b, &x, 8);
     same += b == g;
   }
-  std::printf("  rng: %d of 4 normals bit-identical to x86-64\n", same);
-  check(same == 4, "random numbers identical to the x86-64 golden values");
+  std::printf("  rng: %d of %d normals bit-identical to x86-64\n", same, n);
+  check(same == n, "random numbers identical to the x86-64 golden values");
 }
 
 int run_workload() {
