@@ -17,6 +17,7 @@
 #include <cstring>
 #include <memory>
 #include <string>
+#include <type_traits>
 
 #include "motionflow/dds/dds.hpp"
 #include "motionflow/port/model_file.hpp"
@@ -245,24 +246,15 @@ int main(int argc, char** argv) {
     return 1;
   }
 
-  // Model: mapped and validated before anything else starts. Double first, then float.
+  // Model: mapped and validated before anything else starts (double or float).
   mf::port::ModelFile file;
   std::string err;
-  if (!file.open(a.model, &err)) {
+  int rc = 2;
+  if (!mf::port::with_sbc_model_file(
+          a.model, &file, [&](const auto& model) { rc = run<typename std::decay_t<decltype(model)>::Config>(a, model); },
+          &err)) {
     std::fprintf(stderr, "%s: error: %s\n", kProg, err.c_str());
     return 2;
   }
-  mf::LoadDiagnostics diag;
-  auto md = std::make_unique<mf::Model<mf::SbcDouble>>();
-  const mf::Status sd = mf::load_model<mf::SbcDouble>(file.data(), file.size(), md.get(), &diag);
-  if (sd == mf::Status::kOk) return run<mf::SbcDouble>(a, *md);
-  if (sd == mf::Status::kModelBadScalar) {
-    auto mfl = std::make_unique<mf::Model<mf::SbcFloat>>();
-    const mf::Status sf = mf::load_model<mf::SbcFloat>(file.data(), file.size(), mfl.get(), &diag);
-    if (sf == mf::Status::kOk) return run<mf::SbcFloat>(a, *mfl);
-    std::fprintf(stderr, "%s: error: %s\n", kProg, mf::port::describe_load_error(a.model, sf, diag).c_str());
-    return 2;
-  }
-  std::fprintf(stderr, "%s: error: %s\n", kProg, mf::port::describe_load_error(a.model, sd, diag).c_str());
-  return 2;
+  return rc;
 }

@@ -57,28 +57,21 @@ struct ModelInfo {
   std::string id;
 };
 
-template <class Cfg>
-bool read_model_info(const mf::port::ModelFile& f, ModelInfo* out, mf::Status* st, mf::LoadDiagnostics* d) {
-  auto m = std::make_unique<mf::Model<Cfg>>();
-  *st = mf::load_model<Cfg>(f.data(), f.size(), m.get(), d);
-  if (*st != mf::Status::kOk) return false;
-  for (int k = 0; k < m->num_clusters; ++k) out->labels.emplace_back(m->cluster_label(k));
-  char id[17];
-  std::snprintf(id, sizeof id, "%016llx", static_cast<unsigned long long>(m->id));
-  out->id = id;
-  return true;
-}
-
 ModelInfo load_info(const std::string& path) {
   mf::port::ModelFile f;
   std::string err;
-  if (!f.open(path, &err)) fail(err);
   ModelInfo info;
-  mf::Status st;
-  mf::LoadDiagnostics d;
-  if (read_model_info<mf::SbcDouble>(f, &info, &st, &d)) return info;
-  if (st == mf::Status::kModelBadScalar && read_model_info<mf::SbcFloat>(f, &info, &st, &d)) return info;
-  fail(mf::port::describe_load_error(path, st, d));
+  const bool ok = mf::port::with_sbc_model_file(
+      path, &f,
+      [&](const auto& m) {
+        for (int k = 0; k < m.num_clusters; ++k) info.labels.emplace_back(m.cluster_label(k));
+        char id[17];
+        std::snprintf(id, sizeof id, "%016llx", static_cast<unsigned long long>(m.id));
+        info.id = id;
+      },
+      &err);
+  if (!ok) fail(err);
+  return info;
 }
 
 void stamp_text(const mfd::msg::Time& t, char* buf, std::size_t n) {

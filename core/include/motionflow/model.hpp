@@ -33,6 +33,7 @@ struct LoadDiagnostics {
 
 template <class Cfg>
 struct Model {
+  using Config = Cfg;
   using T = typename Cfg::Scalar;
   static constexpr int D = Cfg::kDim;
   static constexpr int K = Cfg::kClusters;

@@ -55,6 +55,33 @@ bool load_model_file(const std::string& path, ModelFile* file, Model<Cfg>* model
   return true;
 }
 
+/// Maps a model file of the sbc preset in whichever scalar it was trained for (double, else
+/// float), validates it and calls f(const Model<SbcDouble>&) or f(const Model<SbcFloat>&); the
+/// model's views stay valid while *file lives. On failure returns false with a one-line message.
+template <class F>
+bool with_sbc_model_file(const std::string& path, ModelFile* file, F&& f, std::string* error) {
+  ModelFile mapped;
+  if (!mapped.open(path, error)) return false;
+  LoadDiagnostics d;
+  Model<SbcDouble> md;
+  Status s = load_model<SbcDouble>(mapped.data(), mapped.size(), &md, &d);
+  if (s == Status::kModelBadScalar) {
+    Model<SbcFloat> mf;
+    s = load_model<SbcFloat>(mapped.data(), mapped.size(), &mf, &d);
+    if (s == Status::kOk) {
+      *file = std::move(mapped);
+      f(static_cast<const Model<SbcFloat>&>(mf));
+      return true;
+    }
+  } else if (s == Status::kOk) {
+    *file = std::move(mapped);
+    f(static_cast<const Model<SbcDouble>&>(md));
+    return true;
+  }
+  if (error) *error = describe_load_error(path, s, d);
+  return false;
+}
+
 /// Monotonic clock in nanoseconds (CLOCK_MONOTONIC).
 std::int64_t monotonic_ns();
 /// Wall-clock time in seconds since the epoch (CLOCK_REALTIME).
