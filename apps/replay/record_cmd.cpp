@@ -74,13 +74,6 @@ ModelInfo load_info(const std::string& path) {
   return info;
 }
 
-void stamp_text(const mfd::msg::Time& t, char* buf, std::size_t n) {
-  if (t.sec >= 0)
-    std::snprintf(buf, n, "%d.%09u", t.sec, t.nanosec);
-  else
-    std::snprintf(buf, n, "%.9f", mfd::to_seconds(t));
-}
-
 std::FILE* open_csv(const std::filesystem::path& p) {
   std::FILE* f = std::fopen(p.c_str(), "w");
   if (!f) fail("cannot write " + p.string() + ": " + std::strerror(errno));
@@ -189,7 +182,7 @@ void run(const RecordArgs& a) {
         const char* label = "";
         if (m.most_likely >= 0 && static_cast<std::size_t>(m.most_likely) < info.labels.size())
           label = info.labels[static_cast<std::size_t>(m.most_likely)].c_str();
-        stamp_text(m.header.stamp, st, sizeof st);
+        mfd::format_time(m.header.stamp, st, sizeof st);
         std::fprintf(fi, "%.6f,%s,%u,%u,%d,%s,%.6f,%d,%.6f,%.6f,%.6f,%s", recv, st, m.sequence_number,
                      m.sample_count, m.most_likely, label, m.confidence, m.goal_valid ? 1 : 0, m.goal.x, m.goal.y,
                      m.goal.z, m.model_id);
@@ -219,7 +212,7 @@ void run(const RecordArgs& a) {
           std::fprintf(fp, "; frame_id: %s\n", m.header.frame_id);
           plan_header = true;
         }
-        stamp_text(m.header.stamp, st, sizeof st);
+        mfd::format_time(m.header.stamp, st, sizeof st);
         for (std::uint32_t k = 0; k < m.points._length; ++k) {
           const mfd::msg::JointTrajectoryPoint& pt = m.points._buffer[k];
           std::fprintf(fp, "%.6f,%s,%zu,%u,%.6f", recv, st, n_plan, k, mfd::to_seconds(pt.time_from_start));
@@ -240,7 +233,7 @@ void run(const RecordArgs& a) {
           ++n_invalid;
           continue;
         }
-        stamp_text(m.header.stamp, st, sizeof st);
+        mfd::format_time(m.header.stamp, st, sizeof st);
         std::fprintf(fs, "%.6f,%s,%u,%s,%s,%llu,%llu,%llu,%llu,%llu,%llu,%u,%.1f,%.1f,%.1f,%.1f,%.1f,%.1f,%.1f,%.1f,",
                      recv, st, static_cast<unsigned>(m.state), mfd::to_string(static_cast<mfd::NodeState>(m.state)),
                      m.model_id, static_cast<unsigned long long>(m.samples_received),

@@ -90,10 +90,6 @@ bool sleep_until(std::int64_t t_ns) {
   return false;
 }
 
-void stamp_text(const mfd::msg::Time& t, char* buf, std::size_t n) {
-  std::snprintf(buf, n, "%d.%09u", t.sec, t.nanosec);
-}
-
 void run(const ReplayArgs& a) {
   if (!(a.speed > 0) || !std::isfinite(a.speed)) fail("--speed must be positive");
   if (a.all && !a.demos.empty()) fail("--all and --demo exclude each other");
@@ -222,7 +218,7 @@ void run(const ReplayArgs& a) {
       ++sent[static_cast<int>(it.kind)];
       if (log) {
         char st[48];
-        stamp_text(m.header.stamp, st, sizeof st);
+        mfd::format_time(m.header.stamp, st, sizeof st);
         std::fprintf(log, "%d,%s,%s,%s,%d,%s,%.9g,%.9g,%.9g\n", pass, kind_name(it.kind), dm.id.c_str(),
                      dm.label.c_str(), it.sample, st, m.point.x, m.point.y, m.point.z);
       }

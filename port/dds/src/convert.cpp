@@ -1,6 +1,7 @@
 #include "motionflow/dds/convert.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 
 namespace mf::dds {
@@ -93,6 +94,12 @@ Result to_ros_duration(double d_s, msg::Duration& out) noexcept {
 }
 
 double to_seconds(const msg::Time& t) noexcept { return static_cast<double>(t.sec) + static_cast<double>(t.nanosec) / kNsPerS; }
+void format_time(const msg::Time& t, char* buf, std::size_t n) noexcept {
+  if (t.sec >= 0)
+    std::snprintf(buf, n, "%d.%09u", t.sec, t.nanosec);
+  else
+    std::snprintf(buf, n, "%.9f", to_seconds(t));
+}
 double to_seconds(const msg::Duration& d) noexcept {
   return static_cast<double>(d.sec) + static_cast<double>(d.nanosec) / kNsPerS;
 }

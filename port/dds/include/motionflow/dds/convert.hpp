@@ -26,6 +26,8 @@ Result to_ros_time(double t_s, msg::Time& out) noexcept;
 Result to_ros_duration(double d_s, msg::Duration& out) noexcept;
 double to_seconds(const msg::Time& t) noexcept;
 double to_seconds(const msg::Duration& d) noexcept;
+/// A stamp as text without rounding: "sec.nanosec" (9 digits) for sec >= 0, else "%.9f" seconds.
+void format_time(const msg::Time& t, char* buf, std::size_t n) noexcept;
 
 // ---- hand samples (PointStamped) -------------------------------------------------------------
 class PointStampedBuffer {
