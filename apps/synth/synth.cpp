@@ -2,6 +2,7 @@
 // Compiled with -ffp-contract=off (apps/synth/CMakeLists.txt) and written with plain scalar
 // arithmetic so that the same seed gives the same bits everywhere; the output is rounded to 1e-6 m.
 #include "synth/synth.hpp"
+#include "synth/synth_internal.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -11,75 +12,7 @@
 namespace mf::synth {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
-// ---- random numbers: splitmix64 seeding + xoshiro256** -----------------------------------------
-std::uint64_t splitmix64(std::uint64_t& s) {
-  s += 0x9E3779B97F4A7C15ULL;
-  std::uint64_t z = s;
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  return z ^ (z >> 31);
-}
-
-class Rng {
- public:
-  // One independent stream per (seed, stream id): the splitmix64 output for the id, xor the seed,
-  // seeds a splitmix64 sequence whose first four outputs are the xoshiro256** state.
-  Rng(std::uint64_t seed, std::uint64_t stream) {
-    std::uint64_t h = stream;
-    std::uint64_t sm = seed ^ splitmix64(h);
-    for (auto& w : s_) w = splitmix64(sm);
-  }
-  std::uint64_t next() {
-    const std::uint64_t result = rotl(s_[1] * 5, 7) * 9;
-    const std::uint64_t t = s_[1] << 17;
-    s_[2] ^= s_[0];
-    s_[3] ^= s_[1];
-    s_[1] ^= s_[2];
-    s_[0] ^= s_[3];
-    s_[2] ^= t;
-    s_[3] = rotl(s_[3], 45);
-    return result;
-  }
-  /// U[0,1) with 53 random bits.
-  double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
-  double uniform(double a, double b) { return a + (b - a) * uniform(); }
-  /// N(0,1) by Box-Muller (cosine branch only; two uniforms per normal).
-  double normal() {
-    const double u1 = 1.0 - uniform();  // (0, 1]
-    const double u2 = uniform();
-    return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * kPi * u2);
-  }
-  /// N(0, sd^2) truncated to |x| <= 2.5 sd (rejection).
-  double truncated_normal(double sd) {
-    for (;;) {
-      const double z = normal();
-      if (std::fabs(z) <= 2.5) return sd * z;
-    }
-  }
-
- private:
-  static std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
-  std::uint64_t s_[4];
-};
-
-// ---- tiny exact 3-vector (no SIMD, no contraction) ----------------------------------------------
-struct V3 {
-  double x, y, z;
-};
-V3 operator+(V3 a, V3 b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
-V3 operator-(V3 a, V3 b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-V3 operator*(double s, V3 a) { return {s * a.x, s * a.y, s * a.z}; }
-V3 from_eigen(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
-Eigen::Vector3d to_eigen(V3 v) { return {v.x, v.y, v.z}; }
-
-V3 truncated_normal3(Rng& rng, double sd) {
-  const double x = rng.truncated_normal(sd);
-  const double y = rng.truncated_normal(sd);
-  const double z = rng.truncated_normal(sd);
-  return {x, y, z};
-}
+using namespace detail;
 
 // ---- per-mode parameters (docs/synth.md, "Modes") ----------------------------------------------
 struct ModeParams {
@@ -118,39 +51,6 @@ constexpr double kRobotWarp1 = 0.25, kRobotWarp2 = 0.10;
 constexpr double kDelayLo = 0.25, kDelayHi = 0.45;      // robot reaction delay (s)
 constexpr double kTempoLo = 0.8, kTempoHi = 1.0;        // robot duration / human duration
 
-/// Cubic Bezier path A -> B through control points on the chord's thirds, offset by u1, u2.
-struct Path {
-  V3 a, p1, p2, b;
-  V3 at(double s) const {
-    const double r = 1.0 - s;
-    const double b0 = r * r * r, b1 = 3.0 * r * r * s, b2 = 3.0 * r * s * s, b3 = s * s * s;
-    return b0 * a + b1 * p1 + b2 * p2 + b3 * b;
-  }
-};
-
-Path make_path(V3 a, V3 b, V3 u1, V3 u2) {
-  const V3 d = b - a;
-  return {a, a + (1.0 / 3.0) * d + u1, a + (2.0 / 3.0) * d + u2, b};
-}
-
-/// Movement timing: start t0, duration T, monotone warp w(tau) = tau + c1 sin(pi tau)/pi +
-/// c2 sin(2 pi tau)/(2 pi) (w' >= 1 - |c1| - |c2| > 0), then the minimum-jerk profile.
-struct Timing {
-  double t0, dur, c1, c2;
-  double phase(double t) const {
-    if (t <= t0) return 0.0;
-    if (t >= t0 + dur) return 1.0;
-    const double tau = (t - t0) / dur;
-    double w = tau + c1 * std::sin(kPi * tau) / kPi + c2 * std::sin(2.0 * kPi * tau) / (2.0 * kPi);
-    w = std::min(1.0, std::max(0.0, w));
-    return w * w * w * (10.0 + w * (-15.0 + 6.0 * w));
-  }
-};
-
-double round_um(double x) {
-  return std::round(x * 1e6) / 1e6 + 0.0;  // + 0.0 turns -0 into +0
-}
-
 std::uint64_t stream_id(Mode m, int index_plus_one) {
   return (static_cast<std::uint64_t>(static_cast<int>(m)) << 32) | static_cast<std::uint64_t>(index_plus_one);
 }
@@ -158,18 +58,7 @@ std::uint64_t stream_id(Mode m, int index_plus_one) {
 // Duration factors of one mode: stratified over [1, 2): demo k gets 1 + (perm[k] + U_k) / n.
 std::vector<double> duration_factors(std::uint64_t seed, Mode m, int n) {
   Rng rng(seed, stream_id(m, 0));
-  std::vector<int> perm(static_cast<std::size_t>(n));
-  for (int i = 0; i < n; ++i) perm[static_cast<std::size_t>(i)] = i;
-  for (int i = n - 1; i > 0; --i) {
-    int j = static_cast<int>(rng.uniform() * static_cast<double>(i + 1));
-    if (j > i) j = i;
-    std::swap(perm[static_cast<std::size_t>(i)], perm[static_cast<std::size_t>(j)]);
-  }
-  std::vector<double> f(static_cast<std::size_t>(n));
-  for (int k = 0; k < n; ++k)
-    f[static_cast<std::size_t>(k)] =
-        1.0 + (static_cast<double>(perm[static_cast<std::size_t>(k)]) + rng.uniform()) / static_cast<double>(n);
-  return f;
+  return stratified(rng, n, 1.0, 2.0);
 }
 
 SynthDemo make_demo(const SynthOptions& opt, const ModeParams& mp, int index, double factor) {
