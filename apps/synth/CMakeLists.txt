@@ -1,6 +1,6 @@
 # Synthetic interacting demonstrations: the generator library (mf_synth, used by tests and
 # evaluation) and the `motionflow synth` subcommand (mf_cmd_synth). docs/synth.md.
-add_library(mf_synth STATIC synth.cpp)
+add_library(mf_synth STATIC synth.cpp families.cpp)
 target_include_directories(mf_synth PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(mf_synth PUBLIC motionflow_apps_common Eigen3::Eigen)
 target_compile_options(mf_synth PRIVATE ${MF_WARNINGS})

@@ -11,6 +11,7 @@
 
 #include "common/command.hpp"
 #include "common/demos_csv.hpp"
+#include "synth/families.hpp"
 #include "synth/synth.hpp"
 
 namespace mf::apps {
@@ -20,7 +21,19 @@ struct SynthArgs {
   mf::synth::SynthOptions opt;
   std::string out_dir;
   std::string out_all;
+  std::string family = "default";
+  // Which of --rate, --per-mode, --noise, --test-fraction were given (families have own defaults).
+  bool rate_given = false, per_mode_given = false, noise_given = false, fraction_given = false;
 };
+
+std::string family_list() {
+  std::string s = "  default       the paper's four modes (center/right hand-over, right/left swipe), 10 Hz, rests at both ends\n";
+  for (const std::string& n : mf::synth::family_names()) {
+    const mf::synth::FamilyInfo i = mf::synth::family_info(n);
+    s += "  " + n + std::string(n.size() < 14 ? 14 - n.size() : 1, ' ') + i.summary + "\n";
+  }
+  return s;
+}
 
 [[noreturn]] void fail(const std::string& msg) {
   std::fprintf(stderr, "motionflow synth: error: %s\n", msg.c_str());
@@ -63,9 +76,68 @@ void write_file(const std::string& path, const std::vector<Demo>& demos) {
   std::printf("wrote %s: %zu demos, %zu samples\n", path.c_str(), demos.size(), count_rows(demos));
 }
 
+// Creates DIR if it is missing (or fails naming it).
+std::filesystem::path output_dir(const std::string& out_dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path dir(out_dir);
+  if (!fs::is_directory(dir, ec)) {
+    fs::create_directories(dir, ec);
+    if (ec || !fs::is_directory(dir)) fail("cannot create output directory '" + out_dir + "': " + ec.message());
+  }
+  return dir;
+}
+
+void run_family(const SynthArgs& a) {
+  using namespace mf::synth;
+  FamilyOptions fo;
+  fo.family = a.family;
+  fo.seed = a.opt.seed;
+  if (a.rate_given) fo.rate = a.opt.rate;
+  if (a.per_mode_given) fo.per_mode = a.opt.per_mode;
+  if (a.noise_given) fo.noise_sd = a.opt.noise_sd;
+  if (a.fraction_given) fo.test_fraction = a.opt.test_fraction;
+  try {
+    validate(fo);
+    if (a.rate_given && !(a.opt.rate >= 1.0)) throw std::invalid_argument("--rate must be between 1 and 1000 Hz, got " + fmt_g(a.opt.rate));
+    if (a.noise_given && a.opt.noise_sd < 0) throw std::invalid_argument("--noise must be in [0, 0.05] m, got " + fmt_g(a.opt.noise_sd));
+    if (a.fraction_given && a.opt.test_fraction < 0)
+      throw std::invalid_argument("--test-fraction must be in [0, 1], got " + fmt_g(a.opt.test_fraction));
+  } catch (const std::invalid_argument& e) {
+    fail(e.what());
+  }
+  if (!a.out_dir.empty())
+    for (int n : family_counts(fo)) {
+      const int n_test = family_test_count(fo, n);
+      if (n_test == 0 || n_test == n)
+        fail("--test-fraction with " + std::to_string(n) + " demos in a mode of family " + a.family + " leaves " +
+             (n_test == 0 ? "test.csv" : "train.csv") + " empty (it needs at least one demo per mode; use --out-all for a single file)");
+    }
+  const std::vector<FamilyDemo> demos = synthesize_family(fo);
+  if (!a.out_dir.empty()) {
+    const std::filesystem::path dir = output_dir(a.out_dir);
+    const FamilySplit tt = split_family(demos, fo);
+    write_file((dir / "train.csv").string(), tt.train);
+    write_file((dir / "test.csv").string(), tt.test);
+  }
+  if (!a.out_all.empty()) {
+    std::vector<Demo> all;
+    for (const FamilyDemo& d : demos) all.push_back(d.demo);
+    write_file(a.out_all, all);
+  }
+}
+
 void run(const SynthArgs& a) {
   using namespace mf::synth;
+  if (a.family == "list") {
+    std::fputs(family_list().c_str(), stdout);
+    return;
+  }
   if (a.out_dir.empty() && a.out_all.empty()) fail("nothing to write: give -o DIR and/or --out-all FILE");
+  if (a.family != "default") {
+    run_family(a);
+    return;
+  }
   try {
     validate(a.opt);
   } catch (const std::invalid_argument& e) {
@@ -79,13 +151,7 @@ void run(const SynthArgs& a) {
 
   const std::vector<SynthDemo> demos = synthesize_detailed(a.opt);
   if (!a.out_dir.empty()) {
-    namespace fs = std::filesystem;
-    std::error_code ec;
-    const fs::path dir(a.out_dir);
-    if (!fs::is_directory(dir, ec)) {
-      fs::create_directories(dir, ec);
-      if (ec || !fs::is_directory(dir)) fail("cannot create output directory '" + a.out_dir + "': " + ec.message());
-    }
+    const std::filesystem::path dir = output_dir(a.out_dir);
     const TrainTest tt = split_train_test(demos, a.opt);
     write_file((dir / "train.csv").string(), tt.train);
     write_file((dir / "test.csv").string(), tt.test);
@@ -108,7 +174,14 @@ void register_synth_command(CLI::App& app) {
       "demo,label,t,hx,hy,hz,rx,ry,rz) in the paper's four modes: center_handover, right_handover, "
       "right_swipe, left_swipe. Human right hand and robot (Baxter right arm) end-effector in the Baxter "
       "base frame (x forward, y left, z up; m). Deterministic: the same options give byte-identical files. "
-      "The generative model is documented in docs/synth.md.");
+      "The generative model is documented in docs/synth.md. --family NAME generates a family that behaves like "
+      "recorded human motion instead (--family list):\n" + family_list());
+  sub->add_option("--family", args->family,
+                  "default (the paper's four modes, as above) or a family: interaction, handover, cooperation, "
+                  "writing, many; 'list' prints them. A family has its own rate, noise, demos per mode and test "
+                  "fraction, used where --rate, --noise, --per-mode, --test-fraction are not given")
+      ->type_name("NAME")
+      ->capture_default_str();
   sub->add_option("-o,--out-dir", args->out_dir,
                   "Write DIR/train.csv and DIR/test.csv (DIR is created if missing). Per mode, the first "
                   "demos (by index) go to train.csv and the last round(test-fraction * per-mode) to test.csv")
@@ -135,7 +208,13 @@ void register_synth_command(CLI::App& app) {
                   "Sensor noise: Gaussian standard deviation per axis in m, in [0, 0.05] (0 = noise-free)")
       ->type_name("SD")
       ->capture_default_str();
-  sub->callback([args]() { run(*args); });
+  sub->callback([args, sub]() {
+    args->rate_given = sub->get_option("--rate")->count() > 0;
+    args->per_mode_given = sub->get_option("--per-mode")->count() > 0;
+    args->noise_given = sub->get_option("--noise")->count() > 0;
+    args->fraction_given = sub->get_option("--test-fraction")->count() > 0;
+    run(*args);
+  });
 }
 
 }  // namespace mf::apps
