@@ -1,4 +1,9 @@
-# Data tools: `motionflow transform`, `motionflow split`.
+# Data tools: `motionflow transform`, `motionflow split`, `motionflow describe`.
+# mf_describe (the figures of `describe`) is built on every hosted target: the synth tests use it.
+add_library(mf_describe STATIC describe.cpp)
+target_include_directories(mf_describe PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(mf_describe PUBLIC motionflow_apps_common)
+target_compile_options(mf_describe PRIVATE ${MF_WARNINGS})
 if(MF_BUILD_APPS)
   add_library(mf_cmd_transform STATIC transform_cmd.cpp)
   target_link_libraries(mf_cmd_transform PUBLIC motionflow_apps_common CLI11::CLI11)
@@ -6,4 +11,7 @@ if(MF_BUILD_APPS)
   add_library(mf_cmd_split STATIC split_cmd.cpp)
   target_link_libraries(mf_cmd_split PUBLIC motionflow_apps_common CLI11::CLI11)
   target_compile_options(mf_cmd_split PRIVATE ${MF_WARNINGS})
+  add_library(mf_cmd_describe STATIC describe_cmd.cpp)
+  target_link_libraries(mf_cmd_describe PUBLIC mf_describe CLI11::CLI11)
+  target_compile_options(mf_cmd_describe PRIVATE ${MF_WARNINGS})
 endif()
