@@ -16,6 +16,10 @@ if(TARGET motionflow)
   add_test(NAME describe_cli:generated_csv COMMAND ${_mf} describe ${CMAKE_CURRENT_BINARY_DIR}/handover.csv --csv)
   set_tests_properties(describe_cli:generated_csv PROPERTIES FIXTURES_REQUIRED describe_out PASS_REGULAR_EXPRESSION
                        "figure,value\ndemos,24\nlabels,4\n.*rate_hz_p90,30\n.*coupling_values,12")
+  # Writing: the partner is the same hand in another frame, so every coupling value is 1.
+  add_test(NAME describe_cli:writing COMMAND ${_mf} describe ${PROJECT_SOURCE_DIR}/fixtures/families/writing/train.csv)
+  set_tests_properties(describe_cli:writing PROPERTIES PASS_REGULAR_EXPRESSION
+                       "64 demos, 8 labels;.*rate Hz 40/40/40.*farthest points per axis: 1/1/1")
   # Bad files: a non-zero exit and a message naming the file (and line).
   add_test(NAME describe_cli:missing COMMAND ${_mf} describe ${CMAKE_CURRENT_BINARY_DIR}/no-such-file.csv)
   set_tests_properties(describe_cli:missing PROPERTIES WILL_FAIL TRUE)

@@ -3,6 +3,7 @@ if(NOT TARGET mf_synth)
   return()
 endif()
 mf_add_test(test_synth SOURCES test_synth.cpp LIBS mf_synth)
+mf_add_test(test_families SOURCES test_families.cpp LIBS mf_synth mf_describe)
 
 if(TARGET motionflow)
   set(_mf $<TARGET_FILE:motionflow>)
@@ -30,6 +31,23 @@ message(STATUS "exit ${rc}: ${err}")
              ${PROJECT_SOURCE_DIR}/fixtures/demos/${f}.csv)
     set_tests_properties(synth_cli:fixture_${f} PROPERTIES FIXTURES_REQUIRED synth_cli_out)
   endforeach()
+  # Families: regenerate each bundled split with its documented command and compare byte for byte.
+  add_test(NAME synth_cli:family_list COMMAND ${_mf} synth --family list)
+  set_tests_properties(synth_cli:family_list PROPERTIES PASS_REGULAR_EXPRESSION
+                       "interaction.*handover.*cooperation.*writing.*many")
+  foreach(fam interaction handover cooperation writing many)
+    add_test(NAME synth_cli:family_${fam}_generate COMMAND ${_mf} synth --family ${fam} -o ${_out}/families/${fam} --seed 1)
+    set_tests_properties(synth_cli:family_${fam}_generate PROPERTIES FIXTURES_SETUP synth_family_${fam})
+    foreach(f train test)
+      add_test(NAME synth_cli:family_${fam}_${f} COMMAND ${CMAKE_COMMAND} -E compare_files ${_out}/families/${fam}/${f}.csv
+               ${PROJECT_SOURCE_DIR}/fixtures/families/${fam}/${f}.csv)
+      set_tests_properties(synth_cli:family_${fam}_${f} PROPERTIES FIXTURES_REQUIRED synth_family_${fam})
+    endforeach()
+  endforeach()
+  add_test(NAME synth_cli:bad_family_msg COMMAND ${CMAKE_COMMAND} -DCMD=${_mf} "-DARGS=synth;-o;${_out}/bad;--family;nope"
+           -DEXPECT=--family -P ${_expect})
+  add_test(NAME synth_cli:bad_family_rate_msg COMMAND ${CMAKE_COMMAND} -DCMD=${_mf}
+           "-DARGS=synth;-o;${_out}/bad;--family;handover;--rate;0" -DEXPECT=--rate -P ${_expect})
   # Bad arguments: non-zero exit and a message naming the problem.
   foreach(case "rate;--rate;0" "rate_neg;--rate;-1" "per_mode;--per-mode;0" "fraction;--test-fraction;2"
           "fraction_empty;--test-fraction;0")
