@@ -523,13 +523,6 @@ std::uint64_t family_stream(const FamilySpec& f, int mode, int index_plus_one) {
          static_cast<std::uint64_t>(index_plus_one);
 }
 
-std::string family_id(const char* label, int index, int n) {
-  std::size_t width = 2;
-  for (int k = n; k >= 100; k /= 10) ++width;
-  std::string num = std::to_string(index + 1);
-  if (num.size() < width) num.insert(0, width - num.size(), '0');
-  return std::string(label) + "_" + num;
-}
 
 struct Resolved {
   const FamilySpec* f;
@@ -698,7 +691,7 @@ FamilyDemo make_family_demo(const Resolved& rs, std::uint64_t seed, int m, int i
     tr.dropped = len;
   }
   mf::apps::Demo& dm = out.demo;
-  dm.id = family_id(ms.label, index, rs.counts[static_cast<std::size_t>(m)]);
+  dm.id = padded_id(ms.label, index, rs.counts[static_cast<std::size_t>(m)]);
   dm.label = ms.label;
   for (std::size_t k = 0; k < t.size(); ++k) {
     if (!keep[k]) continue;
@@ -707,12 +700,6 @@ FamilyDemo make_family_demo(const Resolved& rs, std::uint64_t seed, int m, int i
     dm.r.emplace_back(round_um(ps[k].x), round_um(ps[k].y), round_um(ps[k].z));
   }
   return out;
-}
-
-std::string fmt(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%g", v);
-  return buf;
 }
 
 }  // namespace

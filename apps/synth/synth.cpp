@@ -134,12 +134,6 @@ SynthDemo make_demo(const SynthOptions& opt, const ModeParams& mp, int index, do
   return out;
 }
 
-std::string fmt(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%g", v);
-  return buf;
-}
-
 }  // namespace
 
 const char* mode_label(Mode m) { return kParams[static_cast<int>(m)].label; }
@@ -159,13 +153,7 @@ void validate(const SynthOptions& opt) {
     throw std::invalid_argument("--noise must be in [0, 0.05] m, got " + fmt(opt.noise_sd));
 }
 
-std::string demo_id(Mode m, int index, int per_mode) {
-  std::size_t width = 2;
-  for (int n = per_mode; n >= 100; n /= 10) ++width;
-  std::string num = std::to_string(index + 1);
-  if (num.size() < width) num.insert(0, width - num.size(), '0');
-  return std::string(mode_label(m)) + "_" + num;
-}
+std::string demo_id(Mode m, int index, int per_mode) { return padded_id(mode_label(m), index, per_mode); }
 
 std::vector<SynthDemo> synthesize_detailed(const SynthOptions& opt) {
   validate(opt);

@@ -8,6 +8,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -132,6 +134,22 @@ inline std::vector<double> stratified(Rng& rng, int n, double lo, double hi) {
     f[static_cast<std::size_t>(k)] =
         lo + (hi - lo) * ((static_cast<double>(perm[static_cast<std::size_t>(k)]) + rng.uniform()) / static_cast<double>(n));
   return f;
+}
+
+/// "%g" of v (option values in error messages).
+inline std::string fmt(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
+/// "<label>_<index + 1>" with the number zero-padded to max(2, digits(n)).
+inline std::string padded_id(const std::string& label, int index, int n) {
+  std::size_t width = 2;
+  for (int k = n; k >= 100; k /= 10) ++width;
+  std::string num = std::to_string(index + 1);
+  if (num.size() < width) num.insert(0, width - num.size(), '0');
+  return label + "_" + num;
 }
 
 }  // namespace mf::synth::detail
