@@ -69,3 +69,14 @@ done
 echo "regenerated in $((SECONDS - T0)) s (build ${T_BUILD} s)"
 echo "git status --short fixtures/:"
 git -C "$ROOT" status --short fixtures/
+
+# ---- families (docs/synth.md, "Families"): one command per family, seed 1, every other option the
+# family's default. Byte-identical on every run (ctest synth_cli:family_<name>_{train,test}).
+echo "== families"
+for fam in interaction handover cooperation writing many; do
+  "$MF" synth --family "$fam" -o "fixtures/families/$fam" --seed 1
+done
+for f in fixtures/families/*/train.csv fixtures/families/*/test.csv; do
+  printf '%s  %9d bytes  %s\n' "$(sha256sum "$f" | cut -c1-16)" "$(stat -c %s "$f")" "$f"
+done
+git -C "$ROOT" status --short fixtures/families/
