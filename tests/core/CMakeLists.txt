@@ -1,3 +1,3 @@
 mf_add_test(test_core SOURCES test_status.cpp test_recognition.cpp test_model_file.cpp test_rng.cpp test_observed_motion.cpp
-            LIBS motionflow::core motionflow_train)
+            test_predictor.cpp LIBS motionflow::core motionflow_train)
 target_include_directories(test_core PRIVATE ${PROJECT_SOURCE_DIR}/tests)
