@@ -32,6 +32,8 @@ struct AgentSpec {
   Range osc_amp;    // m (0, 0: none)
   Range osc_freq;   // Hz
   Range back_frac{1.0, 1.0};  // the back movement goes this fraction of the way to the (jittered) rest
+  V3 back_dir{0, 0, 0};       // unit; the back path bulges along it (zero: along via_dir) ...
+  Range back_via{0, 0};       // ... by this much (m; with back_dir zero: by via)
 };
 
 // Handwriting: a Catmull-Rom stroke through control points (a rightwards, b upwards, in a unit box).
@@ -73,6 +75,7 @@ struct FamilySpec {
   Range post_gap{0, 0};           //   starts this long after the last motion ends (s)
   double post_t = 1;              //   base duration (s, times f^move_exp)
   double post_home = 0;           //   moves this fraction of the way back to its rest ...
+  V3 post_offset{0, 0, 0};        //   ... plus this offset (m; e.g. a hand that drops as it withdraws) ...
   double post_sd = 0;             //   ... plus TN(post_sd) per axis (m)
   Range post_phase{0, 0};         //   the demo ends at this fraction of it
   V3 human_rest{0, 0, 0};
@@ -419,13 +422,13 @@ V3 rot(V3 v) { return {-v.x, -v.y, v.z}; }  // rotation by 180 degrees about z
 V3 partner_frame(const FamilySpec& f, V3 p) { return rot(p - f.frame); }
 V3 scale3(V3 s, V3 v) { return {s.x * v.x, s.y * v.y, s.z * v.z}; }
 
-V3 via_offset(Rng& rng, const AgentSpec& a, double via_sd, V3* second) {
-  const double a1 = a.via.draw(rng);
+V3 via_offset(Rng& rng, V3 dir, Range mag, double via_sd, V3* second) {
+  const double a1 = mag.draw(rng);
   const V3 e1 = truncated_normal3(rng, via_sd);
-  const double a2 = a.via.draw(rng);
+  const double a2 = mag.draw(rng);
   const V3 e2 = truncated_normal3(rng, via_sd);
-  *second = a2 * a.via_dir + e2;
-  return a1 * a.via_dir + e1;
+  *second = a2 * dir + e2;
+  return a1 * dir + e1;
 }
 
 Timing warped(Rng& rng, double t0, double dur) {
@@ -458,7 +461,7 @@ struct Gesture {
 // Movements last base * move (f^move_exp times g), holds base * hold (f times g).
 void draw_gesture(Rng& rng, const FamilySpec& f, const AgentSpec& a, double t0, double move, double hold, Gesture* g) {
   V3 u2;
-  const V3 u1 = via_offset(rng, a, f.via_sd, &u2);
+  const V3 u1 = via_offset(rng, a.via_dir, a.via, f.via_sd, &u2);
   g->out = make_path(g->rest, g->goal, u1, u2);
   g->t_out = warped(rng, t0, a.out_t * move);
   g->hold0 = t0 + a.out_t * move;
@@ -470,7 +473,8 @@ void draw_gesture(Rng& rng, const FamilySpec& f, const AgentSpec& a, double t0, 
   const V3 rest = g->rest + truncated_normal3(rng, f.return_sd);
   const double frac = a.back_frac.draw(rng);
   const V3 home = g->goal + frac * (rest - g->goal);
-  const V3 v1 = via_offset(rng, a, f.via_sd, &u2);
+  const bool own = a.back_dir.x != 0 || a.back_dir.y != 0 || a.back_dir.z != 0;
+  const V3 v1 = via_offset(rng, own ? a.back_dir : a.via_dir, own ? a.back_via : a.via, f.via_sd, &u2);
   g->back = make_path(g->goal, home, frac * v1, frac * u2);
   g->t_back = warped(rng, g->hold0 + g->hold_t, a.back_t * move);
 }
@@ -623,7 +627,7 @@ FamilyDemo make_family_demo(const Resolved& rs, std::uint64_t seed, int m, int i
   if (cut_end) {
     const double gap = f.post_gap.draw(rng);
     const double phase = f.post_phase.draw(rng);
-    post_vec = f.post_home * (rest - final_pose) + truncated_normal3(rng, f.post_sd);
+    post_vec = f.post_home * (rest - final_pose) + f.post_offset + truncated_normal3(rng, f.post_sd);
     post = Timing{last + gap, f.post_t * move, 0, 0};
     c1 = post.t0 + phase * post.dur;
   } else {
