@@ -98,115 +98,138 @@ struct FamilySpec {
 
 constexpr Range kNone{0.0, 0.0};
 constexpr V3 kX{1, 0, 0}, kY{0, 1, 0}, kZ{0, 0, 1};
-constexpr V3 kUp{0, 0, 1};
+constexpr V3 kUp{0, 0, 1}, kDown{0, 0, -1};
+constexpr Range kWhole{1.0, 1.0};  // back movements that return the whole way
 constexpr double kWarp1 = 0.30, kWarp2 = 0.15;  // time-warp coefficients c1, c2 ~ U(-c, c)
 constexpr Range kHoldJitter{0.8, 1.25};         // hold durations times U(0.8, 1.25)
 constexpr double kMinSamples = 55.0;            // a clip lasts at least 55 / (the family's rate) s: 50 samples after a dropout
 
 // ---- interaction (human-human) ----------------------------------------------------------------
+// Each gesture has its own height, direction, path and speed: a handshake swings forward low and
+// pumps vertically, a fist bump is a short straight punch forward at chest height, a high five
+// rises close to the body and goes up high and forward fast, a wave lifts the hand out to the side
+// and oscillates sideways. Out and back paths bulge to different sides (people do not retrace their
+// path). The partner mirrors the gesture.
 const ModeSpec kInteraction[] = {
     {"handshake",
-     {{0.72, -0.02, 1.05}, {0.07, 0.07, 0.07}, kUp, {0.03, 0.08}, 1.0, 2.0, 1.1, kZ, {0.02, 0.04}, {2.0, 3.0}},
-     {{0.86, 0.02, 1.05}, {0.07, 0.07, 0.07}, kUp, {0.03, 0.08}, 1.0, 2.0, 1.1, kZ, {0.02, 0.04}, {2.0, 3.0}},
+     {{0.70, 0.00, 0.95}, {0.05, 0.05, 0.05}, {0.28, 0, -0.96}, {0.04, 0.08}, 1.0, 2.0, 1.1, kZ, {0.03, 0.05}, {2.0, 3.0},
+      kWhole, {-0.28, 0, 0.96}, {0.08, 0.14}},
+     {{0.86, 0.00, 0.95}, {0.05, 0.05, 0.05}, {-0.28, 0, -0.96}, {0.04, 0.08}, 1.0, 2.0, 1.1, kZ, {0.03, 0.05}, {2.0, 3.0},
+      kWhole, {0.28, 0, 0.96}, {0.08, 0.14}},
      {0.45, 0.60, 0.75}, 20, nullptr, 0, 0},
     {"wave",
-     {{0.25, -0.40, 1.55}, {0.07, 0.07, 0.07}, kX, {0.02, 0.06}, 1.0, 2.5, 1.1, kY, {0.05, 0.08}, {1.2, 2.0}},
-     {{1.35, 0.40, 1.55}, {0.07, 0.07, 0.07}, {-1, 0, 0}, {0.02, 0.06}, 1.0, 2.5, 1.1, kY, {0.05, 0.08}, {1.2, 2.0}},
+     {{0.12, -0.60, 1.55}, {0.05, 0.05, 0.05}, {0, -0.96, -0.28}, {0.12, 0.18}, 1.2, 2.5, 1.1, kY, {0.06, 0.10}, {1.2, 2.0},
+      kWhole, kX, {0.08, 0.14}},
+     {{1.48, 0.60, 1.55}, {0.05, 0.05, 0.05}, {0, 0.96, -0.28}, {0.12, 0.18}, 1.2, 2.5, 1.1, kY, {0.06, 0.10}, {1.2, 2.0},
+      kWhole, {-1, 0, 0}, {0.08, 0.14}},
      {0.10, 0.35, 0.50}, 20, nullptr, 0, 0},
     {"high_five",
-     {{0.70, -0.10, 1.62}, {0.07, 0.07, 0.07}, kX, {0.02, 0.06}, 1.1, 1.0, 1.1, kZ, kNone, kNone},
-     {{0.88, 0.10, 1.62}, {0.07, 0.07, 0.07}, {-1, 0, 0}, {0.02, 0.06}, 1.1, 1.0, 1.1, kZ, kNone, kNone},
+     {{0.60, -0.15, 1.66}, {0.05, 0.05, 0.05}, {-0.8, 0, 0.6}, {0.10, 0.16}, 1.2, 1.0, 1.1, kZ, kNone, kNone,
+      kWhole, {0.8, 0, -0.6}, {0.12, 0.20}},
+     {{0.86, 0.15, 1.66}, {0.05, 0.05, 0.05}, {0.8, 0, 0.6}, {0.10, 0.16}, 1.2, 1.0, 1.1, kZ, kNone, kNone,
+      kWhole, {-0.8, 0, -0.6}, {0.12, 0.20}},
      {0.40, 0.60, 0.70}, 20, nullptr, 0, 0},
     {"fist_bump",
-     {{0.72, -0.06, 1.15}, {0.07, 0.07, 0.07}, kUp, {0.02, 0.06}, 0.9, 1.0, 1.0, kZ, kNone, kNone},
-     {{0.86, 0.06, 1.15}, {0.07, 0.07, 0.07}, kUp, {0.02, 0.06}, 0.9, 1.0, 1.0, kZ, kNone, kNone},
+     {{0.62, -0.20, 1.25}, {0.05, 0.05, 0.05}, {-0.6, 0, 0.8}, {0.02, 0.05}, 0.8, 1.0, 1.0, kZ, kNone, kNone,
+      kWhole, {0.6, 0, -0.8}, {0.08, 0.14}},
+     {{0.90, 0.20, 1.25}, {0.05, 0.05, 0.05}, {0.6, 0, 0.8}, {0.02, 0.05}, 0.8, 1.0, 1.0, kZ, kNone, kNone,
+      kWhole, {-0.6, 0, -0.8}, {0.08, 0.14}},
      {0.20, 0.40, 0.55}, 20, nullptr, 0, 0},
 };
 
 // ---- handover (human to robot) --------------------------------------------------------------
-// The robot approaches, grasps (hold) and pulls back 1-6 % of the way towards its rest.
+// Four hand-over places around the robot's rest, each reached from the human's rest in its own
+// direction: across the body to the left, forward to the right, up, and forward low. The robot
+// approaches, grasps (hold) and pulls back 1-6 % of the way towards its rest.
 #define MF_ROBOT(x, y, z) \
   {{x, y, z}, {0.05, 0.05, 0.05}, kUp, {0.01, 0.04}, 1.1, 0.2, 0.4, kZ, kNone, kNone, {0.01, 0.06}}
 const ModeSpec kHandover[] = {
-    {"handover_left", {{0.50, 0.15, 1.15}, {0.05, 0.05, 0.05}, kUp, {0.02, 0.06}, 0.6, 0, 0, kZ, kNone, kNone},
-     MF_ROBOT(0.56, 0.15, 1.17), {0.70, 0.95, 0.40}, 45, nullptr, 0, 0},
-    {"handover_center", {{0.52, -0.05, 1.15}, {0.05, 0.05, 0.05}, kUp, {0.02, 0.06}, 0.6, 0, 0, kZ, kNone, kNone},
-     MF_ROBOT(0.58, -0.05, 1.17), {0.90, 0.97, 0.65}, 45, nullptr, 0, 0},
-    {"handover_right", {{0.50, -0.30, 1.12}, {0.05, 0.05, 0.05}, kUp, {0.02, 0.06}, 0.6, 0, 0, kZ, kNone, kNone},
-     MF_ROBOT(0.56, -0.30, 1.14), {0.55, 0.85, 0.30}, 45, nullptr, 0, 0},
-    {"handover_high", {{0.48, -0.08, 1.40}, {0.05, 0.05, 0.05}, kX, {0.02, 0.06}, 0.6, 0, 0, kZ, kNone, kNone},
-     MF_ROBOT(0.54, -0.08, 1.42), {0.75, 0.60, 0.97}, 45, nullptr, 0, 0},
+    {"handover_left", {{0.56, 0.18, 1.12}, {0.05, 0.05, 0.05}, {0.72, -0.69, 0}, {0.04, 0.08}, 0.8, 0, 0, kZ, kNone, kNone},
+     MF_ROBOT(0.62, 0.18, 1.14), {0.70, 0.95, 0.40}, 45, nullptr, 0, 0},
+    {"handover_low", {{0.60, -0.06, 0.92}, {0.05, 0.05, 0.05}, kDown, {0.02, 0.05}, 0.7, 0, 0, kZ, kNone, kNone},
+     MF_ROBOT(0.66, -0.06, 0.94), {0.90, 0.97, 0.65}, 45, nullptr, 0, 0},
+    {"handover_right", {{0.56, -0.32, 1.10}, {0.05, 0.05, 0.05}, kUp, {0.02, 0.05}, 0.65, 0, 0, kZ, kNone, kNone},
+     MF_ROBOT(0.62, -0.32, 1.12), {0.55, 0.85, 0.30}, 45, nullptr, 0, 0},
+    {"handover_high", {{0.56, -0.06, 1.45}, {0.05, 0.05, 0.05}, {-0.74, 0, 0.67}, {0.04, 0.08}, 0.8, 0, 0, kZ, kNone, kNone},
+     MF_ROBOT(0.62, -0.06, 1.47), {0.75, 0.60, 0.97}, 45, nullptr, 0, 0},
 };
 #undef MF_ROBOT
 
 // ---- cooperation (human-robot interactions) -------------------------------------------------
+// The human raises the arm to point left, right or high, or waves at the side; it lowers the arm
+// along another path than the one it raised it on.
 const ModeSpec kCooperation[] = {
     {"point_left",
-     {{0.45, 0.25, 1.20}, {0.04, 0.05, 0.04}, kUp, {0.02, 0.06}, 1.6, 1.0, 1.6, kZ, kNone, kNone},
+     {{0.45, 0.25, 1.20}, {0.04, 0.05, 0.04}, kUp, {0.04, 0.08}, 1.6, 1.0, 1.6, kZ, kNone, kNone, kWhole, {0.8, -0.6, 0}, {0.04, 0.08}},
      {{0.55, 0.45, 0.85}, {0.05, 0.06, 0.03}, kUp, {0.10, 0.18}, 2.2, 1.2, 2.4, kZ, kNone, kNone},
      {0.45, 0.70, 0.10}, 16, nullptr, 0, 0},
     {"point_right",
-     {{0.45, -0.55, 1.20}, {0.04, 0.05, 0.04}, kUp, {0.02, 0.06}, 1.6, 1.0, 1.6, kZ, kNone, kNone},
+     {{0.45, -0.60, 1.20}, {0.04, 0.05, 0.04}, kUp, {0.04, 0.08}, 1.6, 1.0, 1.6, kZ, kNone, kNone, kWhole, {0.8, 0.6, 0}, {0.04, 0.08}},
      {{0.55, -0.45, 0.85}, {0.05, 0.06, 0.03}, kUp, {0.10, 0.18}, 2.2, 1.2, 2.4, kZ, kNone, kNone},
      {0.40, 0.75, 0.08}, 16, nullptr, 0, 0},
     {"point_high",
-     {{0.35, -0.30, 1.70}, {0.04, 0.05, 0.05}, kX, {0.02, 0.06}, 1.6, 1.0, 1.6, kZ, kNone, kNone},
-     {{0.85, -0.30, 1.85}, {0.04, 0.05, 0.05}, {-1, 0, 0}, {0.08, 0.14}, 2.2, 1.2, 2.4, kZ, kNone, kNone},
+     {{0.50, -0.15, 1.75}, {0.04, 0.05, 0.05}, {0.8, 0, -0.6}, {0.06, 0.12}, 1.6, 1.0, 1.6, kZ, kNone, kNone, kWhole, {0, -1, 0}, {0.05, 0.10}},
+     {{0.85, -0.15, 1.85}, {0.04, 0.05, 0.05}, {-1, 0, 0}, {0.08, 0.14}, 2.2, 1.2, 2.4, kZ, kNone, kNone},
      {0.30, 0.50, 0.65}, 16, nullptr, 0, 0},
     {"wave_hello",
-     {{0.25, -0.40, 1.55}, {0.05, 0.05, 0.05}, kX, {0.02, 0.06}, 1.6, 2.0, 1.6, kY, {0.06, 0.10}, {1.2, 2.0}},
+     {{0.15, -0.55, 1.60}, {0.05, 0.05, 0.05}, {0, -0.89, -0.45}, {0.05, 0.10}, 1.6, 2.0, 1.6, kY, {0.06, 0.10}, {1.2, 2.0}, kWhole, kX, {0.05, 0.10}},
      {{1.05, 0.35, 1.75}, {0.04, 0.05, 0.05}, {-1, 0, 0}, {0.05, 0.10}, 2.2, 2.0, 2.4, kY, {0.08, 0.12}, {0.8, 1.2}},
      {0.10, 0.30, 0.45}, 16, nullptr, 0, 0},
 };
 
 // ---- writing (a hand drawing letters; the partner is the same hand in another frame) ----------
-const Shape kShapeA{10, {0.85, 0.5, 0.15, 0.05, 0.3, 0.65, 0.85, 0.9, 0.9, 1.0},
-                    {0.8, 1.0, 0.8, 0.4, 0.05, 0.1, 0.5, 0.95, 0.3, 0.0}};
-const Shape kShapeC{7, {0.95, 0.55, 0.15, 0.0, 0.15, 0.55, 0.95}, {0.85, 1.0, 0.85, 0.5, 0.15, 0.0, 0.15}};
-const Shape kShapeE{9, {0.1, 0.9, 0.8, 0.5, 0.15, 0.05, 0.2, 0.55, 0.9}, {0.5, 0.55, 0.85, 1.0, 0.8, 0.45, 0.1, 0.0, 0.15}};
-const Shape kShapeL{7, {0.0, 0.4, 0.5, 0.3, 0.25, 0.35, 0.65}, {0.0, 0.6, 1.0, 0.9, 0.5, 0.0, 0.05}};
+// Eight shapes none of which retraces itself or contains another's stroke (a c, for example, is the
+// first part of an o, an a and an e): v o l s n z one eight.
 const Shape kShapeO{9, {0.6, 0.25, 0.0, 0.1, 0.5, 0.9, 1.0, 0.8, 0.4}, {1.0, 0.9, 0.5, 0.12, 0.0, 0.12, 0.5, 0.9, 0.95}};
+const Shape kShapeL{7, {0.0, 0.4, 0.5, 0.3, 0.25, 0.35, 0.65}, {0.0, 0.6, 1.0, 0.9, 0.5, 0.0, 0.05}};
 const Shape kShapeS{9, {0.9, 0.6, 0.2, 0.15, 0.5, 0.85, 0.8, 0.4, 0.05}, {0.85, 1.0, 0.9, 0.65, 0.5, 0.35, 0.1, 0.0, 0.15}};
-const Shape kShapeU{7, {0.0, 0.05, 0.25, 0.5, 0.75, 0.95, 1.0}, {1.0, 0.4, 0.05, 0.0, 0.05, 0.4, 1.0}};
+const Shape kShapeN{7, {0.0, 0.0, 0.2, 0.5, 0.8, 1.0, 1.0}, {0.0, 0.6, 0.95, 1.0, 0.95, 0.6, 0.0}};
+const Shape kShapeV{5, {0.0, 0.25, 0.5, 0.75, 1.0}, {1.0, 0.5, 0.0, 0.5, 1.0}};
+const Shape kShapeZ{7, {0.0, 0.5, 1.0, 0.5, 0.0, 0.5, 1.0}, {1.0, 1.0, 1.0, 0.5, 0.0, 0.0, 0.0}};
+const Shape kShape1{6, {0.2, 0.45, 0.6, 0.6, 0.6, 0.6}, {0.75, 0.9, 1.0, 0.6, 0.3, 0.0}};
 const Shape kShape8{10, {0.55, 0.25, 0.5, 0.75, 0.5, 0.2, 0.5, 0.8, 0.75, 0.7},
                     {0.5, 0.75, 1.0, 0.75, 0.5, 0.25, 0.0, 0.2, 0.35, 0.4}};
 const AgentSpec kPen{{0, 0, 0}, {0, 0, 0}, kUp, kNone, 0, 0, 0, kZ, kNone, kNone};
 // shape_size: the letter box (m); stroke_t: the pen speed (m/s): stroke duration = chord length / speed * f.
 const ModeSpec kWriting[] = {
-    {"a", kPen, kPen, {1, 1, 1}, 12, &kShapeA, 0.50, 0.32}, {"c", kPen, kPen, {1, 1, 1}, 12, &kShapeC, 0.50, 0.32},
-    {"e", kPen, kPen, {1, 1, 1}, 12, &kShapeE, 0.50, 0.32}, {"l", kPen, kPen, {1, 1, 1}, 12, &kShapeL, 0.50, 0.32},
-    {"o", kPen, kPen, {1, 1, 1}, 12, &kShapeO, 0.50, 0.32}, {"s", kPen, kPen, {1, 1, 1}, 12, &kShapeS, 0.50, 0.32},
-    {"u", kPen, kPen, {1, 1, 1}, 12, &kShapeU, 0.50, 0.32}, {"eight", kPen, kPen, {1, 1, 1}, 12, &kShape8, 0.50, 0.32},
+    {"v", kPen, kPen, {1, 1, 1}, 12, &kShapeV, 0.50, 0.32}, {"o", kPen, kPen, {1, 1, 1}, 12, &kShapeO, 0.50, 0.32},
+    {"l", kPen, kPen, {1, 1, 1}, 12, &kShapeL, 0.50, 0.32}, {"s", kPen, kPen, {1, 1, 1}, 12, &kShapeS, 0.50, 0.32},
+    {"n", kPen, kPen, {1, 1, 1}, 12, &kShapeN, 0.50, 0.32}, {"z", kPen, kPen, {1, 1, 1}, 12, &kShapeZ, 0.50, 0.32},
+    {"one", kPen, kPen, {1, 1, 1}, 12, &kShape1, 0.50, 0.32}, {"eight", kPen, kPen, {1, 1, 1}, 12, &kShape8, 0.50, 0.32},
 };
 
 // ---- many (12 modes, 7 to 50 demos each) ----------------------------------------------------
-// Returning gestures (partner back to rest) and hand-overs (partner ends at the goal) on a grid of
-// human goals (x 0.5; y 0.2 .. -0.4; z 0.95, 1.2, 1.45).
-#define MF_RET(y, z, osc, amp, freq) \
-  {{0.50, y, z}, {0.04, 0.04, 0.04}, kUp, {0.02, 0.05}, 0.6, 0.4, 0.6, osc, amp, freq}
+// Twelve directions from the human's rest (azimuth x elevation, docs/synth.md), each mode's goal
+// 0.5-0.8 m out along its own: returning gestures (partner back to rest; out and back paths bulge
+// to opposite sides) and hand-overs (partner ends at the goal). Out via: the part of "up"
+// perpendicular to the chord (steep chords: of "towards the body").
+#define MF_RET(x, y, z, t, vx, vy, vz, osc, amp, freq)                                                   \
+  {{x, y, z}, {0.03, 0.03, 0.03}, {vx, vy, vz}, {0.05, 0.10}, t, 0.4, t, osc, amp, freq, kWhole, \
+   {-(vx), -(vy), -(vz)}, {0.05, 0.10}}
 #define MF_PRET(y, z, osc, amp, freq) \
-  {{0.75, -(y), z}, {0.04, 0.04, 0.04}, kUp, {0.03, 0.08}, 0.7, 0.3, 0.7, osc, amp, freq}
-#define MF_GIVE(y, z) {{0.50, y, z}, {0.04, 0.04, 0.04}, kUp, {0.02, 0.05}, 0.6, 0, 0, kZ, kNone, kNone}
-#define MF_TAKE(y, z) {{0.58, y, (z) + 0.02}, {0.04, 0.04, 0.04}, kUp, {0.02, 0.05}, 1.0, 0, 0, kZ, kNone, kNone}
+  {{0.80, -(y), z}, {0.03, 0.03, 0.03}, kUp, {0.03, 0.08}, 0.7, 0.3, 0.7, osc, amp, freq, kWhole, kDown, {0.03, 0.08}}
+#define MF_GIVE(x, y, z, t, vx, vy, vz) \
+  {{x, y, z}, {0.03, 0.03, 0.03}, {vx, vy, vz}, {0.02, 0.05}, t, 0, 0, kZ, kNone, kNone}
+#define MF_TAKE(x, y, z) {{(x) + 0.08, y, (z) + 0.02}, {0.03, 0.03, 0.03}, kUp, {0.02, 0.05}, 1.0, 0, 0, kZ, kNone, kNone}
 const ModeSpec kMany[] = {
-    {"m01_wave_low", MF_RET(0.20, 0.95, kY, Range({0.05, 0.09}), Range({1.5, 2.5})),
-     MF_PRET(0.20, 0.95, kY, Range({0.05, 0.09}), Range({1.5, 2.5})), {0.20, 0.40, 0.60}, 50, nullptr, 0, 0},
-    {"m02_shake_mid", MF_RET(0.00, 1.20, kZ, Range({0.02, 0.04}), Range({2.0, 3.0})),
-     MF_PRET(0.00, 1.20, kZ, Range({0.02, 0.04}), Range({2.0, 3.0})), {0.50, 0.70, 0.30}, 7, nullptr, 0, 0},
-    {"m03_reach_high", MF_RET(-0.20, 1.45, kZ, kNone, kNone), MF_PRET(-0.20, 1.45, kZ, kNone, kNone),
+    {"m01_wave_low", MF_RET(0.24, -0.75, 0.90, 0.65, 0.0, 0.0, 1.0, kY, Range({0.05, 0.09}), Range({1.5, 2.5})),
+     MF_PRET(-0.75, 0.90, kY, Range({0.05, 0.09}), Range({1.5, 2.5})), {0.20, 0.40, 0.60}, 9, nullptr, 0, 0},
+    {"m02_shake_mid", MF_RET(0.68, -0.22, 1.06, 0.7, -0.27, 0.0, 0.96, kZ, Range({0.02, 0.04}), Range({2.0, 3.0})),
+     MF_PRET(-0.22, 1.06, kZ, Range({0.02, 0.04}), Range({2.0, 3.0})), {0.50, 0.70, 0.30}, 12, nullptr, 0, 0},
+    {"m03_reach_high", MF_RET(0.36, -0.53, 1.47, 0.8, -0.93, -0.18, 0.33, kZ, kNone, kNone), MF_PRET(-0.53, 1.47, kZ, kNone, kNone),
      {0.85, 0.25, 0.50}, 30, nullptr, 0, 0},
-    {"m04_reach_low", MF_RET(-0.40, 0.95, kZ, kNone, kNone), MF_PRET(-0.40, 0.95, kZ, kNone, kNone),
-     {0.35, 0.90, 0.20}, 12, nullptr, 0, 0},
-    {"m05_wave_high", MF_RET(0.20, 1.45, kY, Range({0.05, 0.09}), Range({1.5, 2.5})),
-     MF_PRET(0.20, 1.45, kY, Range({0.05, 0.09}), Range({1.5, 2.5})), {0.60, 0.20, 0.80}, 22, nullptr, 0, 0},
-    {"m06_tap_mid", MF_RET(-0.40, 1.20, kX, Range({0.02, 0.04}), Range({1.5, 2.5})),
-     MF_PRET(-0.40, 1.20, kX, Range({0.02, 0.04}), Range({1.5, 2.5})), {0.45, 0.55, 0.65}, 9, nullptr, 0, 0},
-    {"m07_give_low", MF_GIVE(0.00, 0.95), MF_TAKE(0.00, 0.95), {0.70, 0.95, 0.40}, 40, nullptr, 0, 0},
-    {"m08_give_mid", MF_GIVE(0.20, 1.20), MF_TAKE(0.20, 1.20), {0.90, 0.60, 0.75}, 15, nullptr, 0, 0},
-    {"m09_give_high", MF_GIVE(0.00, 1.45), MF_TAKE(0.00, 1.45), {0.25, 0.80, 0.90}, 8, nullptr, 0, 0},
-    {"m10_give_right", MF_GIVE(-0.20, 0.95), MF_TAKE(-0.20, 0.95), {0.55, 0.85, 0.35}, 18, nullptr, 0, 0},
-    {"m11_give_far", MF_GIVE(-0.20, 1.20), MF_TAKE(-0.20, 1.20), {0.80, 0.30, 0.60}, 11, nullptr, 0, 0},
-    {"m12_give_top", MF_GIVE(-0.40, 1.45), MF_TAKE(-0.40, 1.45), {0.40, 0.65, 0.95}, 25, nullptr, 0, 0},
+    {"m04_reach_top", MF_RET(0.17, -0.22, 1.70, 0.9, -1.0, 0.0, 0.09, kZ, kNone, kNone), MF_PRET(-0.22, 1.70, kZ, kNone, kNone),
+     {0.35, 0.90, 0.20}, 22, nullptr, 0, 0},
+    {"m05_wave_high", MF_RET(0.10, -0.68, 1.29, 0.7, 0.0, 0.65, 0.76, kY, Range({0.05, 0.09}), Range({1.5, 2.5})),
+     MF_PRET(-0.68, 1.29, kY, Range({0.05, 0.09}), Range({1.5, 2.5})), {0.60, 0.20, 0.80}, 7, nullptr, 0, 0},
+    {"m06_tap_left", MF_RET(0.18, 0.23, 1.11, 0.6, -0.07, -0.42, 0.91, kX, Range({0.02, 0.04}), Range({1.5, 2.5})),
+     MF_PRET(0.23, 1.11, kX, Range({0.02, 0.04}), Range({1.5, 2.5})), {0.45, 0.55, 0.65}, 8, nullptr, 0, 0},
+    {"m07_give_low", MF_GIVE(0.55, -0.22, 0.69, 0.6, 0.42, 0.0, 0.91), MF_TAKE(0.55, -0.22, 0.69), {0.70, 0.95, 0.40}, 50, nullptr, 0, 0},
+    {"m08_give_mid", MF_GIVE(0.55, 0.04, 1.09, 0.65, -0.30, -0.17, 0.94), MF_TAKE(0.55, 0.04, 1.09), {0.90, 0.60, 0.75}, 15, nullptr, 0, 0},
+    {"m09_give_high", MF_GIVE(0.41, -0.01, 1.43, 0.75, -0.88, 0.18, 0.44), MF_TAKE(0.41, -0.01, 1.43), {0.25, 0.80, 0.90}, 11, nullptr, 0, 0},
+    {"m10_give_right", MF_GIVE(0.50, -0.50, 1.03, 0.6, -0.21, 0.15, 0.97), MF_TAKE(0.50, -0.50, 1.03), {0.55, 0.85, 0.35}, 18, nullptr, 0, 0},
+    {"m11_give_far", MF_GIVE(0.54, -0.30, 1.44, 0.8, -0.78, -0.09, 0.62), MF_TAKE(0.54, -0.30, 1.44), {0.80, 0.30, 0.60}, 40, nullptr, 0, 0},
+    {"m12_give_left", MF_GIVE(0.43, 0.11, 0.73, 0.6, 0.24, 0.24, 0.94), MF_TAKE(0.43, 0.11, 0.73), {0.40, 0.65, 0.95}, 25, nullptr, 0, 0},
 };
 #undef MF_RET
 #undef MF_PRET
@@ -263,7 +286,7 @@ FamilySpec interaction() {
 FamilySpec handover() {
   FamilySpec f;
   f.name = "handover";
-  f.summary = "human to robot hand-overs at 4 places; the robot ends at the hand-over point; ~2 s, 30 Hz, mostly cut";
+  f.summary = "human to robot hand-overs at 4 places (left, low, right, high); the robot ends there; ~2 s, 30 Hz, mostly cut";
   f.tag = 2;
   f.rate = 30.0;
   f.noise_sd = 0.0010;
@@ -280,13 +303,14 @@ FamilySpec handover() {
   f.p_cut_end = 0.42;
   f.post_gap = {-0.4, 0.1};
   f.post_t = 0.7;
-  f.post_home = 0.6;
+  f.post_home = 0.4;
+  f.post_offset = {0.0, -0.05, -0.15};
   f.post_sd = 0.03;
   f.post_phase = {0.3, 0.9};
   f.human_rest = {0.15, -0.25, 1.00};
   f.human_rest_sd = 0.04;
   f.return_sd = 0.03;
-  f.partner_rest = {0.80, -0.05, 1.25};
+  f.partner_rest = {0.78, -0.06, 1.18};
   f.partner_rest_sd = 0.02;
   f.frame = {1.00, 0.0, 0.75};
   f.human_shoulder = {0.0, -0.18, 1.40};
@@ -335,7 +359,7 @@ FamilySpec cooperation() {
 FamilySpec writing() {
   FamilySpec f;
   f.name = "writing";
-  f.summary = "a hand drawing 8 shapes (a c e l o s u eight); partner = the same hand in another frame; 40 Hz";
+  f.summary = "a hand drawing 8 shapes (v o l s n z one eight); partner = the same hand in another frame; 40 Hz";
   f.tag = 4;
   f.rate = 40.0;
   f.noise_sd = 0.0001;
@@ -353,7 +377,7 @@ FamilySpec writing() {
   f.post_sd = 0.15;
   f.post_phase = {0.55, 0.85};
   f.human_rest = {0.45, 0.15, 1.00};
-  f.human_rest_sd = 0.03;
+  f.human_rest_sd = 0.015;
   f.via_sd = 0.012;
   f.frame = {0.90, 0.50, 0.60};
   f.human_shoulder = {0.0, -0.18, 1.40};
@@ -366,7 +390,7 @@ FamilySpec writing() {
 FamilySpec many() {
   FamilySpec f;
   f.name = "many";
-  f.summary = "12 modes, 7-50 demos each: returning gestures and hand-overs on a grid; 35 Hz, mixed faults";
+  f.summary = "12 modes, 7-50 demos each: returning gestures and hand-overs in 12 directions; 35 Hz, mixed faults";
   f.tag = 5;
   f.rate = 35.0;
   f.noise_sd = 0.0009;
@@ -379,12 +403,13 @@ FamilySpec many() {
   f.delay = {0.1, 0.35};
   f.onset = {0.3, 1.0};
   f.p_cut_start = 0.30;
-  f.cut_phase = {0.1, 0.5};
+  f.cut_phase = {0.1, 0.3};
   f.end_rest = {0.3, 0.8};
   f.p_cut_end = 0.20;
   f.post_gap = {0.1, 0.4};
   f.post_t = 0.6;
   f.post_home = 0.5;
+  f.post_offset = {0.0, 0.0, -0.10};
   f.post_sd = 0.05;
   f.post_phase = {0.3, 0.8};
   f.human_rest = {0.10, -0.22, 0.90};

@@ -189,6 +189,88 @@ TEST_CASE("families: the partner's goal follows the human's with the documented 
   CHECK(hi >= 0.95);  // ... to strong
 }
 
+TEST_CASE("families: modes are far apart compared with their within-mode spread", "[synth][families]") {
+  // Goal families: the nearest mean human goals of two modes are at least 0.28 m and 6 within-mode
+  // sd (the largest per-axis sd of either mode) apart, while the within-mode spread stays several cm
+  // (the partner's coupling to it must matter). Measured on 200 demos a mode.
+  for (const std::string& name : mf::synth::family_names()) {
+    const mf::synth::FamilyInfo info = mf::synth::family_info(name);
+    if (info.partner_copy) continue;
+    const std::size_t M = info.labels.size();
+    std::vector<Eigen::Vector3d> mean(M, Eigen::Vector3d::Zero()), sd(M, Eigen::Vector3d::Zero());
+    std::vector<double> count(M, 0);
+    for (const FamilyDemo& d : cached(name, kBig)) {
+      const auto m = static_cast<std::size_t>(d.truth.mode);
+      mean[m] += d.truth.human_goal;
+      count[m] += 1;
+    }
+    for (std::size_t m = 0; m < M; ++m) mean[m] /= count[m];
+    for (const FamilyDemo& d : cached(name, kBig)) {
+      const auto m = static_cast<std::size_t>(d.truth.mode);
+      sd[m] += (d.truth.human_goal - mean[m]).cwiseAbs2();
+    }
+    double nearest = 1e9, ratio = 1e9;
+    for (std::size_t m = 0; m < M; ++m) {
+      sd[m] = (sd[m] / count[m]).cwiseSqrt();
+      INFO(name << " " << info.labels[m] << " goal sd " << sd[m].transpose());
+      CHECK(sd[m].maxCoeff() >= 0.025);  // several cm: the partner's path depends on it
+      CHECK(sd[m].maxCoeff() <= 0.06);
+    }
+    for (std::size_t a = 0; a < M; ++a)
+      for (std::size_t b = a + 1; b < M; ++b) {
+        const double dist = (mean[a] - mean[b]).norm();
+        nearest = std::min(nearest, dist);
+        ratio = std::min(ratio, dist / std::max(sd[a].maxCoeff(), sd[b].maxCoeff()));
+      }
+    INFO(name << ": nearest mode goals " << nearest << " m, " << ratio << " within-mode sd");
+    CHECK(nearest >= 0.28);
+    CHECK(ratio >= 6.0);
+  }
+  // Writing: the noise-free stroke of each shape sampled at 20 fractions of its duration (relative
+  // to its first point); the RMS distance between two shapes' mean strokes is at least 3 times the
+  // largest within-shape RMS deviation from its mean stroke. Demos not cut at the start.
+  FamilyOptions o = family("writing", 40);
+  o.noise_sd = 0;
+  const auto v = mf::synth::synthesize_family(o);
+  const std::size_t M = mf::synth::family_info("writing").labels.size();
+  constexpr int kS = 20;
+  auto stroke = [](const FamilyDemo& d) {
+    std::vector<Eigen::Vector3d> s;
+    for (int i = 0; i < kS; ++i) {
+      const double t = d.truth.human_onset + (d.truth.human_arrival - d.truth.human_onset) * i / (kS - 1.0);
+      std::size_t k = 1;
+      while (k + 1 < d.demo.t.size() && d.demo.t[k] < t) ++k;
+      const double u = std::min(1.0, std::max(0.0, (t - d.demo.t[k - 1]) / (d.demo.t[k] - d.demo.t[k - 1])));
+      s.push_back(d.demo.h[k - 1] + u * (d.demo.h[k] - d.demo.h[k - 1]) - d.truth.human_rest);
+    }
+    return s;
+  };
+  auto rms = [](const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b) {
+    double s = 0;
+    for (int i = 0; i < kS; ++i) s += (a[static_cast<std::size_t>(i)] - b[static_cast<std::size_t>(i)]).squaredNorm();
+    return std::sqrt(s / kS);
+  };
+  std::vector<std::vector<Eigen::Vector3d>> mean(M, std::vector<Eigen::Vector3d>(kS, Eigen::Vector3d::Zero()));
+  std::vector<double> count(M, 0);
+  for (const FamilyDemo& d : v) {
+    if (d.truth.cut_start) continue;
+    const auto m = static_cast<std::size_t>(d.truth.mode);
+    const auto s = stroke(d);
+    for (int i = 0; i < kS; ++i) mean[m][static_cast<std::size_t>(i)] += s[static_cast<std::size_t>(i)];
+    count[m] += 1;
+  }
+  for (std::size_t m = 0; m < M; ++m)
+    for (auto& p : mean[m]) p /= count[m];
+  double within = 0, between = 1e9;
+  for (const FamilyDemo& d : v)
+    if (!d.truth.cut_start) within = std::max(within, rms(stroke(d), mean[static_cast<std::size_t>(d.truth.mode)]));
+  for (std::size_t a = 0; a < M; ++a)
+    for (std::size_t b = a + 1; b < M; ++b) between = std::min(between, rms(mean[a], mean[b]));
+  INFO("writing: nearest shapes " << between << " m RMS apart, largest within-shape deviation " << within << " m");
+  CHECK(within > 0.01);
+  CHECK(between >= 3.0 * within);
+}
+
 TEST_CASE("families: coupling is visible in the data (farthest points) within each family's range", "[synth][families]") {
   // Median over modes and axes of |corr| of the farthest-from-start points (what describe reports).
   const std::map<std::string, std::pair<double, double>> range = {
