@@ -23,7 +23,7 @@ namespace mf {
 struct SbcCapacity {
   static constexpr int kDim = 3;             ///< hand position dimension D
   static constexpr int kWindow = 128;        ///< recognition window L (grid samples)
-  static constexpr int kClusters = 8;        ///< max clusters K
+  static constexpr int kClusters = 16;       ///< max clusters K
   static constexpr int kClusterPoints = 128; ///< max GP points per cluster model N
   static constexpr int kDemos = 128;         ///< max training demos kept for the final-pose estimate
   static constexpr int kDemoPoints = 64;     ///< max GP points per training-demo model

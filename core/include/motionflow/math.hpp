@@ -62,4 +62,42 @@ inline int argmax(const T* v, int n) noexcept {
 constexpr int packed_index(int i, int j) noexcept { return i * (i + 1) / 2 + j; }
 constexpr int packed_size(int n) noexcept { return n * (n + 1) / 2; }
 
+/// In-place Cholesky factorisation A = L L^T of a symmetric positive definite n x n matrix held
+/// as its packed lower triangle (row-major). False (A partly overwritten) if a pivot is not
+/// positive and finite. n^3 / 6 multiply-adds, n square roots.
+template <typename T>
+inline bool cholesky_packed(T* a, int n) noexcept {
+  for (int i = 0; i < n; ++i) {
+    T* ri = a + packed_index(i, 0);
+    for (int j = 0; j <= i; ++j) {
+      const T* rj = a + packed_index(j, 0);
+      T s = ri[j];
+      for (int k = 0; k < j; ++k) s -= ri[k] * rj[k];
+      if (j < i) {
+        ri[j] = s / rj[j];
+      } else {
+        if (!(s > T(0)) || !std::isfinite(s)) return false;
+        ri[i] = std::sqrt(s);
+      }
+    }
+  }
+  return true;
+}
+
+/// Solves (L L^T) x = b in place (b becomes x) with a packed lower factor. n^2 multiply-adds.
+template <typename T>
+inline void cholesky_solve_packed(const T* l, int n, T* b) noexcept {
+  for (int i = 0; i < n; ++i) {
+    const T* ri = l + packed_index(i, 0);
+    T s = b[i];
+    for (int k = 0; k < i; ++k) s -= ri[k] * b[k];
+    b[i] = s / ri[i];
+  }
+  for (int i = n - 1; i >= 0; --i) {
+    T s = b[i];
+    for (int k = i + 1; k < n; ++k) s -= l[packed_index(k, i)] * b[k];
+    b[i] = s / l[packed_index(i, i)];
+  }
+}
+
 }  // namespace mf

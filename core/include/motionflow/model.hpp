@@ -86,6 +86,14 @@ struct Model {
   T ik_damping = T(0);
   T obs_alpha = T(0), obs_beta = T(0), obs_gamma = T(0), obs_epsilon = T(0);
   T ess_fraction = T(0);
+  T reward_weight = T(1);  ///< weight of R in the sample scores (trained); 0: a free plan is its prior mean
+  // Partner prediction (with planning; predictor.hpp).
+  const T* demo_human_motion = nullptr;  ///< M x 3 Steps, data frame, from each demo's onset
+  const T* demo_robot_motion = nullptr;  ///< M x 3 Steps, robot frame, same phases
+  const T* demo_timing = nullptr;        ///< M x 2: onset (s), motion duration (s)
+  T predict_ridge = T(0), predict_temp = T(0), predict_shape = T(0);
+  int motion_pause = 0;  ///< grid samples (recognition; 0 = a pause never starts a new motion)
+  int switch_window = 0;  ///< grid samples of the change-of-intention rule (recognizer.hpp); 0 off
 
   /// Majority label of cluster k ("" if none); never null.
   const char* cluster_label(int k) const noexcept {
@@ -170,6 +178,9 @@ Status load_model(const void* bytes, std::size_t size, Model<Cfg>* out, LoadDiag
       {SectionId::kChainTypes, 4, NF, true},
       {SectionId::kChainData, sb, static_cast<std::uint64_t>(NF) * kChainStride, true},
       {SectionId::kJointNames, 1, static_cast<std::uint64_t>(Cfg::kJoints) * kLabelBytes, true},
+      {SectionId::kDemoHumanMotion, sb, static_cast<std::uint64_t>(M) * 3 * S, true},
+      {SectionId::kDemoRobotMotion, sb, static_cast<std::uint64_t>(M) * 3 * S, true},
+      {SectionId::kDemoTiming, sb, static_cast<std::uint64_t>(M) * 2, true},
   };
   auto ref = [&](SectionId id) -> const detail::SectionRef& { return sec[static_cast<int>(id)]; };
   if (!ref(SectionId::kCounts).present)
@@ -251,6 +262,11 @@ Status load_model(const void* bytes, std::size_t size, Model<Cfg>* out, LoadDiag
     return detail::fail(diag, Status::kModelBadParameter, ps, kWindowDefault);
   if (params[kRestGate] < 0.0) return detail::fail(diag, Status::kModelBadParameter, ps, kRestGate);
   if (params[kDemoGpNoiseVar] < 0.0) return detail::fail(diag, Status::kModelBadParameter, ps, kDemoGpNoiseVar);
+  if (!(params[kMotionPause] >= 0.0 && params[kMotionPause] <= 1e9) || params[kMotionPause] != std::floor(params[kMotionPause]))
+    return detail::fail(diag, Status::kModelBadParameter, ps, kMotionPause);
+  if (!(params[kSwitchWindow] >= 0.0 && params[kSwitchWindow] < params[kWindowDefault]) ||
+      params[kSwitchWindow] != std::floor(params[kSwitchWindow]))
+    return detail::fail(diag, Status::kModelBadParameter, ps, kSwitchWindow);
 
   // Every used GP Cholesky factor must be one of K + sw2 I: positive diagonal of at least
   // sqrt(sw2) and every row of squared norm K_ii + sw2 = sf2 + sw2 (to 1e-3). This bounds what
@@ -325,10 +341,19 @@ Status load_model(const void* bytes, std::size_t size, Model<Cfg>* out, LoadDiag
       if (!(params[f] > 0.0)) return detail::fail(diag, Status::kModelBadParameter, ps, f);
     if (!(params[kGrpEps] > 0.0 && params[kGrpEps] < 0.5)) return detail::fail(diag, Status::kModelBadParameter, ps, kGrpEps);
     if (params[kEssFraction] > 1.0) return detail::fail(diag, Status::kModelBadParameter, ps, kEssFraction);
+    if (!(params[kRewardWeight] >= 0.0 && params[kRewardWeight] <= 1.0))
+      return detail::fail(diag, Status::kModelBadParameter, ps, kRewardWeight);
     const char* jn = reinterpret_cast<const char*>(b + ref(SectionId::kJointNames).offset);
     for (int j = 0; j < Cfg::kJoints; ++j)
       if (jn[j * kLabelBytes + kLabelBytes - 1] != '\0')
         return detail::fail(diag, Status::kModelBadParameter, static_cast<std::uint32_t>(SectionId::kJointNames), j);
+    for (int f : {kPredictRidge, kPredictTemp})
+      if (!(params[f] > 0.0)) return detail::fail(diag, Status::kModelBadParameter, ps, f);
+    if (!(params[kPredictShape] >= 0.0)) return detail::fail(diag, Status::kModelBadParameter, ps, kPredictShape);
+    const T* timing = sptr(SectionId::kDemoTiming);
+    for (int i = 0; i < nd; ++i)
+      if (!(timing[2 * i] >= T(0)) || !(timing[2 * i + 1] > T(0)))
+        return detail::fail(diag, Status::kModelBadParameter, static_cast<std::uint32_t>(SectionId::kDemoTiming), i);
     const T* covl = sptr(SectionId::kGrpCovFactor);
     for (int i = 0; i < S; ++i)
       if (!(covl[packed_index(i, i)] > T(0)))
@@ -351,6 +376,8 @@ Status load_model(const void* bytes, std::size_t size, Model<Cfg>* out, LoadDiag
   m.demo_weight_temp = static_cast<T>(params[kDemoWeightTemp]);
   m.window = static_cast<int>(params[kWindowDefault]);
   m.rest_gate = static_cast<T>(params[kRestGate]);
+  m.motion_pause = static_cast<int>(params[kMotionPause]);
+  m.switch_window = static_cast<int>(params[kSwitchWindow]);
   m.vel_fir = sptr(SectionId::kVelocityFir);
   const T c_inv = static_cast<T>(1.0 / (2.0 * params[kGpLengthscale] * params[kGpLengthscale]));
   const T d_inv = static_cast<T>(1.0 / (2.0 * params[kDemoGpLengthscale] * params[kDemoGpLengthscale]));
@@ -403,6 +430,13 @@ Status load_model(const void* bytes, std::size_t size, Model<Cfg>* out, LoadDiag
     m.obs_gamma = static_cast<T>(params[kObsGamma]);
     m.obs_epsilon = static_cast<T>(params[kObsEpsilon]);
     m.ess_fraction = static_cast<T>(params[kEssFraction]);
+    m.reward_weight = static_cast<T>(params[kRewardWeight]);
+    m.demo_human_motion = sptr(SectionId::kDemoHumanMotion);
+    m.demo_robot_motion = sptr(SectionId::kDemoRobotMotion);
+    m.demo_timing = sptr(SectionId::kDemoTiming);
+    m.predict_ridge = static_cast<T>(params[kPredictRidge]);
+    m.predict_temp = static_cast<T>(params[kPredictTemp]);
+    m.predict_shape = static_cast<T>(params[kPredictShape]);
   }
   return Status::kOk;
 }

@@ -19,7 +19,7 @@
 namespace mf::format {
 
 constexpr char kMagic[8] = {'M', 'F', 'L', 'O', 'W', 'M', 'D', 'L'};
-constexpr std::uint32_t kVersion = 1;
+constexpr std::uint32_t kVersion = 2;  ///< 2: the partner-prediction sections (19-21) and parameters (40-42)
 constexpr std::uint32_t kHeaderSize = 128;
 constexpr std::uint32_t kEntrySize = 24;
 constexpr std::uint32_t kAlign = 64;
@@ -60,8 +60,12 @@ enum class SectionId : std::uint32_t {
   kChainTypes = 16,      ///< u32[kFrames]             0 fixed, 1 revolute, 2 prismatic
   kChainData = 17,       ///< S[kFrames * kChainStride]
   kJointNames = 18,      ///< u8[kJoints * 32]         NUL-padded joint names (for the plan message)
+  // Partner prediction (planning group; predictor.hpp), each demo from its human onset to its end:
+  kDemoHumanMotion = 19, ///< S[M * 3 T]               human path at T normalised phases (data frame)
+  kDemoRobotMotion = 20, ///< S[M * 3 T]               robot path at the same phases (robot frame)
+  kDemoTiming = 21,      ///< S[M * 2]                 onset (s after the demo's first sample), motion duration (s)
 };
-constexpr int kSectionIdMax = 18;
+constexpr int kSectionIdMax = 21;
 
 /// Fields of the counts section (u32).
 enum CountField : int {
@@ -113,6 +117,12 @@ enum ParamField : int {
   kDemoWeightTemp = 37,    ///< final-pose weights softmax(-d^2 / temp); the paper's is 1
   kWindowDefault = 38,     ///< default recognition window (grid samples, <= kWindow), trained
   kRestGate = 39,          ///< speed below which a grid sample is "at rest" and not windowed; 0 = off (paper)
+  kPredictRidge = 40,      ///< partner prediction: observation noise / mean human variance (trained)
+  kPredictTemp = 41,       ///< partner prediction: cluster responsibilities softmax(-d^2 / temp) (trained)
+  kMotionPause = 42,       ///< a pause longer than this (grid samples) after the onset starts a new motion; 0 never
+  kPredictShape = 43,      ///< partner prediction: weight of the per-sample shape log-likelihood in the responsibilities
+  kSwitchWindow = 45,      ///< recent windowed samples that may displace the rest (change of intention); 0 off
+  kRewardWeight = 44,      ///< weight of the reward in the sample scores (trained; 1 = the paper's; 0: the prior mean when free)
   kParamFields = 64,
 };
 

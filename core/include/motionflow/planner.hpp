@@ -1,29 +1,35 @@
 // Planning a cooperating arm motion on the controller (paper Sec. "Implementing Human Robot
-// Cooperation Algorithm"; method.md): final pose from the observed human motion, Gaussian random
-// paths in joint space, kernel-DMRL trajectory reward, obstacle log-barrier, softmax-weighted
-// result. Allocation-free; S samples, T steps and J joints are the Config's.
+// Cooperation Algorithm"; method.md): final pose, Gaussian random paths in joint space around a
+// prior mean, kernel-DMRL trajectory reward, obstacle log-barrier, softmax-weighted result.
+// Allocation-free; S samples, T steps and J joints are the Config's.
 //
-//   1. x_hat, xdot_hat = similarity-weighted final position / velocity of the training demos'
-//      robot paths (weights: softmax of -d(xi_O; xi_H_i)^2, from the recognizer).
+//   1. x_hat, xdot_hat: the end and end velocity of the request's predicted partner path
+//      (kPredicted, the default: mf::Predictor, conditioned on the observed human), or the
+//      final-pose weights' mean final position / velocity of the training demos' robot paths
+//      (kDemo, kPaper; weights softmax of -d(xi_O; xi_H_i)^2 from the recognizer).
 //   2. q_hat = IK(x_hat) warm-started from q_now; qdot_hat = J^+ xdot_hat.
-//   3. Prior mean: kPaper = GRP mean through the anchors (0, q_now), (1-eps, q_hat - eps qdot_hat),
-//      (1, q_hat); kDemo (default) = the same weights' mean of the demonstrated robot paths, in
-//      joint space by warm-started IK along the path, pinned to the anchors (GRP conditioning of
-//      the residual).
+//   3. Prior mean: kPredicted = the predicted path, kDemo = the weights' mean of the demonstrated
+//      robot paths (the previous default), each in joint space by warm-started IK along the path
+//      and pinned to the anchors (0, q_now), (1-eps, q_hat - eps qdot_hat), (1, q_hat) (GRP
+//      conditioning of the residual); kPaper = the GRP mean through the three anchors only.
 //   4. S samples q_s = mean + gain_j * Lcov z (z from mf::Rng), clamped to the joint limits.
-//   5. Score_s = R(xi_s | xi_O) - C_obs(xi_s); weights softmax(score / tau), tau chosen so the
-//      effective sample size is ess_fraction * S (kEss, default) or tau = 1 (kPaper).
+//   5. Score_s = w_R R(xi_s | xi_O) - C_obs(xi_s); weights softmax(score / tau), tau chosen so the
+//      effective sample size is ess_fraction * S (kEss, default) or tau = 1 (kFixed, the paper).
+//      w_R is the model's trained reward weight (or the request's; the paper's is 1). With
+//      w_R = 0 the plan is the prior mean itself, without sampling, unless it touches an
+//      obstacle (then the rounds below, scored by the barrier alone).
 //   6. Plan = sum_s w_s q_s (inside the limits: a convex combination); its FK paths.
 //
-// Cost of plan(): T IK solves (kDemo) + R rounds of S * T * (FK + 4 * obstacles distances + N_U
-// exponentials) + S * J * T^2 / 2 multiply-adds, R = 1 without obstacles and at most
-// PlanRequest::max_rounds (3) with them (a further round only while the plan touches one).
+// Cost of plan(): T IK solves (kPredicted, kDemo) + R rounds of S * T * (FK + 4 * obstacles
+// distances + N_U exponentials) + S * J * T^2 / 2 multiply-adds, R = 1 without obstacles and at
+// most PlanRequest::max_rounds (3) with them (a further round only while the plan touches one);
+// R = 0 with w_R = 0 while the prior mean clears every obstacle.
 // If the last round's weighted plan still touches an obstacle, the plan is that round's
 // best-scoring sample that clears them all (Plan::chosen_sample); if no sample clears,
 // kObstacleNotCleared and hold q_now: a plan never passes through an obstacle. Memory:
-// sizeof(Planner<Cfg>), dominated by the S x T x J samples. Bad inputs give a status and a safe
-// plan (hold q_now, or the rest posture if q_now is not finite): never a non-finite or
-// out-of-limit output.
+// sizeof(Planner<Cfg>), dominated by the S x T x J samples (samples() are the last sampled
+// round's). Bad inputs give a status and a safe plan (hold q_now, or the rest posture if q_now is
+// not finite): never a non-finite or out-of-limit output.
 #pragma once
 
 #include <cmath>
@@ -39,7 +45,11 @@
 
 namespace mf {
 
-enum class PriorMean : std::uint8_t { kDemo = 0, kPaper = 1 };
+/// Prior mean of the sampled paths: kPredicted (default) = the request's predicted partner path
+/// (predictor.hpp, conditioned on the observed human); kDemo = the final-pose weights' mean of the
+/// demonstrated robot paths (the previous default, kept as an ablation); kPaper = the GRP mean
+/// through the three anchors only (the paper's).
+enum class PriorMean : std::uint8_t { kDemo = 0, kPaper = 1, kPredicted = 2 };
 enum class Temperature : std::uint8_t { kEss = 0, kFixed = 1 };
 
 template <typename T>
@@ -53,13 +63,16 @@ struct PlanRequest {
   using T = typename Cfg::Scalar;
   T q_now[Cfg::kJoints] = {};          ///< current joint configuration (robot's joints used)
   const T* descriptor = nullptr;       ///< phi(xi_O), num_clusters values (recognizer)
-  const T* demo_weights = nullptr;     ///< final-pose weights, num_demos values (recognizer)
+  const T* demo_weights = nullptr;     ///< final-pose weights, num_demos values (recognizer; kDemo, kPaper)
+  const T (*prior_path)[3] = nullptr;  ///< kPredicted: T points, robot frame (Prediction::path)
+  const T* prior_velocity_end = nullptr;  ///< kPredicted: its end velocity (Prediction::velocity_end); null: from the path
   Sphere<T> obstacles[Cfg::kObstacles > 0 ? Cfg::kObstacles : 1];
   int num_obstacles = 0;
   std::uint64_t seed = 1;
-  PriorMean prior = PriorMean::kDemo;
+  PriorMean prior = PriorMean::kPredicted;
   Temperature temperature = Temperature::kEss;
   T tau = T(1);                        ///< used with Temperature::kFixed
+  T reward_weight = T(-1);             ///< weight of R in the scores; < 0: the model's (trained); the paper's is 1
   int max_rounds = 3;                  ///< sampling rounds while the plan still touches an obstacle
 };
 
@@ -171,22 +184,34 @@ class Planner {
     chain_.clamp_to_limits(q_now);
     hold(q_now, P);
     if (!q_ok) return finish(P, Status::kNonFiniteInput);
-    if (rq.descriptor == nullptr || rq.demo_weights == nullptr) return finish(P, Status::kEmptyObservation);
-    if (!all_finite(rq.descriptor, m.num_clusters) || !all_finite(rq.demo_weights, m.num_demos))
+    const bool predicted = rq.prior == PriorMean::kPredicted;
+    if (rq.descriptor == nullptr || (predicted ? rq.prior_path == nullptr : rq.demo_weights == nullptr))
+      return finish(P, Status::kEmptyObservation);
+    if (!all_finite(rq.descriptor, m.num_clusters) ||
+        (predicted ? !all_finite(&rq.prior_path[0][0], 3 * NT) ||
+                         (rq.prior_velocity_end != nullptr && !all_finite(rq.prior_velocity_end, 3))
+                   : !all_finite(rq.demo_weights, m.num_demos)))
       return finish(P, Status::kNonFiniteInput);
     if (rq.num_obstacles < 0 || rq.num_obstacles > Cfg::kObstacles) return finish(P, Status::kInvalidArgument);
     for (int o = 0; o < rq.num_obstacles; ++o)
       if (!all_finite(rq.obstacles[o].center, 3) || !std::isfinite(rq.obstacles[o].radius) || rq.obstacles[o].radius < T(0))
         return finish(P, Status::kNonFiniteInput);
-    if (rq.temperature == Temperature::kFixed && !(rq.tau > T(0) && std::isfinite(rq.tau)))
+    if ((rq.temperature == Temperature::kFixed && !(rq.tau > T(0) && std::isfinite(rq.tau))) ||
+        !std::isfinite(rq.reward_weight) || rq.reward_weight > T(1))
       return finish(P, Status::kInvalidArgument);
-    // 1. Final pose and heading (normalised-time velocity) from the demos.
+    reward_weight_ = rq.reward_weight >= T(0) ? rq.reward_weight : m.reward_weight;
+    // 1. Final pose and heading (normalised-time velocity): the predicted path's end, or the
+    // demos' weighted final pose.
     Vec3 x_hat, xd_hat;
-    if (const Status fs = final_pose(m, rq.demo_weights, x_hat.data(), xd_hat.data()); fs != Status::kOk)
+    if (predicted) {
+      for (int c = 0; c < 3; ++c) {
+        x_hat[c] = rq.prior_path[NT - 1][c];
+        xd_hat[c] = rq.prior_velocity_end ? rq.prior_velocity_end[c]
+                                          : (rq.prior_path[NT - 1][c] - rq.prior_path[NT - 2][c]) * static_cast<T>(NT - 1);
+      }
+    } else if (const Status fs = final_pose(m, rq.demo_weights, x_hat.data(), xd_hat.data()); fs != Status::kOk) {
       return finish(P, fs);
-    T wsum = T(0);  // checked by final_pose: non-negative weights, positive sum (for the demo prior)
-    for (int i = 0; i < m.num_demos; ++i) wsum += rq.demo_weights[i];
-    const int stride = Model<Cfg>::kDemoRobotStride;
+    }
     for (int c = 0; c < 3; ++c) {
       P.target[c] = x_hat[c];
       P.target_velocity[c] = xd_hat[c];
@@ -212,15 +237,28 @@ class Planner {
     if (rq.prior == PriorMean::kPaper) {
       for (int t = 0; t < NT; ++t) mean_[t] = Wm[3 * t] * anchor[0] + Wm[3 * t + 1] * anchor[1] + Wm[3 * t + 2] * anchor[2];
     } else {
+      // The path to follow: predicted, or the demos' weighted mean path (non-negative weights
+      // with a positive sum, checked by final_pose).
+      Vec3 path[NT];
+      if (predicted) {
+        for (int t = 0; t < NT; ++t)
+          for (int c = 0; c < 3; ++c) path[t][c] = rq.prior_path[t][c];
+      } else {
+        T wsum = T(0);
+        for (int i = 0; i < m.num_demos; ++i) wsum += rq.demo_weights[i];
+        for (int t = 0; t < NT; ++t) {
+          path[t] = Vec3::Zero();
+          for (int i = 0; i < m.num_demos; ++i) {
+            const T w = rq.demo_weights[i] / wsum;
+            const T* d = m.demo_robot + i * Model<Cfg>::kDemoRobotStride + 3 * t;
+            for (int c = 0; c < 3; ++c) path[t][c] += w * d[c];
+          }
+        }
+      }
       JointVec q = q_now;
       const int warm_iters = m.ik_iterations / 4 > 2 ? m.ik_iterations / 4 : 2;
       for (int t = 0; t < NT; ++t) {
-        Vec3 x = Vec3::Zero();
-        for (int i = 0; i < m.num_demos; ++i) {
-          const T w = rq.demo_weights[i] / wsum;
-          const T* d = m.demo_robot + i * stride + 3 * t;
-          for (int c = 0; c < 3; ++c) x[c] += w * d[c];
-        }
+        const Vec3 x = path[t];
         chain_.ik(x, hand, q, t == 0 ? m.ik_iterations : warm_iters, m.ik_damping, tol, frames_);
         mean_[t] = q;
       }
@@ -257,6 +295,18 @@ class Planner {
     num_active_ = 0;
     for (int u = 0; u < nu; ++u)
       if (std::fabs(coef_[u]) > T(1e-12) * coef_sum) active_[num_active_++] = u;
+
+    // Without a reward to weigh, the plan is the prior mean itself unless it touches an
+    // obstacle (then the sampling rounds below, scored by the barrier, find a clearing plan).
+    if (!(reward_weight_ > T(0))) {
+      for (int t = 0; t < NT; ++t)
+        for (int j = 0; j < J; ++j) P.q[t][j] = mean_[t][j];
+      P.ess = static_cast<T>(S);
+      P.entropy = std::log(static_cast<T>(S));
+      P.rounds = 0;
+      score_plan(rq, P, true);
+      if (rq.num_obstacles == 0 || P.min_clearance > T(0)) return finish(P, Status::kOk);
+    }
 
     // 4-6. Sample, score, weight. With obstacles, a plan that still touches one is refined: the
     // next round samples around it with twice the spread (at most rq.max_rounds rounds).
@@ -355,7 +405,7 @@ class Planner {
       evaluate(samples_[s], rq, &reward, &dmin, nullptr);
       const T cost = rq.num_obstacles > 0 ? barrier(dmin) : T(0);
       feasible_[s] = cost < kInfeasible;
-      score_[s] = feasible_[s] ? reward - cost : dmin;  // infeasible: keep the depth for a fallback
+      score_[s] = feasible_[s] ? reward_weight_ * reward - cost : dmin;  // infeasible: keep the depth for a fallback
       clear_[s] = rq.num_obstacles > 0 ? dmin : T(1);
       if (feasible_[s]) ++feasible_count;
     }
@@ -516,6 +566,7 @@ class Planner {
   T coef_[NU] = {};
   int active_[NU] = {};
   int num_active_ = 0;
+  T reward_weight_ = T(1);
 };
 
 }  // namespace mf

@@ -25,6 +25,7 @@
 #include "motionflow/math.hpp"
 #include "motionflow/model.hpp"
 #include "motionflow/motion_stream.hpp"
+#include "motionflow/observed_motion.hpp"
 #include "motionflow/similarity.hpp"
 #include "motionflow/status.hpp"
 
@@ -36,6 +37,7 @@ struct RecognizerOptions {
   bool track_demos = true;  ///< also track per-demo similarity (needed by the planner)
   int window = 0;           ///< recognition window in grid samples; 0 = the model's default; <= kWindow
   RestGate rest_gate = RestGate::kModel;  ///< kOn uses the model's rest speed (its dcos eps if it has none)
+  int switch_window = -1;   ///< change-of-intention rule's recent samples; -1: the model's; 0: off; < window
 };
 
 template <class Cfg>
@@ -48,21 +50,29 @@ class Recognizer {
   static constexpr int L = Cfg::kWindow;
   static constexpr int W = Cfg::kVelWindow;
   static constexpr int kScratch = Cfg::kClusterPoints > Cfg::kDemoPoints ? Cfg::kClusterPoints : Cfg::kDemoPoints;
+  /// Slots of the observed-motion track (observed_motion.hpp): twice the plan's steps.
+  static constexpr int kTrack = 2 * Cfg::kSteps;
+  using Motion = ObservedMotion<T, D, kTrack>;
 
   Recognizer() noexcept = default;
 
   /// Binds a loaded model (kept by pointer; it must outlive the recognizer) and resets.
   Status bind(const Model<Cfg>& model, const RecognizerOptions& opt = {}) noexcept {
     if (!model.valid) return Status::kInvalidArgument;
-    if (opt.window < 0 || opt.window > L || opt.window == 1) return Status::kInvalidArgument;
+    if (opt.window < 0 || opt.window > L || opt.window == 1 || opt.switch_window < -1) return Status::kInvalidArgument;
     model_ = &model;
     opt_ = opt;
     window_ = opt.window > 0 ? opt.window : (model.window >= 2 && model.window <= L ? model.window : L);
+    recent_ = opt.switch_window >= 0 ? opt.switch_window : model.switch_window;
+    if (recent_ >= window_) recent_ = 0;  // a recent part as long as the window cannot displace it
     switch (opt.rest_gate) {
       case RestGate::kModel: gate_ = model.rest_gate; break;
       case RestGate::kOff: gate_ = T(0); break;
       case RestGate::kOn: gate_ = model.rest_gate > T(0) ? model.rest_gate : model.dcos_eps; break;
     }
+    // The motion's onset (predictor) is the first grid sample at or above the model's rest speed
+    // (its dcos eps if it has none), whether or not the gate keeps samples at rest out of the window.
+    onset_speed_ = model.rest_gate > T(0) ? model.rest_gate : model.dcos_eps;
     reset();
     return Status::kOk;
   }
@@ -83,6 +93,9 @@ class Recognizer {
     }
     for (int i = 0; i < M; ++i) dd_[i] = T(0);
     best_ = k > 0 ? 0 : -1;
+    switch_run_ = 0;
+    switches_ = 0;
+    motion_.reset(model_ ? static_cast<std::uint64_t>(model_->motion_pause) : 0);
   }
 
   /// Feeds one sample. Errors (state unchanged): kNotReady (no model), kNonFiniteTime,
@@ -130,6 +143,13 @@ class Recognizer {
   bool empty() const noexcept { return grid_total_ == 0; }  ///< no sample since the motion started
   T rest_gate() const noexcept { return gate_; }
   const Model<Cfg>* model() const noexcept { return model_; }
+  /// Changes of intention followed since the motion started (the rule in the file comment).
+  std::uint64_t switches() const noexcept { return switches_; }
+  int switch_window() const noexcept { return recent_; }
+  /// The observed motion since its onset (positions for the partner prediction).
+  const Motion& motion() const noexcept { return motion_; }
+  /// Time (s) of the motion's first grid sample; grid sample g is at origin_time() + g dt.
+  double origin_time() const noexcept { return resampler_.origin(); }
 
   /// Final-pose weights over training demos: softmax of -d(xi_O; xi_H_i)^2 / temperature, with
   /// the model's trained temperature (default) or an explicit one (the paper's is 1). O(M).
@@ -169,14 +189,14 @@ class Recognizer {
     const int n = hist_count_ < m.vel_window ? hist_count_ : m.vel_window;
     fir_velocity<T, D>(m.vel_fir, W, hist_, hist_newest_, n, v_last_);
     ++grid_total_;
-    if (gate_ > T(0)) {
-      T vv = T(0);
-      for (int c = 0; c < D; ++c) vv += v_last_[c] * v_last_[c];
-      if (vv < gate_ * gate_) return;  // at rest: the window (and the belief) stays as it is
-    }
+    T vv = T(0);
+    for (int c = 0; c < D; ++c) vv += v_last_[c] * v_last_[c];
+    motion_.add(grid_total_ - 1, xg, vv >= onset_speed_ * onset_speed_);
+    if (gate_ > T(0) && vv < gate_ * gate_) return;  // at rest: the window (and the belief) stays as it is
 
     // Ring slot for this sample: overwrite the oldest when the window is full.
     const int slot = (win_head_ + win_count_) % L;
+    slot_grid_[slot] = grid_total_ - 1;
     if (win_count_ < window_) {
       ++win_count_;
     } else {
@@ -195,6 +215,38 @@ class Recognizer {
     }
     flow_descriptor(d_, nk, p_);
     best_ = argmax(p_, nk);
+    follow_change(nk);
+  }
+
+  // Change of intention: while the newest recent_ windowed samples alone favour another cluster
+  // than the whole window, count; after recent_ / 2 such samples in a row the older samples are
+  // dropped (the window keeps the recent ones) and the observed motion restarts at the first of
+  // them. O(K recent_) per sample.
+  void follow_change(int nk) noexcept {
+    if (recent_ <= 0 || win_count_ <= recent_) return;
+    T dr[K] = {}, pr[K] = {};
+    const int first = win_head_ + win_count_ - recent_;
+    for (int k = 0; k < nk; ++k) {
+      T s = T(0);
+      for (int i = 0; i < recent_; ++i) s += terms_[k][(first + i) % L];
+      dr[k] = s / static_cast<T>(recent_);
+    }
+    flow_descriptor(dr, nk, pr);
+    if (argmax(pr, nk) == best_) {
+      switch_run_ = 0;
+      return;
+    }
+    if (++switch_run_ < (recent_ + 1) / 2) return;
+    win_head_ = first % L;
+    win_count_ = recent_;
+    for (int k = 0; k < nk; ++k) d_[k] = window_mean(terms_[k]);
+    if (opt_.track_demos)
+      for (int i = 0; i < model_->num_demos; ++i) dd_[i] = window_mean(dterms_[i]);
+    flow_descriptor(d_, nk, p_);
+    best_ = argmax(p_, nk);
+    motion_.restart_at(slot_grid_[win_head_]);
+    switch_run_ = 0;
+    ++switches_;
   }
 
   // Sum oldest to newest: the same order as the batch formula over the window.
@@ -216,7 +268,13 @@ class Recognizer {
   int win_count_ = 0;
   int win_head_ = 0;
   int window_ = L;
+  int recent_ = 0;                  // change-of-intention rule (0 off)
+  int switch_run_ = 0;
+  std::uint64_t switches_ = 0;
+  std::uint64_t slot_grid_[L] = {};  // grid index of each window slot's sample
   T gate_ = T(0);
+  T onset_speed_ = T(0);
+  Motion motion_{};
   std::uint64_t grid_total_ = 0;
   bool last_push_restarted_ = false;
   T d_[K] = {};

@@ -1,0 +1,403 @@
+// Predicting the partner's motion from the observed human: the conditional prior of the planner
+// (docs/planning.md, "Partner prediction"). Allocation-free; the recognizer supplies the
+// observation (its motion-flow distances d_k and the observed motion since the human's onset).
+//
+// The trainer stores every training demo from its human onset o_i (first grid sample at or above
+// the rest speed) to its end, over its motion duration M_i, at T normalised phases: human path
+// H_i (data frame), partner path R_i (robot frame). For the observed human, per cluster k:
+//
+//   1. Timing. The onset o is observed (or, before the hand moved, predicted as the members'
+//      mean onset later than now). The motion duration M is given (PredictRequest::duration_s,
+//      the whole duration from the recognizer's origin) or estimated: the best of a log grid of
+//      kDurations candidates in [max(tau, M_min / 2), max(2 M_max, tau)] (tau = time observed
+//      since the onset, M_min / M_max over the members) by the Gaussian density of the observed
+//      samples at phases (t - o) / M under the members' per-phase mean and variance, times a
+//      log-normal prior fitted to the members' M_i.
+//   2. Conditioning. At the phases phi_j <= rho = tau / M (every stored phase and rho itself) the
+//      observed human y and the members' human paths (mean mu, deviations Z, n_k x 3 n_o) give
+//      the members' dual Gaussian conditional (sample covariance Z^T Z / n_k, observation noise
+//      s2 = ridge * its mean diagonal):
+//        c = (Z Z^T / n_k + s2 I)^-1 Z (y - mu) / sqrt(n_k),
+//        R_k(phi) = sum_i gamma_i R_i(phi),  gamma_i = 1 / n_k + (c_i - mean c) / sqrt(n_k),
+//      an affine combination of the members' partner paths (the gammas sum to one). ridge is
+//      trained; a large ridge gives the cluster's mean path.
+//   3. Mixture. pi_k = softmax(-d_k^2 / temp) of the recognizer's distances (temp trained; uniform
+//      before the first windowed sample); clusters below 1e-6 of the largest pi are skipped. The
+//      path is sum_k pi_k R_k at each output time (each cluster at its own phase; before the
+//      onset, phase 0), the end of the motion sum_k pi_k (o + M_k).
+//
+// Output: T points over [0, end] (PredictSpan::kWhole, the paper's protocol) or over
+// [now, end] (kRemaining, the controller's: the rest of the partner's motion; at least
+// max(2 dt, M / 10) so a motion already over gives a short move to its final pose).
+//
+// Cost of predict(), n_k members of each used cluster, n_o <= T + 1 phases, P <= T samples:
+//   conditioning   n_o n_k (n_k + 1) 3 / 2 + n_k^3 / 6 multiply-adds per cluster,
+//   duration       kDurations P n_k 6 (only when the duration is not given),
+//   output         T n_k 3 per cluster.
+// All K clusters in the worst case (uniform belief). Memory: sizeof(Predictor<Cfg>), dominated by
+// the packed n x n system (M (M + 1) / 2 scalars). Returns kOk, kNotReady (not bound),
+// kModelNoPlanning, kInvalidArgument (another model's recognizer, a bad request),
+// kEmptyObservation (no sample yet); *out is always written (on an error: status only).
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+#include "motionflow/config.hpp"
+#include "motionflow/math.hpp"
+#include "motionflow/model.hpp"
+#include "motionflow/recognizer.hpp"
+#include "motionflow/status.hpp"
+
+namespace mf {
+
+enum class PredictSpan : std::uint8_t { kWhole = 0, kRemaining = 1 };
+
+struct PredictRequest {
+  double duration_s = 0;  ///< > 0: the whole motion lasts this long after the recognizer's origin; else estimated
+  PredictSpan span = PredictSpan::kRemaining;
+  int exclude_demo = -1;  ///< a training demo left out (the trainer's leave-one-out); -1: none
+  double ridge = 0;       ///< > 0: overrides the model's trained ridge
+  double temp = 0;        ///< > 0: overrides the model's trained responsibility temperature
+  double shape = -1;      ///< >= 0: overrides the model's trained weight of the shape likelihood
+};
+
+template <class Cfg>
+struct Prediction {
+  using T = typename Cfg::Scalar;
+  static constexpr int S = Cfg::kSteps;
+  static constexpr int K = Cfg::kClusters;
+  Status status = Status::kNotReady;
+  T path[S][3] = {};       ///< partner path (robot frame) at times start_s + k span_s / (T - 1)
+  T velocity_end[3] = {};  ///< d path / d (normalised time of the span) at its end (planner's run-up)
+  double start_s = 0;      ///< time of path[0] after the recognizer's origin (s)
+  double span_s = 0;       ///< time the path spans (s)
+  double now_s = 0;        ///< newest grid sample after the origin (s)
+  double onset_s = 0;      ///< human onset after the origin (observed, or predicted if !onset_observed)
+  bool onset_observed = false;
+  double motion_s = 0;     ///< predicted motion duration, onset to end (responsibility-weighted)
+  double end_s = 0;        ///< predicted end after the origin
+  double progress = 0;     ///< observed fraction of the motion, responsibility-weighted
+  T responsibility[K] = {};
+  int conditioned = 0;     ///< observed phases the most responsible cluster conditioned on
+};
+
+template <class Cfg>
+class Predictor {
+ public:
+  using T = typename Cfg::Scalar;
+  static constexpr int S = Cfg::kSteps;
+  static constexpr int K = Cfg::kClusters;
+  static constexpr int M = Cfg::kDemos;
+  static constexpr int kDurations = 16;  ///< duration candidates per cluster
+
+  /// Binds a model with planning sections (kModelNoPlanning otherwise). O(M).
+  Status bind(const Model<Cfg>& m) noexcept {
+    if (!m.valid) return Status::kInvalidArgument;
+    if (!m.has_planning) return Status::kModelNoPlanning;
+    m_ = &m;
+    for (int k = 0; k < K; ++k) count_[k] = 0;
+    for (int i = 0; i < m.num_demos; ++i) {
+      const int k = static_cast<int>(m.demo_cluster[i]);
+      members_[k][count_[k]++] = i;
+    }
+    return Status::kOk;
+  }
+
+  Status predict(const Recognizer<Cfg>& rec, const PredictRequest& rq, Prediction<Cfg>* out) noexcept {
+    if (out == nullptr) return Status::kInvalidArgument;
+    Prediction<Cfg>& P = *out;
+    if (m_ == nullptr) return finish(P, Status::kNotReady);
+    const Model<Cfg>& m = *m_;
+    if (rec.model() != m_ || rq.exclude_demo >= m.num_demos || !std::isfinite(rq.duration_s) ||
+        !std::isfinite(rq.ridge) || !std::isfinite(rq.temp) || !std::isfinite(rq.shape))
+      return finish(P, Status::kInvalidArgument);
+    if (rec.empty()) return finish(P, Status::kEmptyObservation);
+    const double dt = m.dt;
+    const auto& mo = rec.motion();
+    const int nk = m.num_clusters;
+    ridge_ = rq.ridge > 0 ? static_cast<T>(rq.ridge) : m.predict_ridge;
+    const T temp = rq.temp > 0 ? static_cast<T>(rq.temp) : m.predict_temp;
+    const double shape = rq.shape >= 0 ? rq.shape : static_cast<double>(m.predict_shape);
+    P.now_s = static_cast<double>(rec.grid_samples() - 1) * dt;
+    P.onset_observed = mo.started();
+    const double tau = P.onset_observed ? static_cast<double>(mo.steps_since_onset()) * dt : 0.0;
+
+    // Members left after the exclusion and their motion-flow logits; the onset: observed, or the
+    // members' mean onset later than now (weighted by the motion-flow belief).
+    T flow[K], logit[K];
+    const T* d = rec.distances();
+    bool any = false;
+    for (int k = 0; k < K; ++k) {
+      used_[k] = k < nk ? members(k, rq.exclude_demo) : 0;
+      any = any || used_[k] > 0;
+      flow[k] = used_[k] == 0 ? -std::numeric_limits<T>::infinity() : (rec.window_count() > 0 ? -d[k] * d[k] : T(0));
+      logit[k] = flow[k] / temp;
+    }
+    if (!any) return finish(P, Status::kInvalidArgument);  // the only demo excluded
+    softmax(logit, nk, P.responsibility);
+    if (P.onset_observed) {
+      P.onset_s = static_cast<double>(mo.onset_index()) * dt;
+    } else {
+      double ws = 0, os = 0;
+      for (int k = 0; k < nk; ++k)
+        for (int a = 0; a < used_[k]; ++a) {
+          const double o = static_cast<double>(m.demo_timing[2 * list_[k][a]]);
+          if (o > P.now_s) {
+            ws += static_cast<double>(P.responsibility[k]) / used_[k];
+            os += static_cast<double>(P.responsibility[k]) / used_[k] * o;
+          }
+        }
+      P.onset_s = ws > 0 ? os / ws : P.now_s + dt;
+    }
+    if (rq.duration_s > 0 && P.onset_s > rq.duration_s - dt) P.onset_s = rq.duration_s - dt > 0 ? rq.duration_s - dt : 0.0;
+
+    // The observed samples since the onset, evenly spaced in time (at most T).
+    nobs_ = 0;
+    if (P.onset_observed) {
+      const int steps = static_cast<int>(mo.steps_since_onset());
+      nobs_ = steps + 1 < S ? steps + 1 : S;
+      for (int j = 0; j < nobs_; ++j) {
+        obs_t_[j] = nobs_ > 1 ? tau * static_cast<double>(j) / static_cast<double>(nobs_ - 1) : 0.0;
+        mo.at(obs_t_[j] / dt, obs_y_[j]);
+      }
+    }
+
+    // 1-2 per cluster: the motion duration, then the conditioning on the observed samples and
+    // their log marginal likelihood; 3. the responsibilities from both.
+    for (int k = 0; k < nk; ++k) {
+      if (used_[k] == 0) continue;
+      double mk, lk;
+      if (rq.duration_s <= 0 && nobs_ >= 2) {
+        mk = estimate_duration(k, tau, &lk);  // >= tau, with its conditioning
+      } else {
+        mk = rq.duration_s > 0 ? rq.duration_s - P.onset_s : prior_duration(k);
+        if (mk < tau) mk = tau;
+        if (mk < dt) mk = dt;
+        lk = condition(k, mk);
+      }
+      dur_[k] = mk;
+      if (nobs_ > 0) logit[k] = (flow[k] + static_cast<T>(shape * lk / nobs_)) / temp;
+    }
+    softmax(logit, nk, P.responsibility);
+    for (int k = nk; k < K; ++k) P.responsibility[k] = T(0);
+    T pmax = T(0);
+    for (int k = 0; k < nk; ++k) pmax = P.responsibility[k] > pmax ? P.responsibility[k] : pmax;
+    T psum = T(0);
+    for (int k = 0; k < nk; ++k) {
+      if (P.responsibility[k] < T(1e-6) * pmax) used_[k] = 0;
+      if (used_[k] > 0) psum += P.responsibility[k];
+    }
+    double msum = 0, prog = 0;
+    for (int k = 0; k < nk; ++k) {
+      if (used_[k] == 0) continue;
+      const double pk = static_cast<double>(P.responsibility[k] / psum);
+      msum += pk * dur_[k];
+      prog += pk * (P.onset_observed ? (tau / dur_[k] < 1.0 ? tau / dur_[k] : 1.0) : 0.0);
+    }
+    P.conditioned = nobs_;
+    P.motion_s = msum;
+    P.progress = prog;
+    P.end_s = rq.duration_s > 0 ? rq.duration_s : P.onset_s + msum;
+    if (rq.span == PredictSpan::kWhole) {
+      P.start_s = 0;
+      P.span_s = P.end_s;
+    } else {
+      P.start_s = P.now_s;
+      const double min_span = 2 * dt > 0.1 * msum ? 2 * dt : 0.1 * msum;
+      P.span_s = P.end_s - P.now_s > min_span ? P.end_s - P.now_s : min_span;
+    }
+    if (!(P.span_s > 0)) P.span_s = dt;
+
+    // Output: sum_k pi_k R_k(phase of the output time in cluster k).
+    for (int t = 0; t < S; ++t)
+      for (int c = 0; c < 3; ++c) P.path[t][c] = T(0);
+    for (int k = 0; k < nk; ++k) {
+      if (used_[k] == 0) continue;
+      const T pk = P.responsibility[k] / psum;
+      for (int t = 0; t < S; ++t) {
+        const double time = P.start_s + P.span_s * static_cast<double>(t) / static_cast<double>(S - 1);
+        double phi = time <= P.onset_s ? 0.0 : (time - P.onset_s) / dur_[k];
+        phi = phi > 1.0 ? 1.0 : phi;
+        T r[3];
+        robot_at(k, phi, r);
+        for (int c = 0; c < 3; ++c) P.path[t][c] += pk * r[c];
+      }
+    }
+    for (int c = 0; c < 3; ++c) {
+      P.velocity_end[c] = (P.path[S - 1][c] - P.path[S - 2][c]) * static_cast<T>(S - 1);
+      for (int t = 0; t < S; ++t)
+        if (!std::isfinite(P.path[t][c])) return finish(P, Status::kNonFiniteInput);
+    }
+    return finish(P, Status::kOk);
+  }
+
+ private:
+  static Status finish(Prediction<Cfg>& P, Status s) noexcept {
+    P.status = s;
+    return s;
+  }
+
+  // Members of cluster k without `exclude` into list_[k]; returns their number.
+  int members(int k, int exclude) noexcept {
+    int n = 0;
+    for (int a = 0; a < count_[k]; ++a)
+      if (members_[k][a] != exclude) list_[k][n++] = members_[k][a];
+    return n;
+  }
+
+  // Value of a stored path (3 per phase, S phases) at phase phi in [0, 1] (linear).
+  static void path_at(const T* path, double phi, T* x) noexcept {
+    const double pos = phi * static_cast<double>(S - 1);
+    int lo = static_cast<int>(pos);
+    if (lo > S - 2) lo = S - 2;
+    if (lo < 0) lo = 0;
+    const T f = static_cast<T>(pos - static_cast<double>(lo));
+    const T* a = path + 3 * lo;
+    for (int c = 0; c < 3; ++c) x[c] = a[c] + f * (a[3 + c] - a[c]);
+  }
+  const T* human(int i) const noexcept { return m_->demo_human_motion + 3 * S * i; }
+  const T* robot(int i) const noexcept { return m_->demo_robot_motion + 3 * S * i; }
+
+  double prior_duration(int k) const noexcept {
+    double s = 0;
+    for (int a = 0; a < used_[k]; ++a) s += std::log(static_cast<double>(m_->demo_timing[2 * list_[k][a] + 1]));
+    return std::exp(s / used_[k]);
+  }
+
+  // Members' mean and per-coordinate variance of the human path at phase phi.
+  void moments(int k, double phi, T* mu, T* var) noexcept {
+    const int n = used_[k];
+    for (int c = 0; c < 3; ++c) mu[c] = T(0);
+    for (int a = 0; a < n; ++a) {
+      path_at(human(list_[k][a]), phi, z_[a]);
+      for (int c = 0; c < 3; ++c) mu[c] += z_[a][c];
+    }
+    for (int c = 0; c < 3; ++c) mu[c] /= static_cast<T>(n);
+    T v = T(0);
+    for (int a = 0; a < n; ++a)
+      for (int c = 0; c < 3; ++c) {
+        z_[a][c] -= mu[c];
+        v += z_[a][c] * z_[a][c];
+      }
+    *var = v / static_cast<T>(3 * n);
+  }
+
+  // The best of kDurations candidates: log marginal likelihood of the observed samples under the
+  // cluster's Gaussian at that duration (condition()) + a log-normal prior fitted to the members'
+  // motion durations. Leaves coef_[k] and *score (its log marginal likelihood) of the best.
+  double estimate_duration(int k, double tau, double* score) noexcept {
+    double lo = 1e300, hi = 0, ml = 0, ml2 = 0;
+    const int n = used_[k];
+    for (int a = 0; a < n; ++a) {
+      const double mi = static_cast<double>(m_->demo_timing[2 * list_[k][a] + 1]);
+      lo = mi < lo ? mi : lo;
+      hi = mi > hi ? mi : hi;
+      ml += std::log(mi);
+      ml2 += std::log(mi) * std::log(mi);
+    }
+    ml /= n;
+    double sl = n > 1 ? std::sqrt((ml2 / n - ml * ml) > 0 ? (ml2 / n - ml * ml) : 0.0) : 0.0;
+    sl = sl > 0.1 ? sl : 0.1;
+    lo = 0.5 * lo > tau ? 0.5 * lo : tau;
+    hi = 2 * hi > lo ? 2 * hi : lo;
+    double best = tau, best_total = -std::numeric_limits<double>::infinity();
+    *score = -std::numeric_limits<double>::infinity();
+    for (int q = 0; q < kDurations; ++q) {
+      const double mc = lo * std::exp(std::log(hi / lo) * q / (kDurations - 1));
+      const double lk = condition(k, mc);
+      const double total = lk - 0.5 * sqr((std::log(mc) - ml) / sl);
+      if (total > best_total) {
+        best_total = total;
+        best = mc;
+        *score = lk;
+        for (int a = 0; a < n; ++a) best_coef_[a] = coef_[k][a];
+      }
+    }
+    for (int a = 0; a < n; ++a) coef_[k][a] = best_coef_[a];
+    return best;
+  }
+
+  // Conditioning coefficients coef_[k][0..n) on the observed samples at phases t_j / mk; returns
+  // their log marginal likelihood under the cluster's Gaussian (0 without observed samples).
+  double condition(int k, double mk) noexcept {
+    const int n = used_[k];
+    for (int a = 0; a < n; ++a) coef_[k][a] = T(0);
+    if (nobs_ == 0) return 0.0;
+    for (int i = 0; i < packed_size(n); ++i) gram_[i] = T(0);
+    for (int a = 0; a < n; ++a) rhs_[a] = T(0);
+    T e2 = T(0);
+    for (int j = 0; j < nobs_; ++j) {
+      const double phi = obs_t_[j] / mk < 1.0 ? obs_t_[j] / mk : 1.0;
+      T mu[3], v, y[3];
+      moments(k, phi, mu, &v);
+      for (int c = 0; c < 3; ++c) {
+        y[c] = obs_y_[j][c] - mu[c];
+        e2 += y[c] * y[c];
+      }
+      for (int a = 0; a < n; ++a) {
+        T* row = gram_ + packed_index(a, 0);
+        for (int b = 0; b <= a; ++b) row[b] += z_[a][0] * z_[b][0] + z_[a][1] * z_[b][1] + z_[a][2] * z_[b][2];
+        rhs_[a] += z_[a][0] * y[0] + z_[a][1] * y[1] + z_[a][2] * y[2];
+      }
+    }
+    const T inv_n = T(1) / static_cast<T>(n);
+    const int dims = 3 * nobs_;
+    T tr = T(0);
+    for (int a = 0; a < n; ++a) tr += gram_[packed_index(a, a)];
+    const T s2 = ridge_ * tr * inv_n / static_cast<T>(dims) + T(1e-12);
+    for (int i = 0; i < packed_size(n); ++i) gram_[i] *= inv_n;
+    for (int a = 0; a < n; ++a) gram_[packed_index(a, a)] += s2;
+    const T isn = T(1) / std::sqrt(static_cast<T>(n));
+    for (int a = 0; a < n; ++a) {
+      rhs_[a] *= isn;
+      b_[a] = rhs_[a];
+    }
+    if (!cholesky_packed(gram_, n)) return -std::numeric_limits<double>::infinity();  // not with s2 > 0
+    cholesky_solve_packed(gram_, n, rhs_);
+    T bkb = T(0), cbar = T(0);
+    double logdet = static_cast<double>(dims - n) * std::log(static_cast<double>(s2));
+    for (int a = 0; a < n; ++a) {
+      bkb += b_[a] * rhs_[a];
+      cbar += rhs_[a];
+      logdet += 2.0 * std::log(static_cast<double>(gram_[packed_index(a, a)]));
+    }
+    cbar *= inv_n;
+    for (int a = 0; a < n; ++a) coef_[k][a] = (rhs_[a] - cbar) * isn;
+    const double quad = e2 > bkb ? static_cast<double>((e2 - bkb) / s2) : 0.0;  // >= 0 but for rounding
+    return -0.5 * (quad + logdet + dims * 1.8378770664093453);  // log(2 pi)
+  }
+
+  // Cluster k's conditional partner position at phase phi.
+  void robot_at(int k, double phi, T* r) const noexcept {
+    const int n = used_[k];
+    for (int c = 0; c < 3; ++c) r[c] = T(0);
+    const T inv_n = T(1) / static_cast<T>(n);
+    for (int a = 0; a < n; ++a) {
+      T x[3];
+      path_at(robot(list_[k][a]), phi, x);
+      const T g = inv_n + coef_[k][a];
+      for (int c = 0; c < 3; ++c) r[c] += g * x[c];
+    }
+  }
+
+  const Model<Cfg>* m_ = nullptr;
+  int members_[K][M] = {};
+  int count_[K] = {};
+  int list_[K][M] = {};
+  int used_[K] = {};
+  T coef_[K][M] = {};
+  double dur_[K] = {};
+  T gram_[M * (M + 1) / 2] = {};
+  T rhs_[M] = {};
+  T b_[M] = {};
+  T best_coef_[M] = {};
+  T z_[M][3] = {};
+  double obs_t_[S] = {};
+  T obs_y_[S][3] = {};
+  int nobs_ = 0;
+  T ridge_ = T(1);
+};
+
+}  // namespace mf
