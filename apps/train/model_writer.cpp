@@ -214,6 +214,14 @@ std::vector<unsigned char> serialize_model(const TrainedModel& m, const Capaciti
     for (int p = 0; p < 4; ++p) counts[kFrameHand + p] = static_cast<std::uint32_t>(m.arm_points[static_cast<std::size_t>(p)]);
     counts[kIkIterations] = static_cast<std::uint32_t>(m.ik_iterations);
     counts[kHasPlanning] = 1;
+    check_cap(m.demo_human_motion.size() == static_cast<std::size_t>(nd) &&
+                  m.demo_robot_motion.size() == static_cast<std::size_t>(nd) &&
+                  m.demo_onset.size() == static_cast<std::size_t>(nd) &&
+                  m.demo_motion_duration.size() == static_cast<std::size_t>(nd),
+              "model prediction arrays differ in length from the demos");
+    for (std::size_t i = 0; i < m.demo_human_motion.size(); ++i)
+      check_cap(m.demo_human_motion[i].rows() == S && m.demo_robot_motion[i].rows() == S,
+                pre + "demo motion paths must have " + std::to_string(S) + " steps");
   }
   wr.begin(SectionId::kCounts, 4);
   for (std::uint32_t c : counts) wr.u32(c);
@@ -242,6 +250,7 @@ std::vector<unsigned char> serialize_model(const TrainedModel& m, const Capaciti
   params[kObsGamma] = m.obs_gamma;
   params[kObsEpsilon] = m.obs_epsilon;
   params[kEssFraction] = m.ess_fraction;
+  params[kRewardWeight] = m.reward_weight;
   params[kIkDamping] = m.ik_damping;
   params[kDataToRobotScale] = m.data_to_robot_scale;
   for (int i = 0; i < 9; ++i) params[kDataToRobotR + i] = m.data_to_robot_R(i / 3, i % 3);
@@ -253,6 +262,11 @@ std::vector<unsigned char> serialize_model(const TrainedModel& m, const Capaciti
             pre + "recognition window " + std::to_string(win) + " not in [2, " + std::to_string(caps.window()) + "]");
   params[kWindowDefault] = win;
   params[kRestGate] = m.rest_gate;
+  params[kPredictRidge] = m.predict_ridge;
+  params[kPredictTemp] = m.predict_temp;
+  params[kPredictShape] = m.predict_shape;
+  params[kMotionPause] = m.motion_pause;
+  params[kSwitchWindow] = m.switch_window;
   for (double p : params)
     if (!std::isfinite(p)) throw ModelError("model parameter is not finite");
   wr.begin(SectionId::kParams, 8);
@@ -349,6 +363,20 @@ std::vector<unsigned char> serialize_model(const TrainedModel& m, const Capaciti
       if (s.size() > static_cast<std::size_t>(kLabelBytes - 1)) s.resize(kLabelBytes - 1);
       for (int i = 0; i < kLabelBytes; ++i)
         wr.byte(i < static_cast<int>(s.size()) ? static_cast<unsigned char>(s[static_cast<std::size_t>(i)]) : 0);
+    }
+    wr.end();
+    for (const SectionId id : {SectionId::kDemoHumanMotion, SectionId::kDemoRobotMotion}) {
+      const auto& paths = id == SectionId::kDemoHumanMotion ? m.demo_human_motion : m.demo_robot_motion;
+      wr.begin(id, usb);
+      for (int i = 0; i < M; ++i)
+        for (int t = 0; t < S; ++t)
+          for (int c = 0; c < 3; ++c) wr.scalar(i < nd ? paths[static_cast<std::size_t>(i)](t, c) : 0.0);
+      wr.end();
+    }
+    wr.begin(SectionId::kDemoTiming, usb);
+    for (int i = 0; i < M; ++i) {
+      wr.scalar(i < nd ? m.demo_onset[static_cast<std::size_t>(i)] : 0.0);
+      wr.scalar(i < nd ? m.demo_motion_duration[static_cast<std::size_t>(i)] : 1.0);
     }
     wr.end();
   }

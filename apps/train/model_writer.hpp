@@ -107,9 +107,17 @@ struct TrainedModel {
   double ik_damping = 0.05;
   double obs_alpha = 100.0, obs_beta = -12.8, obs_gamma = 5.73e-9, obs_epsilon = 1e-6;
   double ess_fraction = 0.1;
+  double reward_weight = 1.0;  ///< weight of R in the plan's sample scores (trained by leave-one-out)
   double data_to_robot_scale = 1.0;
   Eigen::Matrix3d data_to_robot_R = Eigen::Matrix3d::Identity();
   Eigen::Vector3d data_to_robot_t = Eigen::Vector3d::Zero();
+  // Partner prediction (planning group; predictor.hpp): each demo from its human onset to its end.
+  std::vector<Eigen::MatrixXd> demo_human_motion;  ///< T x 3 each (data frame, normalised phase)
+  std::vector<Eigen::MatrixXd> demo_robot_motion;  ///< T x 3 each (robot frame, same phases)
+  std::vector<double> demo_onset, demo_motion_duration;  ///< s
+  double predict_ridge = 1.0, predict_temp = 1.0, predict_shape = 0.0;
+  int motion_pause = 0;  ///< grid samples; 0: a pause never starts a new motion
+  int switch_window = 0;  ///< grid samples of the change-of-intention rule; 0 off
 };
 
 /// Serialises for the given capacities and scalar size (4 = float, 8 = double). Throws

@@ -10,6 +10,7 @@
 #include "motionflow/kinematics.hpp"
 #include "motionflow/model.hpp"
 #include "motionflow/recognizer.hpp"
+#include "train/prediction_train.hpp"
 #include "train/trainer.hpp"
 
 namespace mf::apps {
@@ -399,6 +400,7 @@ void train_planning(TrainResult& res, const TrainOptions& opt, const Capacities&
     throw ModelError("unknown preset '" + caps.name + "'");
   const int Fd = K + 3;
   std::vector<Eigen::VectorXd> feats;
+  res.reward_demo_pairs.assign(static_cast<std::size_t>(n), 0);
   for (int i = 0; i < n; ++i) {
     const Eigen::MatrixXd rx = to_robot(demos[static_cast<std::size_t>(i)].rx);
     const Eigen::Index len = std::min(rx.rows(), phis[static_cast<std::size_t>(i)].rows());
@@ -407,6 +409,7 @@ void train_planning(TrainResult& res, const TrainOptions& opt, const Capacities&
       f.head(nk) = phis[static_cast<std::size_t>(i)].row(t).transpose();
       f.tail(3) = rx.row(t).transpose();
       feats.push_back(f);
+      ++res.reward_demo_pairs[static_cast<std::size_t>(i)];
     }
   }
   const int nd = static_cast<int>(feats.size());
@@ -438,10 +441,27 @@ void train_planning(TrainResult& res, const TrainOptions& opt, const Capacities&
   const int nu = static_cast<int>(uidx.size());
   Eigen::MatrixXd U(nu, Fd);
   for (int u = 0; u < nu; ++u) U.row(u) = Ds.row(uidx[static_cast<std::size_t>(u)]);
-  m.reward_alpha = dmrl_fit(U, Ds, K, m.reward_len_phi, m.reward_len_x, m.reward_lambda, m.reward_beta);
+  // alpha = (lambda K_UU + beta I)^-1 K_UU mu (dmrl_fit), kept in parts for the leave-one-out.
+  {
+    const Eigen::MatrixXd Kuu = dmrl_kernel(U, U, K, m.reward_len_phi, m.reward_len_x);
+    Eigen::MatrixXd A = m.reward_lambda * Kuu;
+    A.diagonal().array() += m.reward_beta;
+    res.reward_solve = A.ldlt().solve(Kuu);
+    res.reward_demo_sum.clear();
+    Eigen::Index row = 0;
+    for (int i = 0; i < n; ++i) {
+      const int np = res.reward_demo_pairs[static_cast<std::size_t>(i)];
+      res.reward_demo_sum.push_back(dmrl_kernel(U, Ds.middleRows(row, np), K, m.reward_len_phi, m.reward_len_x).rowwise().sum());
+      row += np;
+    }
+    Eigen::VectorXd mu = Eigen::VectorXd::Zero(nu);
+    for (const auto& s : res.reward_demo_sum) mu += s;
+    m.reward_alpha = res.reward_solve * (mu / nd);
+  }
   m.reward_inducing = U;
   m.ess_fraction = opt.ess_fraction;
   m.has_planning = true;
+  train_prediction(res, opt, caps);
   say("reward: " + std::to_string(nd) + " training pairs, " + std::to_string(nu) + " inducing points, bandwidths phi " +
       fmt("%.3g", m.reward_len_phi) + " x " + fmt("%.3g", m.reward_len_x));
 }

@@ -139,6 +139,27 @@ double similarity(const PackedGp& g, const Eigen::MatrixXd& x, const Eigen::Matr
   return mf::flow_similarity(g.view, xs.data(), vs.data(), static_cast<int>(n), eps, scratch.data());
 }
 
+GpData fit_cluster_gp(const std::vector<PreparedDemo>& demos, const std::vector<int>& assignment, int k, int exclude,
+                      int capacity, double lengthscale, double noise_var) {
+  std::vector<int> members;
+  Eigen::Index rows = 0;
+  for (std::size_t i = 0; i < demos.size(); ++i)
+    if (assignment[i] == k && static_cast<int>(i) != exclude) {
+      members.push_back(static_cast<int>(i));
+      rows += demos[i].hx.rows();
+    }
+  Eigen::MatrixXd X(rows, 3), V(rows, 3);
+  Eigen::Index r = 0;
+  for (int i : members) {
+    const auto& d = demos[static_cast<std::size_t>(i)];
+    X.middleRows(r, d.hx.rows()) = d.hx;
+    V.middleRows(r, d.hv.rows()) = d.hv;
+    r += d.hx.rows();
+  }
+  const Subset s = take_rows(X, V, farthest_point_subsample(X, capacity));
+  return fit_gp(s.X, s.Y, lengthscale, 1.0, noise_var);
+}
+
 std::vector<int> moving_rows(const Eigen::MatrixXd& v, double gate) {
   std::vector<int> r;
   for (Eigen::Index t = 0; t < v.rows(); ++t)
@@ -310,27 +331,15 @@ TrainResult train_model(const DemoSet& set, const TrainOptions& opt, const Capac
   for (const auto& d : demos) labels.push_back(d.label);
   int pure = 0;
   for (int k = 0; k < K; ++k) {
-    std::vector<Eigen::RowVector3d> px, pv;
     std::map<std::string, int> votes;
     ClusterSummary cs;
     for (int i = 0; i < n; ++i) {
       if (sc.assignment[static_cast<std::size_t>(i)] != k) continue;
-      const auto& d = demos[static_cast<std::size_t>(i)];
-      for (Eigen::Index t = 0; t < d.hx.rows(); ++t) {
-        px.push_back(d.hx.row(t));
-        pv.push_back(d.hv.row(t));
-      }
-      ++votes[d.label];
+      ++votes[demos[static_cast<std::size_t>(i)].label];
       ++cs.size;
     }
-    Eigen::MatrixXd X(static_cast<Eigen::Index>(px.size()), 3), V(static_cast<Eigen::Index>(px.size()), 3);
-    for (std::size_t i = 0; i < px.size(); ++i) {
-      X.row(static_cast<Eigen::Index>(i)) = px[i];
-      V.row(static_cast<Eigen::Index>(i)) = pv[i];
-    }
-    const Subset s = take_rows(X, V, farthest_point_subsample(X, N));
-    m.clusters.push_back(fit_gp(s.X, s.Y, len, 1.0, sw2));
-    cs.gp_points = static_cast<int>(s.X.rows());
+    m.clusters.push_back(fit_cluster_gp(demos, sc.assignment, k, -1, N, len, sw2));
+    cs.gp_points = m.clusters.back().n();
     int best = -1;
     for (const auto& v : votes)
       if (v.second > best) {

@@ -66,6 +66,12 @@ struct TrainResult {
   std::vector<int> assignment;        ///< cluster of each demo
   std::vector<PreparedDemo> demos;    ///< the grid data used
   Eigen::MatrixXd similarity;         ///< Abar_ij = d(xi_i; xi_j)
+  /// The kernel-DMRL fit in parts, for the leave-one-out of the reward weight: alpha =
+  /// reward_solve * mean over training pairs of k(U, pair); reward_demo_sum[i] = the sum of
+  /// k(U, pair) over demo i's pairs, reward_demo_pairs[i] their number.
+  Eigen::MatrixXd reward_solve;
+  std::vector<Eigen::VectorXd> reward_demo_sum;
+  std::vector<int> reward_demo_pairs;
 };
 
 /// Resamples every demo onto the grid at `rate` and validates lengths (>= min_samples grid
@@ -90,6 +96,11 @@ struct PackedGp {
 
 /// d(xi; g) over every sample of a grid trajectory, with the core's flow_similarity.
 double similarity(const PackedGp& g, const Eigen::MatrixXd& x, const Eigen::MatrixXd& v, double eps);
+
+/// GP flow model of cluster k from the pooled grid samples of its demos (assignment[i] == k),
+/// without demo `exclude` (-1: none; the leave-one-out), farthest-point subsampled to capacity.
+GpData fit_cluster_gp(const std::vector<PreparedDemo>& demos, const std::vector<int>& assignment, int k, int exclude,
+                      int capacity, double lengthscale, double noise_var);
 
 /// Rows of a velocity track whose speed is at least `gate` (all rows when gate <= 0).
 std::vector<int> moving_rows(const Eigen::MatrixXd& v, double gate);
