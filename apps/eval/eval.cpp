@@ -82,6 +82,46 @@ Eigen::Vector3d arc_midpoint(const Eigen::MatrixXd& p) {
   return p.row(p.rows() - 1).transpose();
 }
 
+// The true remaining motion: the demo's robot trajectory at n times evenly spaced over
+// [now, duration] (seconds after its first sample; linear in time).
+Eigen::MatrixXd remaining_target(const Demo& d, double now, int n) {
+  Eigen::MatrixXd out(n, 3);
+  const double t0 = d.t.front(), dur = d.duration();
+  std::size_t j = 0;
+  for (int k = 0; k < n; ++k) {
+    const double tk = t0 + now + (dur - now) * k / (n - 1.0);
+    while (j + 1 < d.t.size() && d.t[j + 1] < tk) ++j;
+    if (j + 1 >= d.t.size()) {
+      out.row(k) = d.r.back().transpose();
+      continue;
+    }
+    const double f = std::min(1.0, std::max(0.0, (tk - d.t[j]) / (d.t[j + 1] - d.t[j])));
+    out.row(k) = ((1 - f) * d.r[j] + f * d.r[j + 1]).transpose();
+  }
+  return out;
+}
+
+// A path whose rows are evenly spaced over [start, start + span] at n times evenly spaced over
+// [from, to]: linear between its rows, held at its first row before and at its last after.
+Eigen::MatrixXd resample_in_time(const Eigen::MatrixXd& path, double start, double span, double from, double to, int n) {
+  Eigen::MatrixXd out(n, 3);
+  const Eigen::Index m = path.rows();
+  for (int k = 0; k < n; ++k) {
+    const double tq = from + (to - from) * k / (n - 1.0);
+    const double pos = span > 0 ? (tq - start) / span * static_cast<double>(m - 1) : static_cast<double>(m - 1);
+    if (!(pos > 0)) {
+      out.row(k) = path.row(0);
+    } else if (pos >= static_cast<double>(m - 1)) {
+      out.row(k) = path.row(m - 1);
+    } else {
+      const auto lo = static_cast<Eigen::Index>(std::floor(pos));
+      const double f = pos - static_cast<double>(lo);
+      out.row(k) = (1 - f) * path.row(lo) + f * path.row(lo + 1);
+    }
+  }
+  return out;
+}
+
 bool have_gnuplot() { return std::system("command -v gnuplot >/dev/null 2>&1") == 0; }
 
 void run_gnuplot(const std::string& script_path, const EvalOptions& opt) {
@@ -146,45 +186,46 @@ EvalSummary run_eval(const EvalOptions& opt) {
   std::vector<double> phases(static_cast<std::size_t>(NT));
   for (int k = 0; k < NT; ++k) phases[static_cast<std::size_t>(k)] = k / (NT - 1.0);
 
-  // ---- RMS and recognition per test demo and ratio ----
-  std::vector<IaalVariant> variants = {IaalVariant::ours(), IaalVariant::paper()};
+  // ---- RMS and recognition per test demo and ratio, in both protocols ----
+  // Protocol 1 (the paper's): every method is told the test demo's duration and predicts the
+  // whole partner trajectory; RMS over T phases of it. Protocol 2 (the controller's): no method
+  // is told the duration; each predicts the rest of the partner's motion from the newest observed
+  // sample; RMS over T times of the true remaining motion (a prediction held at its end when it
+  // is shorter, and at its start before it begins).
+  std::vector<IaalVariant> variants = {IaalVariant::ours(), IaalVariant::paper(), IaalVariant::demo_mean()};
   std::vector<IaalVariant> ablations;
   if (opt.ablation) {
-    IaalVariant a = IaalVariant::ours();
-    a.name = "ours+paper_prior";
-    a.prior = PriorMean::kPaper;
-    ablations.push_back(a);
-    a = IaalVariant::ours();
-    a.name = "ours+paper_weights";
-    a.paper_demo_weights = true;
-    ablations.push_back(a);
-    a = IaalVariant::ours();
-    a.name = "ours+paper_tau";
-    a.temperature = Temperature::kFixed;
-    ablations.push_back(a);
-    a = IaalVariant::ours();
-    a.name = "ours+full_window";
-    a.full_window = true;
-    ablations.push_back(a);
-    a = IaalVariant::ours();
-    a.name = "ours+no_rest_gate";
-    a.no_rest_gate = true;
-    ablations.push_back(a);
-
+    auto with = [](const char* name, auto&& change) {
+      IaalVariant a = IaalVariant::ours();
+      a.name = name;
+      change(a);
+      return a;
+    };
+    ablations.push_back(with("ours+no_conditioning", [](IaalVariant& a) { a.no_conditioning = true; }));
+    ablations.push_back(with("ours+paper_prior", [](IaalVariant& a) { a.prior = PriorMean::kPaper; }));
+    ablations.push_back(with("ours+paper_weights", [](IaalVariant& a) {
+      a.prior = PriorMean::kDemo;
+      a.paper_demo_weights = true;
+    }));
+    ablations.push_back(with("ours+paper_tau", [](IaalVariant& a) { a.temperature = Temperature::kFixed; }));
+    ablations.push_back(with("ours+full_window", [](IaalVariant& a) { a.full_window = true; }));
+    ablations.push_back(with("ours+no_rest_gate", [](IaalVariant& a) { a.no_rest_gate = true; }));
   }
   std::ofstream rms_csv = open_out(opt.out + "/rms.csv");
-  rms_csv << "method,ratio,demo,label,rms\n";
+  rms_csv << "protocol,method,ratio,demo,label,rms\n";
   std::ofstream rec_csv = open_out(opt.out + "/recognition.csv");
   rec_csv << "ratio,demo,label,cluster,cluster_label,confidence\n";
   std::ofstream abl_csv = open_out(opt.out + "/ablation.csv");
-  abl_csv << "method,ratio,demo,label,rms\n";
-  std::map<std::pair<std::string, double>, std::vector<double>> rms;
+  abl_csv << "protocol,method,ratio,demo,label,rms\n";
+  // rms[{protocol, method}][ratio] -> per-demo values; protocol 1 or 2.
+  std::map<std::pair<int, std::string>, std::map<double, std::vector<double>>> rms;
   std::map<std::pair<std::string, double>, int> correct_by;  // per variant (ablation table)
   std::vector<double> plan_ms;
   // Diagnostics (ablation table): where the default's error comes from. `iaal_prior_mean`: the
   // plan's prior mean path before GRP sampling and reward weighting; `label_mean_oracle`: the
   // mean normalised-time robot path of the training demos with the test demo's label (a
-  // recogniser that is always right and a prior without per-demo weights).
+  // recogniser that is always right and a prior without per-demo weights); `hold_start`: the
+  // partner keeps its start position.
   std::map<std::string, Eigen::MatrixXd> label_mean;  // mean robot target path per training label
   {
     std::map<std::string, int> count;
@@ -196,10 +237,14 @@ EvalSummary run_eval(const EvalOptions& opt) {
       }
     for (auto& [label, mean] : label_mean) mean /= static_cast<double>(count[label]);
   }
-  // Predictions kept for the plots: demo index -> method -> path (ratio 0.6 or the middle one).
   const double plot_ratio = opt.ratios[opt.ratios.size() / 2];
   std::map<std::size_t, std::map<std::string, Eigen::MatrixXd>> kept;
   char line[512];
+  auto record = [&](std::ofstream& csv, int protocol, const std::string& method, double r, const Demo& d, double e) {
+    std::snprintf(line, sizeof line, "%d,%s,%.2f,%s,%s,%.6f\n", protocol, method.c_str(), r, d.id.c_str(), d.label.c_str(), e);
+    csv << line;
+    rms[{protocol, method}][r].push_back(e);
+  };
   for (std::size_t i = 0; i < test.demos.size(); ++i) {
     const Demo& d = test.demos[i];
     if (d.r.empty()) throw DataError(opt.test + ": demo '" + d.id + "' has no robot samples");
@@ -207,56 +252,53 @@ EvalSummary run_eval(const EvalOptions& opt) {
     for (double r : opt.ratios) {
       const Prefix px = prefix_of(d, r);
       const std::uint64_t seed = seed_for(opt.seed, i, r);
+      const double now = px.t.back() - px.t.front();
+      const Eigen::MatrixXd rest = remaining_target(d, now, NT);
       for (const auto* list : {&variants, &ablations})
         for (const IaalVariant& v : *list) {
-          Iaal& pred = iaal;
-          const IaalPrediction p = pred.predict(px.t, px.h, d.r.front(), v, seed);
-          const double e = path_rms(p.path, target);
-          if (!d.label.empty() && d.label == pred.model().cluster_label(p.cluster)) ++correct_by[{v.name, r}];
-          if (list == &variants) {
-            std::snprintf(line, sizeof line, "%s,%.2f,%s,%s,%.6f\n", v.name.c_str(), r, d.id.c_str(), d.label.c_str(), e);
-            rms_csv << line;
-            rms[{v.name, r}].push_back(e);
-            plan_ms.push_back(p.plan_ms);
-            if (v.name == "iaal" && opt.ablation) {
-              const Plan<Iaal::Cfg>& pl = pred.last_plan();
+          const bool main = list == &variants;
+          std::ofstream& csv = main ? rms_csv : abl_csv;
+          const IaalPrediction p = iaal.predict(px.t, px.h, d.r.front(), v, seed, d.duration());
+          record(csv, 1, v.name, r, d, path_rms(p.path, target));
+          if (!d.label.empty() && d.label == iaal.model().cluster_label(p.cluster)) ++correct_by[{v.name, r}];
+          if (main) plan_ms.push_back(p.plan_ms);
+          if (main && r == plot_ratio) kept[i][v.name] = p.path;
+          if (v.name == "iaal") {
+            const char* cl = iaal.model().cluster_label(p.cluster);
+            std::snprintf(line, sizeof line, "%.2f,%s,%s,%d,%s,%.6f\n", r, d.id.c_str(), d.label.c_str(), p.cluster, cl, p.confidence);
+            rec_csv << line;
+            if (opt.ablation) {
+              const Plan<Iaal::Cfg>& pl = iaal.last_plan();
               Eigen::MatrixXd prior(NT, 3);
               for (int k = 0; k < NT; ++k)
-                prior.row(k) = pred.to_data(Eigen::Vector3d(pl.prior_ee[k][0], pl.prior_ee[k][1], pl.prior_ee[k][2])).transpose();
-              const double ep = path_rms(prior, target);
-              std::snprintf(line, sizeof line, "iaal_prior_mean,%.2f,%s,%s,%.6f\n", r, d.id.c_str(), d.label.c_str(), ep);
-              abl_csv << line;
-              rms[{"iaal_prior_mean", r}].push_back(ep);
+                prior.row(k) = iaal.to_data(Eigen::Vector3d(pl.prior_ee[k][0], pl.prior_ee[k][1], pl.prior_ee[k][2])).transpose();
+              record(abl_csv, 1, "iaal_prior_mean", r, d, path_rms(prior, target));
               const auto it = label_mean.find(d.label);
-              if (it != label_mean.end()) {
-                const double eo = path_rms(it->second, target);
-                std::snprintf(line, sizeof line, "label_mean_oracle,%.2f,%s,%s,%.6f\n", r, d.id.c_str(), d.label.c_str(), eo);
-                abl_csv << line;
-                rms[{"label_mean_oracle", r}].push_back(eo);
-              }
+              if (it != label_mean.end()) record(abl_csv, 1, "label_mean_oracle", r, d, path_rms(it->second, target));
+              record(abl_csv, 1, "hold_start", r, d, path_rms(target.rowwise() - target.row(0), Eigen::MatrixXd::Zero(NT, 3)));
             }
-            if (v.name == "iaal") {
-              const char* cl = pred.model().cluster_label(p.cluster);
-              std::snprintf(line, sizeof line, "%.2f,%s,%s,%d,%s,%.6f\n", r, d.id.c_str(), d.label.c_str(), p.cluster, cl,
-                            p.confidence);
-              rec_csv << line;
-            }
-            if (r == plot_ratio) kept[i][v.name] = p.path;
-          } else {
-            std::snprintf(line, sizeof line, "%s,%.2f,%s,%s,%.6f\n", v.name.c_str(), r, d.id.c_str(), d.label.c_str(), e);
-            abl_csv << line;
-            rms[{v.name, r}].push_back(e);
+          }
+          if (main || v.name == "ours+no_conditioning") {  // protocol 2: the rest of the motion, duration unknown
+            const IaalPrediction q = iaal.predict(px.t, px.h, d.r.front(), v, seed, 0.0);
+            record(csv, 2, v.name, r, d, path_rms(resample_in_time(q.path, q.start_s, q.span_s, now, d.duration(), NT), rest));
           }
         }
       mip::Observation obs = mip::observe_prefix(d, r);
       const mip::Prediction mp = mip::predict(mipm, obs, phases);
       Eigen::MatrixXd mpath(NT, 3);
       for (int k = 0; k < NT; ++k) mpath.row(k) = mp.r[static_cast<std::size_t>(k)].transpose();
-      const double e = path_rms(mpath, target);
-      std::snprintf(line, sizeof line, "mip,%.2f,%s,%s,%.6f\n", r, d.id.c_str(), d.label.c_str(), e);
-      rms_csv << line;
-      rms[{"mip", r}].push_back(e);
+      record(rms_csv, 1, "mip", r, d, path_rms(mpath, target));
       if (r == plot_ratio) kept[i]["mip"] = mpath;
+      {  // MIP in protocol 2: its own MAP duration places the rest of the motion
+        std::vector<double> fine(201);
+        for (std::size_t k = 0; k < fine.size(); ++k) fine[k] = static_cast<double>(k) / 200.0;
+        const mip::Prediction mq = mip::predict(mipm, obs, fine);
+        Eigen::MatrixXd mfine(201, 3);
+        for (int k = 0; k < 201; ++k) mfine.row(k) = mq.r[static_cast<std::size_t>(k)].transpose();
+        record(rms_csv, 2, "mip", r, d, path_rms(resample_in_time(mfine, 0.0, mq.duration, now, d.duration(), NT), rest));
+      }
+      if (opt.ablation)
+        record(abl_csv, 2, "hold_start", r, d, path_rms(rest.rowwise() - target.row(0), Eigen::MatrixXd::Zero(NT, 3)));
     }
     if ((i + 1) % 10 == 0 || i + 1 == test.demos.size())
       say("evaluated " + std::to_string(i + 1) + " / " + std::to_string(test.demos.size()) + " test demos");
@@ -264,9 +306,9 @@ EvalSummary run_eval(const EvalOptions& opt) {
 
   // ---- tables ----
   std::ostringstream table;
-  auto print_table = [&](const std::vector<std::string>& methods, const char* title) {
+  auto print_table = [&](int protocol, const std::vector<std::string>& methods, const std::string& title) {
     table << title << "\n";
-    std::snprintf(line, sizeof line, "%-20s", "method");
+    std::snprintf(line, sizeof line, "%-22s", "method");
     table << line;
     for (double r : opt.ratios) {
       std::snprintf(line, sizeof line, "   r=%.1f          ", r);
@@ -274,34 +316,45 @@ EvalSummary run_eval(const EvalOptions& opt) {
     }
     table << "\n";
     for (const auto& m : methods) {
-      std::snprintf(line, sizeof line, "%-20s", m.c_str());
+      const auto it = rms.find({protocol, m});
+      if (it == rms.end()) continue;
+      std::snprintf(line, sizeof line, "%-22s", m.c_str());
       table << line;
       for (double r : opt.ratios) {
-        const Stats s = stats(rms[{m, r}]);
+        const Stats s = stats(it->second[r]);
         std::snprintf(line, sizeof line, "  %.4f +- %.4f ", s.mean, s.stddev);
         table << line;
       }
       table << "\n";
     }
   };
-  print_table({"iaal", "iaal_paper", "mip"}, "RMS error of the predicted robot trajectory (data units, mean +- std over test demos)");
+  const std::vector<std::string> mains = {"iaal", "iaal_paper", "iaal_demo_mean", "mip"};
+  print_table(1, mains,
+              "Protocol 1 (told the duration, the whole partner trajectory): RMS error (data units, mean +- std over "
+              "test demos)");
+  table << "\n";
+  print_table(2, mains,
+              "Protocol 2 (not told the duration, the rest of the partner's motion from the newest sample, as the "
+              "controller): RMS error");
   if (opt.ablation) {
     table << "\n";
-    print_table({"iaal", "ours+no_rest_gate", "ours+full_window", "ours+paper_weights", "ours+paper_prior", "ours+paper_tau",
-                 "iaal_paper"},
-                "Ablation: the project's default (iaal) with one choice of the paper at a time");
+    print_table(1,
+                {"iaal", "ours+no_conditioning", "iaal_demo_mean", "ours+no_rest_gate", "ours+full_window", "ours+paper_weights",
+                 "ours+paper_prior", "ours+paper_tau", "iaal_paper"},
+                "Ablation (protocol 1): the default (iaal) with one of its choices undone at a time");
     table << "\n";
-    std::vector<std::string> diag = {"iaal", "iaal_prior_mean"};
-    if (rms.count({"label_mean_oracle", opt.ratios.front()})) diag.push_back("label_mean_oracle");
-    diag.push_back("mip");
-    print_table(diag,
-                "Where the error comes from: the default, its prior mean before sampling, the mean robot path of the "
-                "test demo's own label (an always-right recogniser), MIP");
+    print_table(2, {"iaal", "ours+no_conditioning", "iaal_demo_mean", "hold_start", "mip"},
+                "Ablation (protocol 2): without conditioning on the observed human, the previous default, the partner held "
+                "at its start");
+    table << "\n";
+    print_table(1, {"iaal", "iaal_prior_mean", "label_mean_oracle", "hold_start", "mip"},
+                "Where the error comes from (protocol 1): the default, its prior mean before sampling, the mean robot path "
+                "of the test demo's own label (an always-right recogniser), the partner held at its start, MIP");
   }
   if (test.has_labels && opt.ablation) {
     table << "\nRecognition accuracy per variant (most likely cluster's label = the demo's label):\n";
     for (const std::string m : {"iaal", "ours+no_rest_gate", "ours+full_window", "iaal_paper"}) {
-      std::snprintf(line, sizeof line, "%-20s", m.c_str());
+      std::snprintf(line, sizeof line, "%-22s", m.c_str());
       table << line;
       for (double r : opt.ratios) {
         std::snprintf(line, sizeof line, "  r=%.1f: %.3f", r,
@@ -325,14 +378,13 @@ EvalSummary run_eval(const EvalOptions& opt) {
   std::snprintf(line, sizeof line, "Planning time per prediction: median %.1f ms, mean %.1f ms (S = %d, T = %d)\n", pst.median,
                 pst.mean, SbcDouble::kSamples, NT);
   table << line;
-  for (const std::string m :
-       {"iaal", "iaal_paper", "mip", "ours+no_rest_gate", "ours+full_window", "ours+paper_weights", "ours+paper_prior",
-        "ours+paper_tau", "iaal_prior_mean", "label_mean_oracle"})
-    for (double r : opt.ratios)
-      if (rms.count({m, r})) {
-        const Stats s = stats(rms[{m, r}]);
-        sum.rms.push_back(MethodRatio{m, r, s.mean, s.stddev, s.median, static_cast<int>(rms[{m, r}].size())});
-      }
+  for (const auto& [key, by_ratio] : rms)
+    for (double r : opt.ratios) {
+      const auto it = by_ratio.find(r);
+      if (it == by_ratio.end()) continue;
+      const Stats s = stats(it->second);
+      sum.rms.push_back(MethodRatio{key.second, key.first, r, s.mean, s.stddev, s.median, static_cast<int>(it->second.size())});
+    }
 
   // ---- obstacle experiment ----
   {
@@ -351,8 +403,8 @@ EvalSummary run_eval(const EvalOptions& opt) {
       ob.radius = opt.obstacle_radius;
       const Prefix px = prefix_of(d, 1.0);
       const std::uint64_t seed = seed_for(opt.seed, i, 7.0 + k);
-      const IaalPrediction free = iaal.predict(px.t, px.h, d.r.front(), IaalVariant::ours(), seed);
-      const IaalPrediction p = iaal.predict(px.t, px.h, d.r.front(), IaalVariant::ours(), seed, &ob);
+      const IaalPrediction free = iaal.predict(px.t, px.h, d.r.front(), IaalVariant::ours(), seed, d.duration());
+      const IaalPrediction p = iaal.predict(px.t, px.h, d.r.front(), IaalVariant::ours(), seed, d.duration(), &ob);
       double per[4];
       for (int a = 0; a < 4; ++a) {
         per[a] = 1e300;
@@ -416,14 +468,16 @@ EvalSummary run_eval(const EvalOptions& opt) {
     if (has("center_handover") && has("right_handover"))
       cases.push_back({first_of["center_handover"], first_of["right_handover"], first_of["center_handover"]});
     if (cases.empty() && first_of.size() >= 2) {
-      // Other data: the first demo, then the first demo of another intention.
-      for (std::size_t i = 1; i < test.demos.size(); ++i)
-        if (mode[i] != mode[0]) {
-          cases.push_back({0, i});
-          break;
-        }
+      // Other data: for each intention in order of first appearance, its first demo, then the
+      // first demo of the next intention (the last one's is followed by the first one's).
+      std::vector<std::size_t> firsts;
+      for (std::size_t i = 0; i < test.demos.size(); ++i)
+        if (first_of[mode[i]] == i) firsts.push_back(i);
+      for (std::size_t a = 0; a < firsts.size(); ++a) cases.push_back({firsts[a], firsts[(a + 1) % firsts.size()]});
     }
     switch_cases = static_cast<int>(cases.size());
+    std::vector<double> delays;  // every switch's delay (s); < 0: never
+    std::vector<double> held;    // every followed switch's share of the rest of its segment with the new belief
     std::ofstream sc = open_out(opt.out + "/intention_switch.csv");
     sc << "case,t,segment,segment_label,most_likely,cluster_label,confidence,replan";
     for (int k = 0; k < model.num_clusters; ++k) sc << ",p" << k;
@@ -476,6 +530,7 @@ EvalSummary run_eval(const EvalOptions& opt) {
       double next_replan = T.front();
       std::string label_at_replan;
       std::vector<double> detect(switch_time.size(), -1.0), detect_replan(switch_time.size(), -1.0);
+      std::vector<int> after(switch_time.size(), 0), right(switch_time.size(), 0);
       for (std::size_t k = 0; k < T.size(); ++k) {
         iaal.push(T[k], H[k]);
         const auto& rec = iaal.recognizer();
@@ -493,6 +548,10 @@ EvalSummary run_eval(const EvalOptions& opt) {
           const std::size_t w = static_cast<std::size_t>(s - 1);
           if (detect[w] < 0 && cl == want) detect[w] = T[k] - switch_time[w];
           if (detect_replan[w] < 0 && replan && cl == want) detect_replan[w] = T[k] - switch_time[w];
+          if (detect[w] >= 0) {
+            ++after[w];
+            right[w] += cl == want;
+          }
         }
         std::snprintf(line, sizeof line, "%zu,%.4f,%d,%s,%d,%s,%.6f,%d", c, T[k] - T.front(), s, want.c_str(), ml,
                       cl.c_str(), static_cast<double>(rec.confidence()), replan ? 1 : 0);
@@ -507,10 +566,33 @@ EvalSummary run_eval(const EvalOptions& opt) {
         res += " switch " + std::to_string(w + 1) + " at " + fmt("%.1f", switch_time[w] - T.front()) + " s: recognised after ";
         res += detect[w] >= 0 ? fmt("%.1f s", detect[w]) : std::string("never");
         res += ", first replan with it after ";
-        res += detect_replan[w] >= 0 ? fmt("%.1f s;", detect_replan[w]) : std::string("never;");
+        res += detect_replan[w] >= 0 ? fmt("%.1f s", detect_replan[w]) : std::string("never");
+        if (detect[w] >= 0) {
+          const double share = static_cast<double>(right[w]) / static_cast<double>(after[w]);
+          res += ", held " + fmt("%.0f %%", 100 * share) + " of the rest";
+          held.push_back(share);
+        }
+        res += ";";
+        delays.push_back(detect[w]);
       }
       sum.switch_lines.push_back(res);
       table << res << "\n";
+    }
+    if (!delays.empty()) {
+      std::vector<double> seen;
+      for (double d : delays)
+        if (d >= 0) seen.push_back(d);
+      const Stats ds = stats(seen), hs = stats(held);
+      std::snprintf(line, sizeof line,
+                    "  switches followed: %zu of %zu; delay median %.1f s, max %.1f s; the new belief held for %.0f %% of the "
+                    "rest of its segment (median)\n",
+                    seen.size(), delays.size(), ds.median, seen.empty() ? 0.0 : *std::max_element(seen.begin(), seen.end()),
+                    100 * hs.median);
+      table << line;
+      sum.switch_followed = static_cast<int>(seen.size());
+      sum.switch_total = static_cast<int>(delays.size());
+      sum.switch_delay_median = ds.median;
+      sum.switch_delay_max = seen.empty() ? 0.0 : *std::max_element(seen.begin(), seen.end());
     }
   }
 
@@ -575,25 +657,40 @@ EvalSummary run_eval(const EvalOptions& opt) {
     } else {
       const std::string o = opt.out;
       {
-        // rms_vs_ratio: per method mean and std per ratio.
+        // rms_vs_ratio: per protocol and method, mean and std per ratio (columns 2.. in the order
+        // of `mains`, protocol 1 then 2).
         std::ofstream dat = open_out(o + "/rms_vs_ratio.dat");
-        dat << "# ratio iaal_mean iaal_std iaal_paper_mean iaal_paper_std mip_mean mip_std\n";
+        dat << "# ratio";
+        for (int pr = 1; pr <= 2; ++pr)
+          for (const auto& m : mains) dat << " p" << pr << "_" << m << "_mean p" << pr << "_" << m << "_std";
+        dat << "\n";
         for (double r : opt.ratios) {
           dat << r;
-          for (const std::string m : {"iaal", "iaal_paper", "mip"}) {
-            const Stats s = stats(rms[{m, r}]);
-            dat << " " << s.mean << " " << s.stddev;
-          }
+          for (int pr = 1; pr <= 2; ++pr)
+            for (const auto& m : mains) {
+              const Stats st = stats(rms[{pr, m}][r]);
+              dat << " " << st.mean << " " << st.stddev;
+            }
           dat << "\n";
         }
         dat.close();
         std::ofstream gp = open_out(o + "/rms_vs_ratio.gp");
-        gp << "set terminal pngcairo size 900,600 noenhanced\nset output '" << o << "/rms_vs_ratio.png'\n"
-           << "set title 'RMS error of the predicted robot trajectory vs observation ratio'\n"
-           << "set xlabel 'observation ratio'\nset ylabel 'RMS error (m)'\nset key top right\nset grid\n"
-           << "set xrange [0.1:1.1]\nset yrange [0:*]\n"
-           << "plot '" << o << "/rms_vs_ratio.dat' u ($1-0.01):2:3 w yerrorlines lw 2 t 'IAAL (default: demo prior)', "
-           << "'' u 1:4:5 w yerrorlines lw 2 t 'IAAL (paper)', '' u ($1+0.01):6:7 w yerrorlines lw 2 t 'MIP'\n";
+        gp << "set terminal pngcairo size 1500,600 noenhanced\nset output '" << o << "/rms_vs_ratio.png'\n"
+           << "set multiplot layout 1,2\nset xlabel 'observation ratio'\nset ylabel 'RMS error (m)'\nset key top right\n"
+           << "set grid\nset xrange [0.1:1.1]\nset yrange [0:*]\n";
+        const char* titles[2] = {"protocol 1: told the duration, whole trajectory",
+                                 "protocol 2: not told the duration, the rest of the motion"};
+        const char* names[4] = {"IAAL (default: conditional prior)", "IAAL (paper)", "IAAL (demo-mean prior)", "MIP"};
+        for (int pr = 0; pr < 2; ++pr) {
+          gp << "set title '" << titles[pr] << "'\nplot ";
+          for (int k = 0; k < 4; ++k) {
+            const int col = 2 + 2 * (4 * pr + k);
+            gp << (k ? ", " : "") << "'" << o << "/rms_vs_ratio.dat' u ($1+" << 0.01 * (k - 1.5) << "):" << col << ":" << col + 1
+               << " w yerrorlines lw 2 t '" << names[k] << "'";
+          }
+          gp << "\n";
+        }
+        gp << "unset multiplot\n";
         gp.close();
         run_gnuplot(o + "/rms_vs_ratio.gp", opt);
       }

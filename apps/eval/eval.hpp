@@ -31,13 +31,14 @@ struct EvalOptions {
 
 struct MethodRatio {
   std::string method;
+  int protocol = 1;  ///< 1: told the duration, whole trajectory; 2: not told, the rest of the motion
   double ratio = 0;
   double mean = 0, stddev = 0, median = 0;
   int n = 0;
 };
 
 struct EvalSummary {
-  std::vector<MethodRatio> rms;            ///< per method and ratio
+  std::vector<MethodRatio> rms;            ///< per protocol, method and ratio
   std::vector<double> accuracy;            ///< recognition accuracy per ratio (labels needed)
   double obstacle_min_distance_min = 0;    ///< over runs, m (centre distance)
   double obstacle_min_clearance_min = 0;   ///< over runs, m (distance - radius)
@@ -45,6 +46,8 @@ struct EvalSummary {
   int obstacle_held = 0;                   ///< runs where no sample cleared the sphere (kObstacleNotCleared: hold)
   double obstacle_rms_increase_mean = 0;
   std::vector<std::string> switch_lines;   ///< intention switch results, one line per case
+  int switch_followed = 0, switch_total = 0;     ///< switches whose new intention became the most likely
+  double switch_delay_median = 0, switch_delay_max = 0;  ///< s, over the followed switches
   double seconds = 0;
 };
 

@@ -1,7 +1,9 @@
 #include "eval/iaal.hpp"
 
 #include <chrono>
+#include <cstdio>
 #include <cstring>
+#include <cstdlib>
 #include <stdexcept>
 
 #include "motionflow/model_format.hpp"
@@ -13,7 +15,9 @@ Iaal::Iaal(const std::vector<unsigned char>& bytes)
       model_(std::make_unique<Model<Cfg>>()),
       rec_(std::make_unique<Recognizer<Cfg>>()),
       planner_(std::make_unique<Planner<Cfg>>()),
-      plan_(std::make_unique<Plan<Cfg>>()) {
+      plan_(std::make_unique<Plan<Cfg>>()),
+      predictor_(std::make_unique<Predictor<Cfg>>()),
+      prediction_(std::make_unique<Prediction<Cfg>>()) {
   std::memcpy(storage_.data(), bytes.data(), bytes.size());
   LoadDiagnostics d;
   const Status s = load_model<Cfg>(storage_.data(), bytes.size(), model_.get(), &d);
@@ -22,7 +26,8 @@ Iaal::Iaal(const std::vector<unsigned char>& bytes)
                              status_message(s));
   if (rec_->bind(*model_) != Status::kOk) throw std::runtime_error("recognizer does not bind");
 
-  if (planner_->bind(*model_) != Status::kOk) throw std::runtime_error("model has no planning sections");
+  if (planner_->bind(*model_) != Status::kOk || predictor_->bind(*model_) != Status::kOk)
+    throw std::runtime_error("model has no planning sections");
   scale_ = model_->param(format::kDataToRobotScale);
   for (int i = 0; i < 9; ++i) R_(i / 3, i % 3) = model_->param(format::kDataToRobotR + i);
   for (int i = 0; i < 3; ++i) t_(i) = model_->param(format::kDataToRobotT + i);
@@ -30,7 +35,7 @@ Iaal::Iaal(const std::vector<unsigned char>& bytes)
 
 IaalPrediction Iaal::predict(const std::vector<double>& t, const std::vector<Eigen::Vector3d>& h,
                              const Eigen::Vector3d& robot_start, const IaalVariant& v, std::uint64_t seed,
-                             const Obstacle* obstacle) {
+                             double duration, const Obstacle* obstacle) {
   IaalPrediction out;
   reset(v);
   Recognizer<Cfg>& rec = *rec_;
@@ -45,6 +50,33 @@ IaalPrediction Iaal::predict(const std::vector<double>& t, const std::vector<Eig
   rq.descriptor = rec.descriptor();
   rq.demo_weights = w;
   rq.prior = v.prior;
+  if (v.prior == PriorMean::kPredicted) {
+    PredictRequest pq;
+    pq.duration_s = duration > 0 ? duration : 0.0;
+    pq.span = duration > 0 ? PredictSpan::kWhole : PredictSpan::kRemaining;
+    if (v.no_conditioning) pq.ridge = 1e12;
+    if (!v.no_conditioning && std::getenv("MF_X_RIDGE")) pq.ridge = std::atof(std::getenv("MF_X_RIDGE"));  // EXPERIMENT
+    if (std::getenv("MF_X_TEMP")) pq.temp = std::atof(std::getenv("MF_X_TEMP"));  // EXPERIMENT
+    if (std::getenv("MF_X_SHAPE")) pq.shape = std::atof(std::getenv("MF_X_SHAPE"));  // EXPERIMENT
+    const Status ps = predictor_->predict(rec, pq, prediction_.get());
+    if (ps != Status::kOk) throw std::runtime_error(std::string("prediction failed: ") + status_message(ps));
+    if (std::getenv("MF_X_DEBUG"))  // EXPERIMENT
+      std::fprintf(stderr, "pred dur %.2f now %.2f onset %.2f obs %d motion %.2f end %.2f start %.2f span %.2f prog %.2f resp %.2f %.2f %.2f %.2f\n",
+                   duration, prediction_->now_s, prediction_->onset_s, prediction_->onset_observed, prediction_->motion_s,
+                   prediction_->end_s, prediction_->start_s, prediction_->span_s, prediction_->progress,
+                   prediction_->responsibility[0], prediction_->responsibility[1], prediction_->responsibility[2],
+                   prediction_->responsibility[3]);
+    rq.prior_path = prediction_->path;
+    rq.prior_velocity_end = prediction_->velocity_end;
+    out.start_s = prediction_->start_s;
+    out.span_s = prediction_->span_s;
+  } else if (duration > 0) {
+    out.start_s = 0;
+    out.span_s = duration;
+  } else {  // the node's former rule: the whole demonstrated motion from now, over the mean duration
+    out.start_s = t.back() - t.front();
+    out.span_s = model_->param(format::kMeanDuration);
+  }
   rq.temperature = v.temperature;
   rq.tau = 1.0;
   rq.seed = seed;
@@ -53,6 +85,12 @@ IaalPrediction Iaal::predict(const std::vector<double>& t, const std::vector<Eig
   FramePose<double> fr[Cfg::kFrames];
   auto q = ch.rest_posture();
   ch.ik(to_robot(robot_start), ch.hand_frame(), q, 4 * model_->ik_iterations, model_->ik_damping, 0.0, fr);
+  if (v.prior == PriorMean::kPredicted && duration <= 0) {
+    // Protocol 2: the arm is where the prediction puts the partner now (as it is on the
+    // controller when it has followed its plans), not back at the start.
+    const Eigen::Vector3d now(prediction_->path[0][0], prediction_->path[0][1], prediction_->path[0][2]);
+    ch.ik(now, ch.hand_frame(), q, 4 * model_->ik_iterations, model_->ik_damping, 0.0, fr);
+  }
   for (int j = 0; j < Cfg::kJoints; ++j) rq.q_now[j] = q[j];
   if (obstacle) {
     rq.num_obstacles = 1;
@@ -88,6 +126,9 @@ void Iaal::reset(const IaalVariant& v) {
   RecognizerOptions ro;
   if (v.full_window) ro.window = Cfg::kWindow;
   if (v.no_rest_gate) ro.rest_gate = RestGate::kOff;
+  if (v.no_switch_rule) ro.switch_window = 0;
+  if (std::getenv("MF_X_SWITCH")) ro.switch_window = std::atoi(std::getenv("MF_X_SWITCH"));  // EXPERIMENT
+  if (ro.switch_window >= (ro.window > 0 ? ro.window : model_->window)) ro.switch_window = 0;
   rec_->bind(*model_, ro);  // binds and resets; cannot fail for a loaded model and valid options
 }
 
