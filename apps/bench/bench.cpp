@@ -3,13 +3,14 @@
 //   motionflow-bench [--model FILE] [--float] [--demos FILE] [--pushes N] [--plans N] [--callgrind]
 //
 // Prints: per-sample recognizer update (push + descriptor + demo weights) in ns (median, p99,
-// max), one replan (final pose + GRP sampling + reward + softmax) in ns with and without an
-// obstacle (median, p99, worst over the runs), and the memory of the run-time objects. With
-// --callgrind, runs a fixed workload between CALLGRIND_TOGGLE_COLLECT marks, for
+// max), one partner prediction (mf::Predictor, the rest of the motion, duration estimated) and
+// one replan on it (GRP sampling + reward + softmax) in ns with and without an obstacle (median,
+// p99, worst over the runs), and the memory of the run-time objects. With --callgrind, runs a
+// fixed workload between CALLGRIND_TOGGLE_COLLECT marks, for
 //   valgrind --tool=callgrind --collect-atstart=no motionflow-bench --callgrind
 // which counts instructions (repeatable, unlike time on a shared machine): one dump per region
-// (callgrind.out.N.1 recognizer updates, .2 a replan, .3 a replan with an obstacle); read the
-// totals with callgrind_annotate.
+// (callgrind.out.N.1 recognizer updates, .2 a replan, .3 a replan with an obstacle, .4 a
+// prediction); read the totals with callgrind_annotate.
 #include <valgrind/callgrind.h>
 
 #include <algorithm>
@@ -24,6 +25,7 @@
 #include "common/demos_csv.hpp"
 #include "motionflow/planner.hpp"
 #include "motionflow/port/model_file.hpp"
+#include "motionflow/predictor.hpp"
 #include "motionflow/recognizer.hpp"
 
 namespace {
@@ -57,18 +59,21 @@ int run(const std::string& model_path, const mf::apps::DemoSet& demos, int pushe
   auto rec = std::make_unique<mf::Recognizer<Cfg>>();
   auto planner = std::make_unique<mf::Planner<Cfg>>();
   auto plan = std::make_unique<mf::Plan<Cfg>>();
+  auto predictor = std::make_unique<mf::Predictor<Cfg>>();
+  auto prediction = std::make_unique<mf::Prediction<Cfg>>();
   // Worst case per sample: the rest gate off, so every grid sample costs its K + M GP predictions
   // (with the gate, samples at rest cost almost nothing; the gated stream is timed too).
   mf::RecognizerOptions worst;
   worst.rest_gate = mf::RestGate::kOff;
   rec->bind(*model, worst);
-  const bool can_plan = planner->bind(*model) == mf::Status::kOk;
+  const bool can_plan = planner->bind(*model) == mf::Status::kOk && predictor->bind(*model) == mf::Status::kOk;
   const char* scalar = sizeof(T) == 8 ? "double" : "float";
   std::printf("model %s (%s, %zu bytes): %d clusters x %d GP points, %d demos x %d points, window %d, S = %d, T = %d, J = %d\n",
               model_path.c_str(), scalar, file.size(), model->num_clusters, Cfg::kClusterPoints, model->num_demos,
               Cfg::kDemoPoints, rec->window(), Cfg::kSamples, Cfg::kSteps, Cfg::kJoints);
-  std::printf("memory: Model view %zu B, Recognizer %zu B, Planner workspace %zu B, Plan %zu B\n", sizeof(mf::Model<Cfg>),
-              sizeof(mf::Recognizer<Cfg>), sizeof(mf::Planner<Cfg>), sizeof(mf::Plan<Cfg>));
+  std::printf("memory: Model view %zu B, Recognizer %zu B, Predictor %zu B, Prediction %zu B, Planner workspace %zu B, Plan %zu B\n",
+              sizeof(mf::Model<Cfg>), sizeof(mf::Recognizer<Cfg>), sizeof(mf::Predictor<Cfg>), sizeof(mf::Prediction<Cfg>),
+              sizeof(mf::Planner<Cfg>), sizeof(mf::Plan<Cfg>));
 
   // A long stream at the model rate: the test demos one after another, time continuing.
   std::vector<double> ts;
@@ -120,14 +125,22 @@ int run(const std::string& model_path, const mf::apps::DemoSet& demos, int pushe
               gs.median, gs.p99, gs.mean);
   if (!can_plan || plans <= 0) return 0;
 
-  auto request = [&](std::size_t k) {
+  // The observation of request k: the first 60 % of test demo k (mid-motion, as when the node
+  // replans).
+  auto observe = [&](std::size_t k) {
     const auto& d = demos.demos[k % demos.demos.size()];
     rec->reset();
-    for (std::size_t i = 0; i < d.t.size(); ++i) rec->push_vec(d.t[i], d.h[i]);
+    for (std::size_t i = 0; i < d.t.size() && d.t[i] - d.t.front() <= 0.6 * d.duration(); ++i) rec->push_vec(d.t[i], d.h[i]);
+  };
+  auto request = [&](std::size_t k) {
+    observe(k);
     rec->demo_weights(w);
+    predictor->predict(*rec, mf::PredictRequest{}, prediction.get());
     mf::PlanRequest<Cfg> rq;
     rq.descriptor = rec->descriptor();
     rq.demo_weights = w;
+    rq.prior_path = prediction->path;
+    rq.prior_velocity_end = prediction->velocity_end;
     rq.seed = k + 1;
     const auto rest = planner->chain().rest_posture();
     for (int j = 0; j < Cfg::kJoints; ++j) rq.q_now[j] = rest[j];
@@ -148,7 +161,26 @@ int run(const std::string& model_path, const mf::apps::DemoSet& demos, int pushe
     CALLGRIND_DUMP_STATS_AT("replan with obstacle");
     std::printf("callgrind dumps 2, 3: one replan without obstacles, one with a sphere on the path (%d rounds)\n",
                 plan->rounds);
+    observe(0);
+    CALLGRIND_TOGGLE_COLLECT;
+    predictor->predict(*rec, mf::PredictRequest{}, prediction.get());
+    CALLGRIND_TOGGLE_COLLECT;
+    CALLGRIND_DUMP_STATS_AT("prediction");
+    std::printf("callgrind dump 4: one partner prediction (60 %% of a test demo observed, duration estimated)\n");
     return 0;
+  }
+  {
+    std::vector<double> pr_ns;
+    for (int k = 0; k < plans; ++k) {
+      observe(static_cast<std::size_t>(k));
+      const auto a = Clock::now();
+      predictor->predict(*rec, mf::PredictRequest{}, prediction.get());
+      pr_ns.push_back(std::chrono::duration<double, std::nano>(Clock::now() - a).count());
+    }
+    const Stats s = stats(pr_ns);
+    std::printf("partner prediction (%d runs, 60 %% of a test demo observed, duration estimated): median %.1f us, p99 %.1f us, "
+                "worst %.1f us\n",
+                plans, s.median * 1e-3, s.p99 * 1e-3, s.max * 1e-3);
   }
   for (int with_obstacle = 0; with_obstacle < 2; ++with_obstacle) {
     std::vector<double> ps_ns;

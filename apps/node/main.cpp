@@ -96,9 +96,7 @@ int run(const Args& a, const mf::Model<Cfg>& model) {
   SystemClock clock;
   auto node = std::make_unique<Node<Cfg>>(opt, *transport, clock);
   if (const mf::Status s = node->bind(model); s != mf::Status::kOk) {
-    std::fprintf(stderr, "%s: error: %s: %s: %s\n", kProg, a.model.c_str(), mf::status_name(s),
-                 s == mf::Status::kModelBadParameter ? "the model's mean demo duration is not positive"
-                                                     : mf::status_message(s));
+    std::fprintf(stderr, "%s: error: %s: %s: %s\n", kProg, a.model.c_str(), mf::status_name(s), mf::status_message(s));
     return 2;
   }
 
@@ -132,10 +130,9 @@ int run(const Args& a, const mf::Model<Cfg>& model) {
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
 
-  std::printf("%s: ready: model %s (id %s, %d clusters, %d joints, plan duration %.2f s), domain %d, hand '%s', "
-              "intention '%s', plan '%s', status '%s', queue %zu (DDS history %d)\n",
-              kProg, a.model.c_str(), node->model_id(), model.num_clusters, model.num_joints,
-              node->plan_duration_s(), a.domain, topics.hand.c_str(), topics.intention.c_str(), topics.plan.c_str(),
+  std::printf("%s: ready: model %s (id %s, %d clusters, %d joints, plans span the predicted rest of the motion), domain %d, "
+              "hand '%s', intention '%s', plan '%s', status '%s', queue %zu (DDS history %d)\n",
+              kProg, a.model.c_str(), node->model_id(), model.num_clusters, model.num_joints, a.domain, topics.hand.c_str(), topics.intention.c_str(), topics.plan.c_str(),
               topics.status.c_str(), opt.queue_capacity, transport->hand_history_depth());
   if (a.verbose)
     for (int k = 0; k < model.num_clusters; ++k)

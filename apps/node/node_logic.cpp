@@ -203,8 +203,8 @@ Status Node<Cfg>::bind(const Model<Cfg>& model) noexcept {
   if (opt_.plan) {
     s = planner_.bind(model);
     if (s != Status::kOk) return s;
-    duration_s_ = model.param(format::kMeanDuration);
-    if (!(duration_s_ > 0) || !std::isfinite(duration_s_)) return Status::kModelBadParameter;
+    s = predictor_.bind(model);
+    if (s != Status::kOk) return s;
     planning_ = true;
   }
   model_ = &model;
@@ -387,7 +387,7 @@ void Node<Cfg>::configuration_at(std::int64_t now, double* q) noexcept {
     for (int j = 0; j < J; ++j) q[j] = static_cast<double>(rest[j]);
     return;
   }
-  const double s = static_cast<double>(now - plan_start_ns_) / kNsPerS / duration_s_;
+  const double s = static_cast<double>(now - plan_start_ns_) / kNsPerS / cur_span_s_;
   for (int j = 0; j < J; ++j) q[j] = 0;
   interpolate_path(&cur_q_[0][0], NT, J, joints_, s, q);
 }
@@ -408,6 +408,18 @@ void Node<Cfg>::request_plan(std::int64_t now) noexcept {
     ++c_.plan_failures;
     return;
   }
+  // The rest of the partner's motion, predicted from the motion observed so far: the plan
+  // spans it (docs/node.md, "Plans").
+  const Status ps = predictor_.predict(rec_, PredictRequest{}, &prediction_);
+  if (ps != Status::kOk) {
+    last_plan_status_ = ps;
+    ++c_.plan_failures;
+    return;
+  }
+  for (int t = 0; t < NT; ++t)
+    for (int c = 0; c < 3; ++c) job_.path[t][c] = prediction_.path[t][c];
+  for (int c = 0; c < 3; ++c) job_.velocity_end[c] = prediction_.velocity_end[c];
+  job_.span_s = prediction_.span_s;
   double q_now[J];
   configuration_at(now, q_now);
   for (int j = 0; j < J; ++j) job_.q_now[j] = static_cast<T>(q_now[j]);
@@ -444,6 +456,9 @@ void Node<Cfg>::run_job() noexcept {
   for (int j = 0; j < J; ++j) rq.q_now[j] = job_.q_now[j];
   rq.descriptor = job_.descriptor;
   rq.demo_weights = job_.weights;
+  rq.prior = PriorMean::kPredicted;
+  rq.prior_path = job_.path;
+  rq.prior_velocity_end = job_.velocity_end;
   rq.seed = job_.seed;
   job_status_ = planner_.plan(rq, &plan_);
   job_us_ = us_between(t0, clock_.mono_ns());
@@ -492,6 +507,7 @@ void Node<Cfg>::collect_plan() noexcept {
     for (int j = 0; j < J; ++j) cur_q_[t][j] = static_cast<double>(plan_.q[t][j]);
   have_plan_ = true;
   plan_start_ns_ = clock_.mono_ns();
+  cur_span_s_ = job_.span_s;
   PlanOut out;
   out.stamp_s = clock_.wall_s();
   out.frame_id = opt_.plan_frame_id;
@@ -501,7 +517,7 @@ void Node<Cfg>::collect_plan() noexcept {
   out.joint_names = joint_names_;
   out.positions = &cur_q_[0][0];
   out.point_stride = J;
-  out.dt_s = duration_s_ / static_cast<double>(NT - 1);
+  out.dt_s = cur_span_s_ / static_cast<double>(NT - 1);
   out.seed = job_.seed;
   out.cluster = job_.cluster;
   if (tr_.publish_plan(out))

@@ -22,6 +22,7 @@
 #include "motionflow/config.hpp"
 #include "motionflow/model.hpp"
 #include "motionflow/planner.hpp"
+#include "motionflow/predictor.hpp"
 #include "motionflow/recognizer.hpp"
 #include "motionflow/status.hpp"
 
@@ -313,7 +314,9 @@ class Node {
   TimingStats& plan_stats() noexcept { return plan_stats_; }
   const char* model_id() const noexcept { return model_id_; }
   const Recognizer<Cfg>& recognizer() const noexcept { return rec_; }
-  double plan_duration_s() const noexcept { return duration_s_; }
+  /// Time the last published plan spans (s): the predicted rest of the partner's motion
+  /// (mf::Predictor, PredictSpan::kRemaining); 0 before the first plan.
+  double plan_duration_s() const noexcept { return cur_span_s_; }
   /// The configuration the node assumes the arm is at (published plans followed in time).
   void current_configuration(double* q) noexcept;
   /// The status message text as it would be published now.
@@ -341,6 +344,8 @@ class Node {
   const Model<Cfg>* model_ = nullptr;
   Recognizer<Cfg> rec_;
   Planner<Cfg> planner_;
+  Predictor<Cfg> predictor_;
+  Prediction<Cfg> prediction_;  // loop thread, at each plan request
   Plan<Cfg> plan_;
   bool planning_ = false;
   Hysteresis hyst_;
@@ -351,7 +356,6 @@ class Node {
   char model_id_[17] = {};
   const char* joint_names_[J] = {};
   int joints_ = 0;
-  double duration_s_ = 0;
 
   // sample stream
   bool have_last_ = false;
@@ -371,6 +375,7 @@ class Node {
   std::uint64_t seed_ = 0;
   bool have_plan_ = false;
   std::int64_t plan_start_ns_ = 0;
+  double cur_span_s_ = 0;  // time the published plan cur_q_ spans
   double cur_q_[NT][J] = {};
   Status last_plan_status_ = Status::kOk;
   // the job handed to the planner and its result. job_ is written by the loop thread while no
@@ -379,6 +384,9 @@ class Node {
     T q_now[J] = {};
     T descriptor[K] = {};
     T weights[M] = {};
+    T path[NT][3] = {};  // the predicted rest of the partner's motion (robot frame)
+    T velocity_end[3] = {};
+    double span_s = 0;
     std::uint64_t seed = 0;
     std::uint64_t motion = 0;
     int cluster = -1;

@@ -19,6 +19,7 @@
 #include "mcu_data.hpp"
 #include "motionflow/model.hpp"
 #include "motionflow/planner.hpp"
+#include "motionflow/predictor.hpp"
 #include "motionflow/recognizer.hpp"
 #include "motionflow/rng.hpp"
 #include "support/rng_golden.hpp"
@@ -45,6 +46,8 @@ mf::Model<Cfg> g_model;
 mf::Recognizer<Cfg> g_rec;
 mf::Planner<Cfg> g_planner;
 mf::Plan<Cfg> g_plan;
+mf::Predictor<Cfg> g_predictor;
+mf::Prediction<Cfg> g_prediction;
 
 void check_rng_golden() {
   mf::Rng r(mf::test::kRngGoldenNormalSeed);
@@ -71,6 +74,7 @@ int run_workload() {
   if (ls != mf::Status::kOk) return g_failures;
   check(g_rec.bind(g_model) == mf::Status::kOk, "recognizer binds");
   check(g_planner.bind(g_model) == mf::Status::kOk, "planner binds");
+  check(g_predictor.bind(g_model) == mf::Status::kOk, "predictor binds");
 
   int correct = 0;
   const int n_demos = static_cast<int>(sizeof(kDemos) / sizeof(kDemos[0]));
@@ -105,9 +109,12 @@ int run_workload() {
   // One plan from the last demo's observation.
   T w[Cfg::kDemos];
   check(g_rec.demo_weights(w) == mf::Status::kOk, "final-pose weights");
+  check(g_predictor.predict(g_rec, mf::PredictRequest{}, &g_prediction) == mf::Status::kOk, "partner prediction");
   mf::PlanRequest<Cfg> rq;
   rq.descriptor = g_rec.descriptor();
   rq.demo_weights = w;
+  rq.prior_path = g_prediction.path;
+  rq.prior_velocity_end = g_prediction.velocity_end;
   const auto rest = g_planner.chain().rest_posture();
   for (int j = 0; j < Cfg::kJoints; ++j) rq.q_now[j] = rest[j];
   const mf::Status ps = g_planner.plan(rq, &g_plan);
