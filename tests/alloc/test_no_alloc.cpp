@@ -70,6 +70,7 @@ TEMPLATE_TEST_CASE("recognizer push, descriptor and demo weights allocate nothin
 #include <iterator>
 
 #include "motionflow/planner.hpp"
+#include "motionflow/predictor.hpp"
 
 TEST_CASE("a full replan (recognize, final pose, GRP sampling, reward, obstacles) allocates nothing", "[alloc]") {
   using Cfg = mf::SbcDouble;
@@ -81,18 +82,24 @@ TEST_CASE("a full replan (recognize, final pose, GRP sampling, reward, obstacles
   auto rec = std::make_unique<mf::Recognizer<Cfg>>();
   auto planner = std::make_unique<mf::Planner<Cfg>>();
   auto plan = std::make_unique<mf::Plan<Cfg>>();
+  auto predictor = std::make_unique<mf::Predictor<Cfg>>();
+  auto prediction = std::make_unique<mf::Prediction<Cfg>>();
   const mf::test::Track tr = mf::test::family_track(0, 3.0, 10.0, 0.2, 0.0);
   double w[Cfg::kDemos];
-  mf::Status st[6];
+  mf::Status st[8];
   mf::test::alloc_guard_begin();
   st[0] = mf::load_model<Cfg>(bytes.data(), bytes.size, model.get());
   st[1] = rec->bind(*model);
   st[2] = planner->bind(*model);
   for (std::size_t i = 0; i < tr.t.size(); ++i) rec->push_vec(tr.t[i] + 100.0, tr.p[i] + Eigen::Vector3d(1.0, -0.1, -0.1));
   st[3] = rec->demo_weights(w);
+  st[6] = predictor->bind(*model);
+  st[7] = predictor->predict(*rec, mf::PredictRequest{}, prediction.get());
   mf::PlanRequest<Cfg> rq;
   rq.descriptor = rec->descriptor();
   rq.demo_weights = w;
+  rq.prior_path = prediction->path;
+  rq.prior_velocity_end = prediction->velocity_end;
   const auto rest = planner->chain().rest_posture();
   for (int j = 0; j < Cfg::kJoints; ++j) rq.q_now[j] = rest[j];
   st[4] = planner->plan(rq, plan.get());

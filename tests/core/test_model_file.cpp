@@ -134,7 +134,7 @@ TEST_CASE("each structural defect has its own status code (with a valid CRC)", "
   }
   SECTION("version") {
     auto b = good;
-    put32(b, mf::format::kOffVersion, 2);
+    put32(b, mf::format::kOffVersion, mf::format::kVersion + 1);
     expect(b, Status::kModelBadVersion);
   }
   SECTION("scalar") {

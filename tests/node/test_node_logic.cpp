@@ -415,14 +415,18 @@ TEST_CASE("node: periodic replanning while running - plan message", "[node][plan
     CHECK(plans[i].mono - plans[i - 1].mono <= 2 * kS + 25 * kMs);
   }
   const mf::Model<Cfg>& m = fixture().model;
-  const double duration = m.param(mf::format::kMeanDuration);
-  CHECK(r.node->plan_duration_s() == duration);
+  // Each plan spans the predicted rest of the motion: positive, at most the longest training
+  // motion's span; the last one is the node's plan_duration_s().
+  double longest = 0;
+  for (int i = 0; i < m.num_demos; ++i) longest = std::max(longest, static_cast<double>(m.demo_timing[2 * i + 1]));
+  CHECK(r.node->plan_duration_s() == Approx(plans.back().dt * (Cfg::kSteps - 1)));
   for (std::size_t i = 0; i < plans.size(); ++i) {
     const RecPlan& p = plans[i];
     CHECK(p.seed == i + 1);  // a counter: reproducible
     CHECK(p.joints == m.num_joints);
     CHECK(p.points == Cfg::kSteps);
-    CHECK(p.dt == Approx(duration / (Cfg::kSteps - 1)));
+    CHECK(p.dt > 0);
+    CHECK(p.dt * (Cfg::kSteps - 1) <= 2 * longest);
     CHECK(std::string(p.frame_id) == "base");
     CHECK(p.stamp == r.clock.wall_at(p.mono));
     for (int j = 0; j < p.joints; ++j) CHECK(std::string(p.names[j]) == m.joint_name(j));
@@ -441,21 +445,23 @@ TEST_CASE("node: q_now follows the published plans, starting at the rest posture
   r.run_until(end + 10 * kMs);
   const auto& plans = r.tr.plans;
   REQUIRE(plans.size() >= 3);
-  const double duration = r.node->plan_duration_s();
-  // Plan 0 starts at the rest posture; plan i at where plan i-1 had brought the arm.
+  // Plan 0 starts at the rest posture; plan i at where plan i-1 had brought the arm (over its
+  // own span).
   Rig probe(o);  // for the rest posture of a node that has not planned
   double q[Cfg::kJoints];
   probe.node->current_configuration(q);
   const int J = plans[0].joints;
   for (int j = 0; j < J; ++j) CHECK(plans[0].q[0][j] == Approx(q[j]).margin(2e-2));
   for (std::size_t i = 1; i < plans.size(); ++i) {
-    const double s = static_cast<double>(plans[i].mono - plans[i - 1].mono) * 1e-9 / duration;
+    const double s = static_cast<double>(plans[i].mono - plans[i - 1].mono) * 1e-9 / (plans[i - 1].dt * (Cfg::kSteps - 1));
     double expect[Cfg::kJoints];
     interpolate_path(&plans[i - 1].q[0][0], plans[i - 1].points, Cfg::kJoints, J, s, expect);
     for (int j = 0; j < J; ++j) CHECK(plans[i].q[0][j] == Approx(expect[j]).margin(2e-2));
   }
   // current_configuration() interpolates the last plan in time, and stays at its end.
   const RecPlan& last = plans.back();
+  const double duration = last.dt * (Cfg::kSteps - 1);
+  CHECK(r.node->plan_duration_s() == Approx(duration));
   r.clock.set(last.mono + static_cast<std::int64_t>(0.3 * duration * 1e9));
   r.node->current_configuration(q);
   double expect[Cfg::kJoints];

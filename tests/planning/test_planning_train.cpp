@@ -8,6 +8,7 @@
 
 #include "common/demos_csv.hpp"
 #include "motionflow/planner.hpp"
+#include "motionflow/predictor.hpp"
 #include "motionflow/recognizer.hpp"
 #include "robots/robots.hpp"
 #include "support/synthetic_model.hpp"
@@ -86,9 +87,17 @@ TEST_CASE("a Cartesian model plans in task space with identity kinematics", "[pl
   for (std::size_t i = 0; i < d.t.size(); ++i) rec->push_vec(d.t[i], d.h[i]);
   double w[mf::SbcDouble::kDemos];
   REQUIRE(rec->demo_weights(w) == mf::Status::kOk);
+  auto predictor = std::make_unique<mf::Predictor<mf::SbcDouble>>();
+  auto prediction = std::make_unique<mf::Prediction<mf::SbcDouble>>();
+  REQUIRE(predictor->bind(*b.model) == mf::Status::kOk);
+  mf::PredictRequest pq;
+  pq.duration_s = d.duration();
+  pq.span = mf::PredictSpan::kWhole;
+  REQUIRE(predictor->predict(*rec, pq, prediction.get()) == mf::Status::kOk);
   mf::PlanRequest<mf::SbcDouble> rq;
   rq.descriptor = rec->descriptor();
   rq.demo_weights = w;
+  rq.prior_path = prediction->path;
   for (int c = 0; c < 3; ++c) rq.q_now[c] = d.r[0][c];
   REQUIRE(pl->plan(rq, plan.get()) == mf::Status::kOk);
   for (int t = 0; t < mf::SbcDouble::kSteps; ++t)
@@ -130,6 +139,7 @@ TEST_CASE("an unreachable target gives kUnreachable and a plan that holds the cu
   mf::PlanRequest<mf::SbcDouble> rq;
   rq.descriptor = phi;
   rq.demo_weights = w.data();
+  rq.prior = mf::PriorMean::kDemo;  // the demos' final pose, moved out of reach above
   const auto rest = pl->chain().rest_posture();
   for (int j = 0; j < 7; ++j) rq.q_now[j] = rest[j];
   CHECK(pl->plan(rq, plan.get()) == mf::Status::kUnreachable);

@@ -19,10 +19,10 @@ done
 "$MF" eval --train "$W/train.csv" --test "$W/test.csv" --out "$W/eval" --no-plots --no-mip-tuning \
   --no-ablation --obstacle-runs 4 -q >"$W/eval.txt"
 rows=$(($(wc -l <"$W/eval/rms.csv") - 1))
-expected=$((3 * 5 * 16))  # methods x ratios x test demos
+expected=$((2 * 4 * 5 * 16))  # protocols x methods x ratios x test demos
 [ "$rows" -eq "$expected" ] || { echo "rms.csv has $rows rows, expected $expected"; exit 1; }
 # Every RMS a plain finite number in [0, 10) (a NaN or inf fails the pattern, not only the range).
-awk -F, 'NR > 1 && !($5 ~ /^[0-9]+(\.[0-9]+)?([eE][-+]?[0-9]+)?$/ && $5 + 0 < 10) { bad = 1; print "bad RMS: " $0 }
+awk -F, 'NR > 1 && !($6 ~ /^[0-9]+(\.[0-9]+)?([eE][-+]?[0-9]+)?$/ && $6 + 0 < 10) { bad = 1; print "bad RMS: " $0 }
          END { exit bad }' "$W/eval/rms.csv"
 # Recognition at full observation: the cluster's majority label equals the demo's label for at
 # least half of the test demos (chance: a quarter).
