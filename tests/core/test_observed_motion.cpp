@@ -94,7 +94,7 @@ using DoubleTrack = Case<double, mf::Recognizer<mf::SbcDouble>::kTrack>;  // the
 
 }  // namespace
 
-TEMPLATE_TEST_CASE("observed motion: no onset until a moving sample; the onset is the first moving one",
+TEMPLATE_TEST_CASE("observed motion: no onset until a moving sample, the onset is the first moving one",
                    "[observed-motion]", MF_OBSERVED_CASES) {
   using Cs = TestType;
   using T = typename Cs::Scalar;
@@ -129,7 +129,7 @@ TEMPLATE_TEST_CASE("observed motion: no onset until a moving sample; the onset i
   CHECK(m.kept() == 0);
 }
 
-TEMPLATE_TEST_CASE("observed motion: positions are reproduced before and after compactions; kept within [C/2, C]",
+TEMPLATE_TEST_CASE("observed motion: positions are reproduced before and after compactions, kept within [C/2, C]",
                    "[observed-motion]", MF_OBSERVED_CASES) {
   using Cs = TestType;
   using T = typename Cs::Scalar;
@@ -451,7 +451,7 @@ TEST_CASE("change of intention off (switch_window 0): the recognizer is the same
   CHECK_FALSE(same_state(*dflt, *active));
 }
 
-TEST_CASE("change of intention: bind validates the switch window; one as long as the window is off",
+TEST_CASE("change of intention: bind validates the switch window, one as long as the window is off",
           "[recognizer][switch][bad-input]") {
   const SwitchModel sm(0);
   auto rec = std::make_unique<mf::Recognizer<RecCfg>>();
@@ -467,7 +467,7 @@ TEST_CASE("change of intention: bind validates the switch window; one as long as
   CHECK(rec->switch_window() == 11);
 }
 
-TEST_CASE("change of intention: a stitched stream of two motions is followed; a single motion is not cut",
+TEST_CASE("change of intention: a stitched stream of two motions is followed, a single motion is not cut",
           "[recognizer][switch]") {
   const int sw = 8;
   const SwitchModel sm(sw);

@@ -123,7 +123,7 @@ Eigen::Vector3d stored_partner(const mf::Model<Cfg>& m, int i, double phi) {
 
 }  // namespace
 
-TEST_CASE("predictor statuses: not bound, no planning, bad arguments, empty observation; status always written",
+TEST_CASE("predictor statuses: not bound, no planning, bad arguments, empty observation, status always written",
           "[predictor][bad-input]") {
   using Cfg = mf::SbcDouble;
   Rig<Cfg> rig;
@@ -218,7 +218,7 @@ TEST_CASE("predictor statuses: not bound, no planning, bad arguments, empty obse
   }
 }
 
-TEST_CASE("predictor span: whole motion over [0, D]; the remaining motion from now, at least max(2 dt, M / 10)",
+TEST_CASE("predictor span: whole motion over [0, D], the remaining motion from now, at least max(2 dt, M / 10)",
           "[predictor]") {
   using Cfg = mf::SbcDouble;
   Rig<Cfg> rig;
@@ -281,7 +281,7 @@ TEST_CASE("predictor span: whole motion over [0, D]; the remaining motion from n
   CHECK(over > 0);  // some observations were past the predicted end: the short final move was tested
 }
 
-TEST_CASE("predictor output: responsibilities a distribution over the clusters; finite paths; the end velocity",
+TEST_CASE("predictor output: responsibilities a distribution over the clusters, finite paths, the end velocity",
           "[predictor]") {
   using Cfg = mf::SbcDouble;
   using T = double;
@@ -502,7 +502,7 @@ TEST_CASE("predictor: a demo left out is never used (its stored paths and timing
   }
 }
 
-TEST_CASE("predictor: the same input gives bit-identical output; an earlier call leaves nothing behind",
+TEST_CASE("predictor: the same input gives bit-identical output, an earlier call leaves nothing behind",
           "[predictor][determinism]") {
   using Cfg = mf::SbcDouble;
   Rig<Cfg> rig;

@@ -256,7 +256,7 @@ TEST_CASE("fixture predictor: a demo left out is never used (its bytes changed: 
   CHECK(differ > compared / 4);
 }
 
-TEST_CASE("fixture predictor: at every sample of a stream a well-formed prediction; the onset observed once the hand moves",
+TEST_CASE("fixture predictor: at every sample of a stream a well-formed prediction, the onset observed once the hand moves",
           "[predictor]") {
   mf::test::PlanningFixture<> fx;
   const auto& m = *fx.model;
@@ -368,7 +368,7 @@ mf::apps::TrainResult train_small() {
 
 }  // namespace
 
-TEST_CASE("prediction_loo: finite scores; the trained parameters are among the best of their neighbours", "[predictor][loo]") {
+TEST_CASE("prediction_loo: finite scores, the trained parameters are among the best of their neighbours", "[predictor][loo]") {
   const mf::apps::TrainResult res = train_small();
   const auto& m = res.model;
   const mf::apps::PredictionParams trained{m.predict_ridge, m.predict_temp, m.predict_shape};
