@@ -5,12 +5,13 @@
 #include <catch2/catch.hpp>
 
 #include <Eigen/Core>
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <limits>
 #include <memory>
-#include <utility>
+#include <sstream>
+#include <string>
 #include <vector>
 
 #include "motionflow/predictor.hpp"
@@ -50,7 +51,6 @@ struct Rig {
   }
   Status predict(const mf::PredictRequest& rq) { return pred->predict(*rec, rq, out.get()); }
 };
-
 
 // Samples of a stream up to a fraction of it (at least one).
 std::size_t upto(const mf::test::Track& tr, double ratio) {
@@ -128,7 +128,6 @@ TEST_CASE("predictor statuses: not bound, no planning, bad arguments, empty obse
   using Cfg = mf::SbcDouble;
   Rig<Cfg> rig;
   const auto& sp = rig.sp;
-  auto pred = std::make_unique<mf::Predictor<Cfg>>();
   auto& P = *rig.out;
   auto expect = [&](mf::Predictor<Cfg>& pr, const mf::Recognizer<Cfg>& rec, const mf::PredictRequest& rq, Status want) {
     P.status = want == Status::kOk ? Status::kNotReady : Status::kOk;  // something else first
@@ -140,7 +139,8 @@ TEST_CASE("predictor statuses: not bound, no planning, bad arguments, empty obse
   expect(*rig.pred, *rig.rec, ok, Status::kOk);
   CHECK(rig.pred->predict(*rig.rec, ok, nullptr) == Status::kInvalidArgument);
 
-  SECTION("not bound; a model without planning or an invalid one does not bind") {
+  SECTION("not bound, a model without planning or an invalid one does not bind") {
+    auto pred = std::make_unique<mf::Predictor<Cfg>>();
     expect(*pred, *rig.rec, ok, Status::kNotReady);
     mf::test::LoadedModel<Cfg> recognition_only(
         mf::test::make_synthetic_model(2, Cfg::kClusterPoints, Cfg::kDemoPoints, Cfg::kSteps).model);
@@ -457,7 +457,7 @@ TEST_CASE("predictor: conditioning on the observed human finds the partner path 
     loo_cond += rms(i, 0.5, 0.1, static_cast<int>(i));
     loo_huge += rms(i, 0.5, 1e9, static_cast<int>(i));
   }
-  WARN("mean RMS: own " << own_tiny << " vs " << own_huge << ", half " << half_tiny << " vs " << half_huge
+  INFO("mean RMS: own " << own_tiny << " vs " << own_huge << ", half " << half_tiny << " vs " << half_huge
                         << ", left out " << loo_cond << " vs " << loo_huge << " (sums over demos)");
   CHECK(own_huge > 0.02 * static_cast<double>(sp.streams.size()));  // the demos' partners do differ
   CHECK(half_tiny < 0.5 * half_huge);
@@ -592,12 +592,16 @@ TEST_CASE("predictor: the recognizer's onset is the trainer's rule and its track
 
 namespace {
 // Predictions with small ridges over demos, observed fractions, shape weights and both protocols:
-// how many were kOk with a finite path, of how many.
+// how many were kOk with a finite path, of how many, and the first that was not.
+struct Tally {
+  int good = 0, calls = 0;
+  std::string first_bad;
+};
 template <class Cfg>
-std::pair<int, int> small_ridge_predictions(std::initializer_list<double> ridges, std::initializer_list<double> shapes) {
+Tally small_ridge_predictions(std::initializer_list<double> ridges, std::initializer_list<double> shapes) {
   Rig<Cfg> rig(4);
   const auto& sp = rig.sp;
-  int finite = 0, calls = 0;
+  Tally r;
   for (std::size_t i = 0; i < sp.streams.size(); i += 3)
     for (double ratio : {0.2, 0.6, 1.0})
       for (double ridge : ridges)
@@ -607,20 +611,27 @@ std::pair<int, int> small_ridge_predictions(std::initializer_list<double> ridges
             mf::PredictRequest rq = v == 0 ? whole(sp.streams[i].t.back()) : mf::PredictRequest{};
             rq.ridge = ridge;
             rq.shape = shape;
-            UNSCOPED_INFO("demo " << i << " ratio " << ratio << " ridge " << ridge << " shape " << shape << " variant " << v);
-            ++calls;
-            bool ok = rig.predict(rq) == Status::kOk;
+            ++r.calls;
+            const Status st = rig.predict(rq);
+            bool ok = st == Status::kOk;
             for (int t = 0; t < Cfg::kSteps; ++t)
               for (int c = 0; c < 3; ++c) ok = ok && std::isfinite(rig.out->path[t][c]);
-            finite += ok;
+            r.good += ok;
+            if (!ok && r.first_bad.empty()) {
+              std::ostringstream o;
+              o << "demo " << i << " ratio " << ratio << " ridge " << ridge << " shape " << shape << " variant " << v
+                << ": status " << mf::status_message(st);
+              r.first_bad = o.str();
+            }
           }
-  return {finite, calls};
+  return r;
 }
 }  // namespace
 
 TEST_CASE("predictor: a tiny ridge still gives a finite prediction (double)", "[predictor][ridge]") {
   const auto r = small_ridge_predictions<mf::SbcDouble>({1e-9, 1e-20, 1e-30}, {0.0, 1.0});
-  CHECK(r.first == r.second);
+  INFO(r.first_bad);
+  CHECK(r.good == r.calls);
 }
 
 // Known bug (see the report): in float a small ridge makes the packed Cholesky of
@@ -629,12 +640,14 @@ TEST_CASE("predictor: a tiny ridge still gives a finite prediction (double)", "[
 // logits: kNonFiniteInput instead of a prediction.
 TEST_CASE("predictor: a small ridge still gives a finite prediction (float)", "[predictor][ridge][!shouldfail]") {
   const auto r = small_ridge_predictions<mf::SbcFloat>({1e-6, 1e-9, 1e-30}, {0.0});
-  CHECK(r.first == r.second);
+  INFO(r.good << " of " << r.calls << " finite, the first not: " << r.first_bad);
+  CHECK(r.good == r.calls);
 }
 
 TEST_CASE("predictor: the trainer's ridges and somewhat smaller give a finite prediction (float)", "[predictor][ridge]") {
   const auto r = small_ridge_predictions<mf::SbcFloat>({1e-1, 1e-2, 1e-3, 1e-4}, {0.0, 1.0});
-  CHECK(r.first == r.second);
+  INFO(r.first_bad);
+  CHECK(r.good == r.calls);
 }
 
 // Known bug (see the report): the observation noise s2 = ridge * (the cluster's mean human
