@@ -292,7 +292,7 @@ TEST_CASE("invalid samples are rejected with a code and leave the state exactly 
   CHECK(rec->grid_samples() == tr.t.size() + 1);
 }
 
-TEST_CASE("a long gap starts a new motion; reset forgets the motion", "[recognizer]") {
+TEST_CASE("a long gap starts a new motion, reset forgets the motion", "[recognizer]") {
   using Cfg = mf::SbcDouble;
   Loaded<Cfg> L;
   auto rec = std::make_unique<mf::Recognizer<Cfg>>();
@@ -309,7 +309,7 @@ TEST_CASE("a long gap starts a new motion; reset forgets the motion", "[recogniz
   CHECK(rec->descriptor()[0] == Approx(1.0 / L.model.num_clusters));
 }
 
-TEST_CASE("rest gate: samples at rest leave the window as it is; streaming equals the gated batch formula",
+TEST_CASE("rest gate: samples at rest leave the window as it is, streaming equals the gated batch formula",
           "[recognizer][rest-gate]") {
   using Cfg = mf::SbcDouble;
   Loaded<Cfg> L;

@@ -6,7 +6,7 @@
 
 #include "motionflow/status.hpp"
 
-TEST_CASE("every status code has a distinct static name and message; unknown values are named so") {
+TEST_CASE("every status code has a distinct static name and message, unknown values are named so") {
   using mf::Status;
   // Every enumerator, by its numeric range (the enum's groups start at 0, 10, 30, 60).
   std::set<std::string> names, messages;

@@ -524,7 +524,7 @@ TEST_CASE("WaitSet: tokens, timeout, interrupt", "[dds][waitset]") {
   CHECK(ws.wait(50'000'000, tokens, 4, n).code() == Errc::timeout);
 }
 
-TEST_CASE("participants of one domain in one process share it; the domain lives while any does", "[dds][entities]") {
+TEST_CASE("participants of one domain in one process share it, the domain lives while any does", "[dds][entities]") {
   constexpr int kDomain = 105;
   REQUIRE(mfd::set_loopback_env(kDomain));
   const std::string cfg = mfd::loopback_config(kDomain);

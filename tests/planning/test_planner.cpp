@@ -128,7 +128,7 @@ TEST_CASE("GRP samples pass through the anchors and their statistics match the a
   CHECK(checked >= 3);
 }
 
-TEST_CASE("the paper prior's mean ends at the target; the demo prior follows the weighted demonstrations",
+TEST_CASE("the paper prior's mean ends at the target, the demo prior follows the weighted demonstrations",
           "[prior]") {
   mf::test::PlanningFixture<> fx;
   auto plan = std::make_unique<mf::Plan<Cfg>>();
@@ -192,7 +192,7 @@ TEST_CASE("the reward scores demonstrated robot positions above far ones and mat
   CHECK(higher == total);
 }
 
-TEST_CASE("a sphere on the plan is avoided by all four arm points; a far one changes nothing", "[obstacle]") {
+TEST_CASE("a sphere on the plan is avoided by all four arm points, a far one changes nothing", "[obstacle]") {
   mf::test::PlanningFixture<> fx;
   auto free_plan = std::make_unique<mf::Plan<Cfg>>();
   auto plan = std::make_unique<mf::Plan<Cfg>>();
@@ -298,7 +298,7 @@ TEST_CASE("the predicted path's end is the plan's target", "[planner]") {
   }
 }
 
-TEST_CASE("final_pose is the demo prior's target; bad weights give their status and leave the outputs", "[planner]") {
+TEST_CASE("final_pose is the demo prior's target, bad weights give their status and leave the outputs", "[planner]") {
   mf::test::PlanningFixture<> fx;
   auto plan = std::make_unique<mf::Plan<Cfg>>();
   auto rq = fx.observe(5, 0.8);
@@ -319,7 +319,7 @@ TEST_CASE("final_pose is the demo prior's target; bad weights give their status 
   for (int c = 0; c < 3; ++c) CHECK(x[c] == x0[c]);
 }
 
-TEST_CASE("the same seed gives bit-identical plans; another seed another plan", "[planner]") {
+TEST_CASE("the same seed gives bit-identical plans, another seed another plan", "[planner]") {
   mf::test::PlanningFixture<> fx;
   auto a = std::make_unique<mf::Plan<Cfg>>();
   auto b = std::make_unique<mf::Plan<Cfg>>();

@@ -64,7 +64,7 @@ double corr(const std::vector<double>& x, const std::vector<double>& y) { return
 // Families at 200 demos a mode (fast: under a second for all five).
 constexpr int kBig = 200;
 
-TEST_CASE("families: same seed, same bytes; another seed, other demos", "[synth][families]") {
+TEST_CASE("families: same seed, same bytes, another seed, other demos", "[synth][families]") {
   for (const std::string& name : mf::synth::family_names()) {
     INFO(name);
     const FamilyOptions o = family(name, 5);

@@ -383,7 +383,7 @@ TEST_CASE("demos CSV writer: replaces a file whole, or leaves what was there unt
   std::remove(dir.c_str());
 }
 
-TEST_CASE("demos CSV writer: writes only the columns the demos have; quotes ids", "[synth][csv]") {
+TEST_CASE("demos CSV writer: writes only the columns the demos have, quotes ids", "[synth][csv]") {
   const auto demos = mf::synth::synthesize(defaults());
   std::vector<Demo> bare(demos.begin(), demos.begin() + 2);
   for (Demo& d : bare) {
