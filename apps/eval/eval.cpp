@@ -122,6 +122,29 @@ Eigen::MatrixXd resample_in_time(const Eigen::MatrixXd& path, double start, doub
   return out;
 }
 
+// The human's motion in a demo: the first and last sample whose speed (over the surrounding
+// 0.2 s, so tracker noise does not count) is at least `speed`; the whole demo if none is.
+struct MotionBounds {
+  std::size_t onset = 0, end = 0;
+};
+MotionBounds motion_bounds(const Demo& d, double speed) {
+  MotionBounds mb{0, d.t.size() - 1};
+  bool found = false;
+  std::size_t j = 0;
+  for (std::size_t i = 0; i < d.t.size(); ++i) {
+    while (j + 1 < d.t.size() && d.t[j] < d.t[i] + 0.2) ++j;
+    const double span = d.t[j] - d.t[i];
+    if (!(span > 0) || (d.h[j] - d.h[i]).norm() / span < speed) continue;
+    if (!found) mb.onset = i;
+    mb.end = j;
+    found = true;
+  }
+  if (!found || mb.end <= mb.onset) return MotionBounds{0, d.t.size() - 1};
+  return mb;
+}
+
+constexpr double kTransition = 0.5;  // s, the hand's move between two intentions (switch experiment)
+
 bool have_gnuplot() { return std::system("command -v gnuplot >/dev/null 2>&1") == 0; }
 
 void run_gnuplot(const std::string& script_path, const EvalOptions& opt) {
@@ -476,6 +499,7 @@ EvalSummary run_eval(const EvalOptions& opt) {
       for (std::size_t a = 0; a < firsts.size(); ++a) cases.push_back({firsts[a], firsts[(a + 1) % firsts.size()]});
     }
     switch_cases = static_cast<int>(cases.size());
+    const double onset_speed = model.rest_gate > 0 ? static_cast<double>(model.rest_gate) : static_cast<double>(model.dcos_eps);
     std::vector<double> delays;  // every switch's delay (s); < 0: never
     std::vector<double> held;    // every followed switch's share of the rest of its segment with the new belief
     std::ofstream sc = open_out(opt.out + "/intention_switch.csv");
@@ -489,27 +513,44 @@ EvalSummary run_eval(const EvalOptions& opt) {
             << " s of trajectory time):\n";
     for (std::size_t c = 0; c < cases.size(); ++c) {
       const std::vector<std::size_t>& idx = cases[c];
-      // Segment s: from 25% (s > 0) to 60% (s < last) of its demo's duration; it starts where the
-      // previous segment ended, with an offset that fades out linearly over the segment, so the
-      // hand ends where the new demo ends (the human changes their mind and goes to the other
-      // target); times continue at the demo's own spacing.
+      // Segment s: from its demo's motion onset (s > 0; the first one from its start) to the
+      // middle of its motion (s < last; the last one to its end): the human starts one
+      // intention and changes their mind halfway. Between two segments the hand moves from where
+      // it is to where the next motion starts, in kTransition s (minimum jerk), so the new motion
+      // is seen as it was recorded; the switch is at the start of the new motion. Times continue
+      // at the demo's own spacing.
       std::vector<double> T;
       std::vector<Eigen::Vector3d> H;
       std::vector<int> seg;
       std::vector<double> switch_time;
       for (std::size_t s = 0; s < idx.size(); ++s) {
         const Demo& d = test.demos[idx[s]];
-        const double from = s == 0 ? 0.0 : 0.25, to = s + 1 == idx.size() ? 1.0 : 0.6;
-        std::size_t a = 0, b = d.t.size();
-        while (a < d.t.size() && d.t[a] - d.t.front() < from * d.duration()) ++a;
-        while (b > a + 1 && d.t[b - 1] - d.t.front() > to * d.duration()) --b;
-        const Eigen::Vector3d shift = H.empty() ? Eigen::Vector3d::Zero() : Eigen::Vector3d(H.back() - d.h[a]);
-        const double t_shift = T.empty() ? -d.t[a] : T.back() + (d.t.size() > 1 ? d.t[1] - d.t[0] : 0.1) - d.t[a];
-        if (!T.empty()) switch_time.push_back(T.back());
+        const MotionBounds mb = motion_bounds(d, onset_speed);
+        const std::size_t a = s == 0 ? 0 : mb.onset;
+        std::size_t b = d.t.size();
+        if (s + 1 < idx.size()) {
+          const double mid = 0.5 * (d.t[mb.onset] + d.t[mb.end]);
+          b = a + 1;
+          while (b < d.t.size() && d.t[b] <= mid) ++b;
+        }
+        const double step = d.t.size() > 1 ? d.t[1] - d.t[0] : 0.1;
+        if (!T.empty()) {  // the transition (counted in the previous segment)
+          const Eigen::Vector3d from = H.back(), to = d.h[a];
+          const int n = std::max(1, static_cast<int>(std::lround(kTransition / step)));
+          const int sg = seg.back();
+          const double t_last = T.back();
+          for (int k = 1; k <= n; ++k) {
+            const double u = static_cast<double>(k) / n, w = u * u * u * (10 - 15 * u + 6 * u * u);
+            T.push_back(t_last + k * step);
+            H.push_back(from + w * (to - from));
+            seg.push_back(sg);
+          }
+          switch_time.push_back(T.back());
+        }
+        const double t_shift = T.empty() ? -d.t[a] : T.back() + step - d.t[a];
         for (std::size_t k = a; k < b; ++k) {
-          const double fade = b - a > 1 ? 1.0 - static_cast<double>(k - a) / static_cast<double>(b - a - 1) : 0.0;
           T.push_back(d.t[k] + t_shift);
-          H.push_back(d.h[k] + fade * shift);
+          H.push_back(d.h[k]);
           seg.push_back(static_cast<int>(s));
         }
       }

@@ -81,11 +81,17 @@ std::vector<int> spread(int n, int at_most) {
 // predictor is told to exclude demo i by the visitor.
 template <class Cfg, class Visit>
 void for_each_held_out(const TrainResult& res, const std::vector<int>& which, const std::vector<double>& ratios, bool refit_reward,
-                       Visit&& visit) {
+                       Visit&& visit, int switch_window = -1) {
   using T = typename Cfg::Scalar;
   const TrainedModel& tm = res.model;
   const auto caps = Capacities::of<Cfg>("loo");
   CoreModel<Cfg> core(tm);
+  if (switch_window >= 0) {
+    RecognizerOptions ro;
+    ro.track_demos = false;
+    ro.switch_window = switch_window;
+    if (core.rec->bind(*core.model, ro) != Status::kOk) throw ModelError("internal: recognizer does not bind");
+  }
   const double dt = 1.0 / tm.rate;
   std::vector<T> alpha(static_cast<std::size_t>(Cfg::kInducing), T(0));
   Eigen::VectorXd total = Eigen::VectorXd::Zero(res.reward_solve.rows());
@@ -178,6 +184,21 @@ std::vector<PredictionScore> loo(const TrainResult& res, const std::vector<Predi
   return scores;
 }
 
+// Leave-one-out recognition: the share of held-out (demo, ratio) prefixes whose most likely
+// cluster is the demo's own, with the change-of-intention rule's recent samples `recent` (0 off).
+template <class Cfg>
+double recognition_loo(const TrainResult& res, int recent) {
+  int right = 0, total = 0;
+  for_each_held_out<Cfg>(
+      res, spread(static_cast<int>(res.demos.size()), kPredictHeldOut), kRatios, false,
+      [&](CoreModel<Cfg>& core, int i, double, double, const Eigen::MatrixXd&) {
+        right += core.rec->most_likely() == res.assignment[static_cast<std::size_t>(i)];
+        ++total;
+      },
+      recent);
+  return total ? static_cast<double>(right) / total : 0.0;
+}
+
 // Leave-one-out path RMS of the plan (both protocols, as loo()) for each reward weight.
 template <class Cfg>
 std::vector<double> reward_loo(const TrainResult& res, const std::vector<double>& weights) {
@@ -260,11 +281,19 @@ void train_prediction(TrainResult& res, const TrainOptions& opt, const Capacitie
       run = d.hv.row(t).norm() >= onset_speed ? 0 : run + 1;
       longest_pause = std::max(longest_pause, run);
     }
+    // The motion ends when both the human and the partner have come to rest (plus half the
+    // velocity estimator's window, its lag): a rest after it (of any length) is not part of the
+    // motion, so the phases of the demos align on what they do, not on when the recording stopped.
+    Eigen::Index end = last_moving;
+    for (Eigen::Index t = on; t < std::min(n, d.rv.rows()); ++t)
+      if (d.rv.row(t).norm() >= onset_speed) end = std::max(end, t);
+    end = std::min(n - 1, end + static_cast<Eigen::Index>(m.vel_fir.rows() / 2));
+    if (end <= on) end = n - 1;
     const double onset = static_cast<double>(on) * dt;
     m.demo_onset.push_back(onset);
-    m.demo_motion_duration.push_back(std::max(dt, d.duration - onset));
-    m.demo_human_motion.push_back(normalised_path(d.hx.bottomRows(n - on), S));
-    m.demo_robot_motion.push_back(normalised_path(to_robot_frame(m, d.rx).bottomRows(n - on), S));
+    m.demo_motion_duration.push_back(std::max(dt, static_cast<double>(end - on) * dt));
+    m.demo_human_motion.push_back(normalised_path(d.hx.middleRows(on, end - on + 1), S));
+    m.demo_robot_motion.push_back(normalised_path(to_robot_frame(m, d.rx).middleRows(on, end - on + 1), S));
   }
   // A pause longer than any inside a training motion (plus the velocity estimator's memory)
   // starts a new motion.
@@ -276,6 +305,33 @@ void train_prediction(TrainResult& res, const TrainOptions& opt, const Capacitie
       std::to_string(m.motion_pause) + " grid samples starts a new motion");
 
   if (res.demos.size() < 2) return;  // nothing to leave out: keep the defaults
+  // Change of intention (recognizer.hpp): the newest quarter of the window may displace the
+  // rest, unless that costs recognition of single motions (leave-one-out, more than 1 %); then
+  // half the window, else off. A change is then followed within about 1.5 x recent samples of
+  // the new motion becoming recognisable.
+  {
+    const int W = static_cast<int>(m.vel_fir.rows());
+    auto acc = [&](int recent) {
+      return caps.name == "mcu" ? recognition_loo<Config<double, McuCapacity>>(res, recent)
+                                : recognition_loo<Config<double, SbcCapacity>>(res, recent);
+    };
+    const double off = acc(0);
+    m.switch_window = 0;
+    double with = off;
+    for (int frac : {4, 2}) {
+      const int recent = std::max(W, static_cast<int>(std::lround(static_cast<double>(m.window) / frac)));
+      if (recent >= m.window) continue;
+      with = acc(recent);
+      if (with >= off - 0.01) {
+        m.switch_window = recent;
+        break;
+      }
+    }
+    say("change of intention: the newest " + std::to_string(m.switch_window) + " windowed samples (" +
+        fmt("%.3g", m.switch_window / m.rate) + " s) may displace the rest" +
+        (m.switch_window > 0 ? "" : " (off)") + "; leave-one-out recognition " + fmt("%.3f", off) + " without, " +
+        fmt("%.3f", with) + " with");
+  }
   // Coordinate descent (two passes) over the responsibility temperature, the shape weight and the
   // ridge, by leave-one-out path RMS in both protocols; every candidate is scored once.
   const std::vector<double> temps = {0.001, 0.01, 0.1, 1.0};

@@ -2,42 +2,47 @@
 // (docs/planning.md, "Partner prediction"). Allocation-free; the recognizer supplies the
 // observation (its motion-flow distances d_k and the observed motion since the human's onset).
 //
-// The trainer stores every training demo from its human onset o_i (first grid sample at or above
-// the rest speed) to its end, over its motion duration M_i, at T normalised phases: human path
-// H_i (data frame), partner path R_i (robot frame). For the observed human, per cluster k:
+// The trainer stores every training demo over its motion, from the human onset o_i (first grid
+// sample at or above the rest speed) to where both the human and the partner have come to rest
+// (M_i later; a rest after that is not part of the motion), at T normalised phases: human path
+// H_i (data frame), partner path R_i (robot frame). For the observed human, per cluster k with
+// members i (n_k of them):
 //
-//   1. Timing. The onset o is observed (or, before the hand moved, predicted as the members'
-//      mean onset later than now). The motion duration M is given (PredictRequest::duration_s,
-//      the whole duration from the recognizer's origin) or estimated: the best of a log grid of
-//      kDurations candidates in [max(tau, M_min / 2), max(2 M_max, tau)] (tau = time observed
-//      since the onset, M_min / M_max over the members) by the Gaussian density of the observed
-//      samples at phases (t - o) / M under the members' per-phase mean and variance, times a
-//      log-normal prior fitted to the members' M_i.
-//   2. Conditioning. At the phases phi_j <= rho = tau / M (every stored phase and rho itself) the
-//      observed human y and the members' human paths (mean mu, deviations Z, n_k x 3 n_o) give
-//      the members' dual Gaussian conditional (sample covariance Z^T Z / n_k, observation noise
-//      s2 = ridge * its mean diagonal):
+//   1. Observation: the onset o is observed (or, while the hand has not moved, predicted as the
+//      members' mean onset later than now); y = P = min(T, observed grid samples) samples of the
+//      motion since o, evenly spaced in time t_j over [0, tau] (tau = now - o).
+//   2. Gaussian of the cluster at motion duration M: the members' human paths at the phases
+//      min(1, t_j / M) have mean mu and deviations Z (n_k x 3P); covariance Z^T Z / n_k + s2 I,
+//      s2 = ridge * the pooled within-cluster variance of the human paths (the same for every
+//      cluster). Conditioning, in the members' dual form (n_k x n_k, one Cholesky factor):
 //        c = (Z Z^T / n_k + s2 I)^-1 Z (y - mu) / sqrt(n_k),
 //        R_k(phi) = sum_i gamma_i R_i(phi),  gamma_i = 1 / n_k + (c_i - mean c) / sqrt(n_k),
-//      an affine combination of the members' partner paths (the gammas sum to one). ridge is
-//      trained; a large ridge gives the cluster's mean path.
-//   3. Mixture. pi_k = softmax(-d_k^2 / temp) of the recognizer's distances (temp trained; uniform
-//      before the first windowed sample); clusters below 1e-6 of the largest pi are skipped. The
-//      path is sum_k pi_k R_k at each output time (each cluster at its own phase; before the
-//      onset, phase 0), the end of the motion sum_k pi_k (o + M_k).
+//      an affine combination of the members' partner paths (the gammas sum to one), and the log
+//      marginal likelihood L_k of y.
+//   3. Duration: M maximises L_k + a log-normal prior fitted to the members' M_i over kDurations
+//      log-spaced candidates in [M_min / 2, 2 M_max] (at most the given duration minus o, when
+//      PredictRequest::duration_s tells it); the prior median before two samples are observed.
+//      M below tau is a motion already over: its end is held.
+//   4. Mixture: pi_k = softmax((-d_k^2 + shape L_k / P) / temp) (temp, shape trained; uniform
+//      before the first windowed sample); clusters below 1e-6 of the largest pi are dropped. The
+//      path is sum_k pi_k R_k at each output time, each cluster at its own phase min(1, (t - o) /
+//      M_k) (phase 0 before the onset); the motion ends at sum_k pi_k (o + M_k).
+// ridge, temp and shape are calibrated by the trainer, leave-one-out, on the path RMS.
 //
-// Output: T points over [0, end] (PredictSpan::kWhole, the paper's protocol) or over
-// [now, end] (kRemaining, the controller's: the rest of the partner's motion; at least
-// max(2 dt, M / 10) so a motion already over gives a short move to its final pose).
+// Output: T points over [0, end] (PredictSpan::kWhole; end = PredictRequest::duration_s when
+// given, the paper's protocol) or over [now, end] (kRemaining, the controller's: the rest of the
+// partner's motion; at least max(2 dt, M / 10), so a motion already over gives a short move to
+// its final pose).
 //
-// Cost of predict(), n_k members of each used cluster, n_o <= T + 1 phases, P <= T samples:
-//   conditioning   n_o n_k (n_k + 1) 3 / 2 + n_k^3 / 6 multiply-adds per cluster,
-//   duration       kDurations P n_k 6 (only when the duration is not given),
-//   output         T n_k 3 per cluster.
-// All K clusters in the worst case (uniform belief). Memory: sizeof(Predictor<Cfg>), dominated by
-// the packed n x n system (M (M + 1) / 2 scalars). Returns kOk, kNotReady (not bound),
-// kModelNoPlanning, kInvalidArgument (another model's recognizer, a bad request),
-// kEmptyObservation (no sample yet); *out is always written (on an error: status only).
+// Cost of predict() per cluster with members (all K in the worst case):
+//   kDurations x [P n_k (n_k + 1) 3 / 2 + n_k^3 / 6] multiply-adds (the conditioning at each
+//   duration candidate; once before two samples are observed) + T n_k 3 for the output;
+//   measured in docs/planning.md.
+// Memory: sizeof(Predictor<Cfg>), dominated by the packed n x n system (M (M + 1) / 2 scalars).
+// Returns kOk, kNotReady (not bound), kModelNoPlanning, kInvalidArgument (another model's
+// recognizer, a bad request, the only demo excluded), kEmptyObservation (no sample yet),
+// kNonFiniteInput (a non-finite result, never expected); *out is always written (on an error:
+// the status only).
 #pragma once
 
 #include <cmath>
@@ -80,7 +85,7 @@ struct Prediction {
   double end_s = 0;        ///< predicted end after the origin
   double progress = 0;     ///< observed fraction of the motion, responsibility-weighted
   T responsibility[K] = {};
-  int conditioned = 0;     ///< observed phases the most responsible cluster conditioned on
+  int conditioned = 0;     ///< observed samples every cluster conditioned on (P)
 };
 
 template <class Cfg>
@@ -102,6 +107,20 @@ class Predictor {
       const int k = static_cast<int>(m.demo_cluster[i]);
       members_[k][count_[k]++] = i;
     }
+    // Pooled within-cluster variance of the human paths (per coordinate, over every phase): the
+    // scale of the observation noise, the same for every cluster (a cluster of one demo has no
+    // spread of its own).
+    double v = 0;
+    for (int k = 0; k < m.num_clusters; ++k) {
+      used_[k] = members(k, -1);
+      if (used_[k] == 0) continue;
+      for (int j = 0; j < S; ++j) {
+        T mu[3], vk;
+        moments(k, static_cast<double>(j) / (S - 1), mu, &vk);
+        v += static_cast<double>(vk) * used_[k];
+      }
+    }
+    pooled_var_ = static_cast<T>(v / (static_cast<double>(S) * m.num_demos));
     return Status::kOk;
   }
 
@@ -168,17 +187,18 @@ class Predictor {
     // their log marginal likelihood; 3. the responsibilities from both.
     for (int k = 0; k < nk; ++k) {
       if (used_[k] == 0) continue;
+      // A known duration bounds the motion: it ends by then.
+      const double cap = rq.duration_s > 0 ? (rq.duration_s - P.onset_s > dt ? rq.duration_s - P.onset_s : dt) : 1e300;
       double mk, lk;
-      if (rq.duration_s <= 0 && nobs_ >= 2) {
-        mk = estimate_duration(k, tau, &lk);  // >= tau, with its conditioning
+      if (nobs_ >= 2) {
+        mk = estimate_duration(k, cap, &lk);  // with its conditioning
       } else {
-        mk = rq.duration_s > 0 ? rq.duration_s - P.onset_s : prior_duration(k);
-        if (mk < tau) mk = tau;
-        if (mk < dt) mk = dt;
+        mk = prior_duration(k);
+        mk = mk < cap ? mk : cap;
         lk = condition(k, mk);
       }
       dur_[k] = mk;
-      if (nobs_ > 0) logit[k] = (flow[k] + static_cast<T>(shape * lk / nobs_)) / temp;
+      if (nobs_ > 0 && shape > 0 && std::isfinite(lk)) logit[k] = (flow[k] + static_cast<T>(shape * lk / nobs_)) / temp;
     }
     softmax(logit, nk, P.responsibility);
     for (int k = nk; k < K; ++k) P.responsibility[k] = T(0);
@@ -287,7 +307,7 @@ class Predictor {
   // The best of kDurations candidates: log marginal likelihood of the observed samples under the
   // cluster's Gaussian at that duration (condition()) + a log-normal prior fitted to the members'
   // motion durations. Leaves coef_[k] and *score (its log marginal likelihood) of the best.
-  double estimate_duration(int k, double tau, double* score) noexcept {
+  double estimate_duration(int k, double cap, double* score) noexcept {
     double lo = 1e300, hi = 0, ml = 0, ml2 = 0;
     const int n = used_[k];
     for (int a = 0; a < n; ++a) {
@@ -300,10 +320,13 @@ class Predictor {
     ml /= n;
     double sl = n > 1 ? std::sqrt((ml2 / n - ml * ml) > 0 ? (ml2 / n - ml * ml) : 0.0) : 0.0;
     sl = sl > 0.1 ? sl : 0.1;
-    lo = 0.5 * lo > tau ? 0.5 * lo : tau;
-    hi = 2 * hi > lo ? 2 * hi : lo;
-    double best = tau, best_total = -std::numeric_limits<double>::infinity();
+    const double dt = m_->dt;
+    lo = 0.5 * lo > dt ? 0.5 * lo : dt;
+    hi = 2 * hi < cap ? 2 * hi : cap;
+    lo = lo < hi ? lo : hi;
+    double best = hi, best_total = -std::numeric_limits<double>::infinity();
     *score = -std::numeric_limits<double>::infinity();
+    for (int a = 0; a < n; ++a) best_coef_[a] = T(0);
     for (int q = 0; q < kDurations; ++q) {
       const double mc = lo * std::exp(std::log(hi / lo) * q / (kDurations - 1));
       const double lk = condition(k, mc);
@@ -344,9 +367,7 @@ class Predictor {
     }
     const T inv_n = T(1) / static_cast<T>(n);
     const int dims = 3 * nobs_;
-    T tr = T(0);
-    for (int a = 0; a < n; ++a) tr += gram_[packed_index(a, a)];
-    const T s2 = ridge_ * tr * inv_n / static_cast<T>(dims) + T(1e-12);
+    const T s2 = ridge_ * pooled_var_ + T(1e-12);
     for (int i = 0; i < packed_size(n); ++i) gram_[i] *= inv_n;
     for (int a = 0; a < n; ++a) gram_[packed_index(a, a)] += s2;
     const T isn = T(1) / std::sqrt(static_cast<T>(n));
@@ -398,6 +419,7 @@ class Predictor {
   T obs_y_[S][3] = {};
   int nobs_ = 0;
   T ridge_ = T(1);
+  T pooled_var_ = T(0);
 };
 
 }  // namespace mf

@@ -4,15 +4,25 @@
 // Each pushed sample is interpolated onto the model's time grid (GridResampler, as the trainer
 // does); each grid sample gets a velocity from the model's FIR estimator and one term
 // dcos(v, mean_k(x)) + var_k(x) per cluster. d_k is the mean of the terms of the last
-// min(n, kWindow) grid samples (a sliding window over a ring buffer of per-sample terms), so
+// min(n, window) grid samples (a sliding window over a ring buffer of per-sample terms), so
 // d_k equals the batch formula (paper eq. metric_k) over the same window. With track_demos the
 // same is done for every training demo's GP (final-pose weights for the planner).
 //
+// Change of intention (the model's switch window r, trained; 0 off): while the newest r
+// windowed samples alone favour another cluster than the whole window, a counter runs; after
+// r / 2 such samples in a row the older samples are dropped (the window keeps the newest r) and
+// the observed motion restarts at the first of them. A change is so followed within about
+// 1.5 r grid samples of the new motion dominating the newest r, whatever the window's length.
+// The observed motion (motion(): ObservedMotion, for the predictor) keeps the positions since the
+// human's onset, the first grid sample at or above the model's rest speed; a pause longer than
+// the model's motion pause starts a new one.
+//
 // Cost per grid sample: K gp_predict (O(K N^2)) + [track_demos] M gp_predict (O(M Nd^2)) + a
-// window sum O((K + M) w) — independent of how long the stream has run. A push emits at most
-// kWindow grid samples: a gap longer than that starts a new motion (see push()).
-// Memory: sizeof(Recognizer<Cfg>) (K + M) L scalars plus small state; allocate it statically
-// or as a member, not on a small stack. No allocation, no exceptions.
+// window sum O((K + M) w) + the change rule O(K r) + O(D) for the motion track, independent of
+// how long the stream has run. A push emits at most kWindow grid samples: a gap longer than that
+// starts a new motion (see push()). Memory: sizeof(Recognizer<Cfg>), (K + M) L scalars plus
+// small state; allocate it statically or as a member, not on a small stack. No allocation, no
+// exceptions.
 //
 // Invalid samples (NaN/Inf time or position, time not after the previous one) return an error
 // and leave the recognizer exactly as it was.
@@ -143,7 +153,7 @@ class Recognizer {
   bool empty() const noexcept { return grid_total_ == 0; }  ///< no sample since the motion started
   T rest_gate() const noexcept { return gate_; }
   const Model<Cfg>* model() const noexcept { return model_; }
-  /// Changes of intention followed since the motion started (the rule in the file comment).
+  /// Changes of intention followed since the motion started (file comment, follow_change).
   std::uint64_t switches() const noexcept { return switches_; }
   int switch_window() const noexcept { return recent_; }
   /// The observed motion since its onset (positions for the partner prediction).
