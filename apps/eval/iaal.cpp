@@ -1,9 +1,7 @@
 #include "eval/iaal.hpp"
 
 #include <chrono>
-#include <cstdio>
 #include <cstring>
-#include <cstdlib>
 #include <stdexcept>
 
 #include "motionflow/model_format.hpp"
@@ -55,17 +53,11 @@ IaalPrediction Iaal::predict(const std::vector<double>& t, const std::vector<Eig
     pq.duration_s = duration > 0 ? duration : 0.0;
     pq.span = duration > 0 ? PredictSpan::kWhole : PredictSpan::kRemaining;
     if (v.no_conditioning) pq.ridge = 1e12;
-    if (!v.no_conditioning && std::getenv("MF_X_RIDGE")) pq.ridge = std::atof(std::getenv("MF_X_RIDGE"));  // EXPERIMENT
-    if (std::getenv("MF_X_TEMP")) pq.temp = std::atof(std::getenv("MF_X_TEMP"));  // EXPERIMENT
-    if (std::getenv("MF_X_SHAPE")) pq.shape = std::atof(std::getenv("MF_X_SHAPE"));  // EXPERIMENT
+    pq.has_partner_start = true;  // every method is given the robot's start position
+    const Eigen::Vector3d rs = to_robot(robot_start);
+    for (int c = 0; c < 3; ++c) pq.partner_start[c] = rs[c];
     const Status ps = predictor_->predict(rec, pq, prediction_.get());
     if (ps != Status::kOk) throw std::runtime_error(std::string("prediction failed: ") + status_message(ps));
-    if (std::getenv("MF_X_DEBUG"))  // EXPERIMENT
-      std::fprintf(stderr, "pred dur %.2f now %.2f onset %.2f obs %d motion %.2f end %.2f start %.2f span %.2f prog %.2f resp %.2f %.2f %.2f %.2f\n",
-                   duration, prediction_->now_s, prediction_->onset_s, prediction_->onset_observed, prediction_->motion_s,
-                   prediction_->end_s, prediction_->start_s, prediction_->span_s, prediction_->progress,
-                   prediction_->responsibility[0], prediction_->responsibility[1], prediction_->responsibility[2],
-                   prediction_->responsibility[3]);
     rq.prior_path = prediction_->path;
     rq.prior_velocity_end = prediction_->velocity_end;
     out.start_s = prediction_->start_s;
@@ -127,7 +119,6 @@ void Iaal::reset(const IaalVariant& v) {
   if (v.full_window) ro.window = Cfg::kWindow;
   if (v.no_rest_gate) ro.rest_gate = RestGate::kOff;
   if (v.no_switch_rule) ro.switch_window = 0;
-  if (std::getenv("MF_X_SWITCH")) ro.switch_window = std::atoi(std::getenv("MF_X_SWITCH"));  // EXPERIMENT
   if (ro.switch_window >= (ro.window > 0 ? ro.window : model_->window)) ro.switch_window = 0;
   rec_->bind(*model_, ro);  // binds and resets; cannot fail for a loaded model and valid options
 }

@@ -289,6 +289,15 @@ bool Node<Cfg>::classify(const HandSample& s, double recv_wall, Reject* why, boo
 template <class Cfg>
 void Node<Cfg>::start_motion(std::int64_t now) noexcept {
   rec_.reset();
+  // The partner's start for the prediction: where the arm's hand is as the motion starts.
+  if (planning_) {
+    double q[J];
+    configuration_at(now, q);
+    typename Planner<Cfg>::JointVec qv = planner_.chain().rest_posture();
+    for (int j = 0; j < joints_; ++j) qv[j] = static_cast<T>(q[j]);
+    planner_.chain().forward(qv, frames_);
+    for (int c = 0; c < 3; ++c) partner_start_[c] = static_cast<double>(frames_[planner_.chain().hand_frame()].p[c]);
+  }
   hyst_.reset();
   motion_samples_ = 0;
   have_last_ = false;
@@ -410,7 +419,10 @@ void Node<Cfg>::request_plan(std::int64_t now) noexcept {
   }
   // The rest of the partner's motion, predicted from the motion observed so far: the plan
   // spans it (docs/node.md, "Plans").
-  const Status ps = predictor_.predict(rec_, PredictRequest{}, &prediction_);
+  PredictRequest pq;
+  pq.has_partner_start = true;
+  for (int c = 0; c < 3; ++c) pq.partner_start[c] = partner_start_[c];
+  const Status ps = predictor_.predict(rec_, pq, &prediction_);
   if (ps != Status::kOk) {
     last_plan_status_ = ps;
     ++c_.plan_failures;

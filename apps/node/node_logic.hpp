@@ -376,6 +376,8 @@ class Node {
   bool have_plan_ = false;
   std::int64_t plan_start_ns_ = 0;
   double cur_span_s_ = 0;  // time the published plan cur_q_ spans
+  double partner_start_[3] = {};  // the arm's hand (robot frame) when the motion started
+  FramePose<T> frames_[Cfg::kFrames];
   double cur_q_[NT][J] = {};
   Status last_plan_status_ = Status::kOk;
   // the job handed to the planner and its result. job_ is written by the loop thread while no

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <cstdlib>
 #include <limits>
 #include <memory>
 
@@ -169,6 +168,8 @@ std::vector<PredictionScore> loo(const TrainResult& res, const std::vector<Predi
         rq.shape = cands[c].shape;
         rq.duration_s = proto == 0 ? D : 0.0;
         rq.span = proto == 0 ? PredictSpan::kWhole : PredictSpan::kRemaining;
+        rq.has_partner_start = true;
+        for (int q = 0; q < 3; ++q) rq.partner_start[q] = rx(0, q);
         if (core.pred->predict(*core.rec, rq, out.get()) != Status::kOk) throw ModelError("internal: prediction failed in training");
         for (int t = 0; t < S; ++t)
           for (int q = 0; q < 3; ++q) p(t, q) = static_cast<double>(out->path[t][q]);
@@ -219,6 +220,8 @@ std::vector<double> reward_loo(const TrainResult& res, const std::vector<double>
       pq.exclude_demo = i;
       pq.duration_s = proto == 0 ? D : 0.0;
       pq.span = proto == 0 ? PredictSpan::kWhole : PredictSpan::kRemaining;
+      pq.has_partner_start = true;
+      for (int q = 0; q < 3; ++q) pq.partner_start[q] = rx(0, q);
       if (core.pred->predict(*core.rec, pq, out.get()) != Status::kOk) throw ModelError("internal: prediction failed in training");
       // The arm starts at the robot's start (protocol 1) or where the prediction puts it now (2).
       auto q = ch.rest_posture();
@@ -351,9 +354,6 @@ void train_prediction(TrainResult& res, const TrainOptions& opt, const Capacitie
       if (!known) c.push_back(p);
     }
     for (const auto& s : prediction_loo(res, caps, c)) {
-      if (std::getenv("MF_DEBUG_LOO"))
-        std::fprintf(stderr, "loo ridge %g temp %g shape %g: whole %.4f remaining %.4f\n", s.params.ridge, s.params.temp,
-                     s.params.shape, s.rms_whole, s.rms_remaining);
       seen.push_back(s);
       if (s.objective() < best.objective() * (1 - 1e-3)) best = s;  // a change must gain 0.1 %
     }

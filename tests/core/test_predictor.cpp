@@ -273,9 +273,9 @@ TEST_CASE("predictor span: whole motion over [0, D], the remaining motion from n
       CHECK(P.start_s == now);
       CHECK(P.end_s == D + 1.0);
       CHECK(P.span_s == Approx(std::max(D + 1.0 - now, std::max(2 * dt, 0.1 * P.motion_s))).epsilon(1e-12));
-      // The given duration, but never less than the motion observed so far.
-      const double tau = static_cast<double>(rig.rec->motion().steps_since_onset()) * dt;
-      CHECK(P.motion_s == Approx(std::max(D + 1.0 - P.onset_s, tau)).epsilon(1e-12));
+      // The given duration bounds every cluster's motion: it ends by then.
+      for (int k = 0; k < rig.model().num_clusters; ++k)
+        CHECK(P.cluster_motion_s[k] <= std::max(D + 1.0 - P.onset_s, dt) * (1 + 1e-12));
     }
   }
   CHECK(over > 0);  // some observations were past the predicted end: the short final move was tested
@@ -405,15 +405,16 @@ TEST_CASE("predictor: with a huge ridge the path is the responsibility-weighted 
             z += pi[static_cast<std::size_t>(k)];
           }
           for (int k = 0; k < nk; ++k) CHECK(P.responsibility[k] == Approx(pi[static_cast<std::size_t>(k)] / z).margin(1e-12));
-          // Each cluster at the phase of the output time in the given duration, its members' mean.
-          const double onset = P.onset_s, M = D - onset;
+          // Each cluster at the phase of the output time in its own motion duration, its
+          // members' mean.
+          const double onset = P.onset_s;
           double worst = 0;
           for (int t = 0; t < S; ++t) {
             const double time = P.start_s + P.span_s * t / (S - 1.0);
-            const double phi = std::min(1.0, time <= onset ? 0.0 : (time - onset) / M);
             Eigen::Vector3d want = Eigen::Vector3d::Zero();
             for (int d = 0; d < m.num_demos; ++d) {
               const auto k = static_cast<std::size_t>(m.demo_cluster[d]);
+              const double phi = std::min(1.0, time <= onset ? 0.0 : (time - onset) / P.cluster_motion_s[k]);
               if (d != exclude) want += pi[k] / z / n[k] * stored_partner(m, d, phi);
             }
             for (int c = 0; c < 3; ++c) worst = std::max(worst, std::fabs(P.path[t][c] - want[c]));
@@ -638,7 +639,7 @@ TEST_CASE("predictor: a tiny ridge still gives a finite prediction (double)", "[
 // (Z Z^T / n + s2 I) fail (s2 is below the float rounding of the rank-deficient Z Z^T / n), so
 // condition() returns -inf and, with shape weight 0, predict() forms 0 * -inf = NaN in the
 // logits: kNonFiniteInput instead of a prediction.
-TEST_CASE("predictor: a small ridge still gives a finite prediction (float)", "[predictor][ridge][!shouldfail]") {
+TEST_CASE("predictor: a small ridge still gives a finite prediction (float)", "[predictor][ridge]") {
   const auto r = small_ridge_predictions<mf::SbcFloat>({1e-6, 1e-9, 1e-30}, {0.0});
   INFO(r.good << " of " << r.calls << " finite, the first not: " << r.first_bad);
   CHECK(r.good == r.calls);
@@ -655,7 +656,7 @@ TEST_CASE("predictor: the trainer's ridges and somewhat smaller give a finite pr
 // about -|y - mu|^2 / 2e-12 and any shape weight > 0 gives it responsibility 0, however well the
 // motion flow and the observation match it.
 TEST_CASE("predictor: the shape likelihood does not rule out a matching cluster of one demo",
-          "[predictor][shape][!shouldfail]") {
+          "[predictor][shape]") {
   using Cfg = mf::SbcDouble;
   auto sp = planning<Cfg>(3);
   // Demos 1 and 2 (family 0) removed: cluster 0 keeps demo 0 only.

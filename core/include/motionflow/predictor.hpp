@@ -66,6 +66,10 @@ struct PredictRequest {
   double ridge = 0;       ///< > 0: overrides the model's trained ridge
   double temp = 0;        ///< > 0: overrides the model's trained responsibility temperature
   double shape = -1;      ///< >= 0: overrides the model's trained weight of the shape likelihood
+  /// The partner's position at the recognizer's origin (robot frame; on the controller the arm's
+  /// own hand when the motion started), conditioned on like the human's samples; optional.
+  bool has_partner_start = false;
+  double partner_start[3] = {0, 0, 0};
 };
 
 template <class Cfg>
@@ -85,6 +89,7 @@ struct Prediction {
   double end_s = 0;        ///< predicted end after the origin
   double progress = 0;     ///< observed fraction of the motion, responsibility-weighted
   T responsibility[K] = {};
+  double cluster_motion_s[K] = {};  ///< each cluster's motion duration M_k (0: a cluster without members)
   int conditioned = 0;     ///< observed samples every cluster conditioned on (P)
 };
 
@@ -107,20 +112,9 @@ class Predictor {
       const int k = static_cast<int>(m.demo_cluster[i]);
       members_[k][count_[k]++] = i;
     }
-    // Pooled within-cluster variance of the human paths (per coordinate, over every phase): the
-    // scale of the observation noise, the same for every cluster (a cluster of one demo has no
-    // spread of its own).
-    double v = 0;
-    for (int k = 0; k < m.num_clusters; ++k) {
-      used_[k] = members(k, -1);
-      if (used_[k] == 0) continue;
-      for (int j = 0; j < S; ++j) {
-        T mu[3], vk;
-        moments(k, static_cast<double>(j) / (S - 1), mu, &vk);
-        v += static_cast<double>(vk) * used_[k];
-      }
-    }
-    pooled_var_ = static_cast<T>(v / (static_cast<double>(S) * m.num_demos));
+    pooled(-1, &pooled_var_, &pooled_start_var_);
+    bound_var_ = pooled_var_;
+    bound_start_var_ = pooled_start_var_;
     return Status::kOk;
   }
 
@@ -130,13 +124,23 @@ class Predictor {
     if (m_ == nullptr) return finish(P, Status::kNotReady);
     const Model<Cfg>& m = *m_;
     if (rec.model() != m_ || rq.exclude_demo >= m.num_demos || !std::isfinite(rq.duration_s) ||
-        !std::isfinite(rq.ridge) || !std::isfinite(rq.temp) || !std::isfinite(rq.shape))
+        !std::isfinite(rq.ridge) || !std::isfinite(rq.temp) || !std::isfinite(rq.shape) ||
+        (rq.has_partner_start &&
+         !(std::isfinite(rq.partner_start[0]) && std::isfinite(rq.partner_start[1]) && std::isfinite(rq.partner_start[2]))))
       return finish(P, Status::kInvalidArgument);
     if (rec.empty()) return finish(P, Status::kEmptyObservation);
     const double dt = m.dt;
     const auto& mo = rec.motion();
     const int nk = m.num_clusters;
     ridge_ = rq.ridge > 0 ? static_cast<T>(rq.ridge) : m.predict_ridge;
+    if (rq.exclude_demo >= 0) {
+      pooled(rq.exclude_demo, &pooled_var_, &pooled_start_var_);  // leave-one-out: without the demo
+    } else {
+      pooled_var_ = bound_var_;
+      pooled_start_var_ = bound_start_var_;
+    }
+    have_start_ = rq.has_partner_start;
+    for (int c = 0; c < 3; ++c) start_[c] = static_cast<T>(rq.partner_start[c]);
     const T temp = rq.temp > 0 ? static_cast<T>(rq.temp) : m.predict_temp;
     const double shape = rq.shape >= 0 ? rq.shape : static_cast<double>(m.predict_shape);
     P.now_s = static_cast<double>(rec.grid_samples() - 1) * dt;
@@ -198,6 +202,7 @@ class Predictor {
         lk = condition(k, mk);
       }
       dur_[k] = mk;
+      P.cluster_motion_s[k] = mk;
       if (nobs_ > 0 && shape > 0 && std::isfinite(lk)) logit[k] = (flow[k] + static_cast<T>(shape * lk / nobs_)) / temp;
     }
     softmax(logit, nk, P.responsibility);
@@ -259,6 +264,32 @@ class Predictor {
     return s;
   }
 
+  // Pooled within-cluster variance (per coordinate) of the human paths over every phase, and of
+  // the partners' starts (the first point of each demo's robot path), without demo `exclude`:
+  // the noise scales, the same for every cluster (a cluster of one demo has no spread of its
+  // own). O(M T).
+  void pooled(int exclude, T* var, T* start_var) noexcept {
+    double v = 0, vr = 0;
+    int n = 0;
+    for (int k = 0; k < m_->num_clusters; ++k) {
+      used_[k] = members(k, exclude);
+      if (used_[k] == 0) continue;
+      n += used_[k];
+      for (int j = 0; j < S; ++j) {
+        T mu[3], vk;
+        moments(k, static_cast<double>(j) / (S - 1), mu, &vk);
+        v += static_cast<double>(vk) * used_[k];
+      }
+      T mu[3] = {T(0), T(0), T(0)};
+      for (int a = 0; a < used_[k]; ++a)
+        for (int c = 0; c < 3; ++c) mu[c] += start_of(list_[k][a])[c] / static_cast<T>(used_[k]);
+      for (int a = 0; a < used_[k]; ++a)
+        for (int c = 0; c < 3; ++c) vr += static_cast<double>(sqr(start_of(list_[k][a])[c] - mu[c])) / 3.0;
+    }
+    *var = n > 0 ? static_cast<T>(v / (static_cast<double>(S) * n)) : T(0);
+    *start_var = n > 0 ? static_cast<T>(vr / n) : T(0);
+  }
+
   // Members of cluster k without `exclude` into list_[k]; returns their number.
   int members(int k, int exclude) noexcept {
     int n = 0;
@@ -278,6 +309,7 @@ class Predictor {
     for (int c = 0; c < 3; ++c) x[c] = a[c] + f * (a[3 + c] - a[c]);
   }
   const T* human(int i) const noexcept { return m_->demo_human_motion + 3 * S * i; }
+  const T* start_of(int i) const noexcept { return m_->demo_robot + Model<Cfg>::kDemoRobotStride * i; }
   const T* robot(int i) const noexcept { return m_->demo_robot_motion + 3 * S * i; }
 
   double prior_duration(int k) const noexcept {
@@ -347,7 +379,7 @@ class Predictor {
   double condition(int k, double mk) noexcept {
     const int n = used_[k];
     for (int a = 0; a < n; ++a) coef_[k][a] = T(0);
-    if (nobs_ == 0) return 0.0;
+    if (nobs_ == 0 && !have_start_) return 0.0;
     for (int i = 0; i < packed_size(n); ++i) gram_[i] = T(0);
     for (int a = 0; a < n; ++a) rhs_[a] = T(0);
     T e2 = T(0);
@@ -365,9 +397,31 @@ class Predictor {
         rhs_[a] += z_[a][0] * y[0] + z_[a][1] * y[1] + z_[a][2] * y[2];
       }
     }
-    const T inv_n = T(1) / static_cast<T>(n);
-    const int dims = 3 * nobs_;
     const T s2 = ridge_ * pooled_var_ + T(1e-12);
+    // The partner's start: three more observed values, whitened to the human's noise (its own
+    // noise is ridge * the pooled within-cluster variance of the partners' starts).
+    double log_scale = 0;
+    if (have_start_) {
+      const T s2r = ridge_ * pooled_start_var_ + T(1e-12) * (T(1) + s2);
+      const T scale = std::sqrt(s2 / s2r);
+      log_scale = 3.0 * std::log(static_cast<double>(scale));
+      T mu[3] = {T(0), T(0), T(0)}, y[3];
+      for (int a = 0; a < n; ++a)
+        for (int c = 0; c < 3; ++c) mu[c] += start_of(list_[k][a])[c] / static_cast<T>(n);
+      for (int a = 0; a < n; ++a)
+        for (int c = 0; c < 3; ++c) z_[a][c] = (start_of(list_[k][a])[c] - mu[c]) * scale;
+      for (int c = 0; c < 3; ++c) {
+        y[c] = (start_[c] - mu[c]) * scale;
+        e2 += y[c] * y[c];
+      }
+      for (int a = 0; a < n; ++a) {
+        T* row = gram_ + packed_index(a, 0);
+        for (int b = 0; b <= a; ++b) row[b] += z_[a][0] * z_[b][0] + z_[a][1] * z_[b][1] + z_[a][2] * z_[b][2];
+        rhs_[a] += z_[a][0] * y[0] + z_[a][1] * y[1] + z_[a][2] * y[2];
+      }
+    }
+    const T inv_n = T(1) / static_cast<T>(n);
+    const int dims = 3 * nobs_ + (have_start_ ? 3 : 0);
     for (int i = 0; i < packed_size(n); ++i) gram_[i] *= inv_n;
     for (int a = 0; a < n; ++a) gram_[packed_index(a, a)] += s2;
     const T isn = T(1) / std::sqrt(static_cast<T>(n));
@@ -387,7 +441,7 @@ class Predictor {
     cbar *= inv_n;
     for (int a = 0; a < n; ++a) coef_[k][a] = (rhs_[a] - cbar) * isn;
     const double quad = e2 > bkb ? static_cast<double>((e2 - bkb) / s2) : 0.0;  // >= 0 but for rounding
-    return -0.5 * (quad + logdet + dims * 1.8378770664093453);  // log(2 pi)
+    return -0.5 * (quad + logdet + dims * 1.8378770664093453) + log_scale;  // log(2 pi); the start's whitening
   }
 
   // Cluster k's conditional partner position at phase phi.
@@ -419,7 +473,10 @@ class Predictor {
   T obs_y_[S][3] = {};
   int nobs_ = 0;
   T ridge_ = T(1);
-  T pooled_var_ = T(0);
+  T pooled_var_ = T(0), pooled_start_var_ = T(0);  // of this call
+  T bound_var_ = T(0), bound_start_var_ = T(0);    // over every demo (bind)
+  bool have_start_ = false;
+  T start_[3] = {};
 };
 
 }  // namespace mf
