@@ -14,6 +14,7 @@
 #include <stdexcept>
 
 #include "common/demos_csv.hpp"
+#include "common/text.hpp"
 #include "eval/iaal.hpp"
 #include "mip/mip.hpp"
 #include "motionflow/gp.hpp"
@@ -25,11 +26,6 @@ namespace mf::apps {
 
 namespace {
 
-std::string fmt(const char* f, double v) {
-  char b[128];
-  std::snprintf(b, sizeof b, f, v);
-  return b;
-}
 
 struct Stats {
   double mean = 0, stddev = 0, median = 0;
@@ -80,25 +76,6 @@ Eigen::Vector3d arc_midpoint(const Eigen::MatrixXd& p) {
       return ((1 - f) * p.row(i - 1) + f * p.row(i)).transpose();
     }
   return p.row(p.rows() - 1).transpose();
-}
-
-// The true remaining motion: the demo's robot trajectory at n times evenly spaced over
-// [now, duration] (seconds after its first sample; linear in time).
-Eigen::MatrixXd remaining_target(const Demo& d, double now, int n) {
-  Eigen::MatrixXd out(n, 3);
-  const double t0 = d.t.front(), dur = d.duration();
-  std::size_t j = 0;
-  for (int k = 0; k < n; ++k) {
-    const double tk = t0 + now + (dur - now) * k / (n - 1.0);
-    while (j + 1 < d.t.size() && d.t[j + 1] < tk) ++j;
-    if (j + 1 >= d.t.size()) {
-      out.row(k) = d.r.back().transpose();
-      continue;
-    }
-    const double f = std::min(1.0, std::max(0.0, (tk - d.t[j]) / (d.t[j + 1] - d.t[j])));
-    out.row(k) = ((1 - f) * d.r[j] + f * d.r[j + 1]).transpose();
-  }
-  return out;
 }
 
 // A path whose rows are evenly spaced over [start, start + span] at n times evenly spaced over
@@ -276,7 +253,7 @@ EvalSummary run_eval(const EvalOptions& opt) {
       const Prefix px = prefix_of(d, r);
       const std::uint64_t seed = seed_for(opt.seed, i, r);
       const double now = px.t.back() - px.t.front();
-      const Eigen::MatrixXd rest = remaining_target(d, now, NT);
+      const Eigen::MatrixXd rest = robot_target(d, NT, now);  // the true remaining motion
       for (const auto* list : {&variants, &ablations})
         for (const IaalVariant& v : *list) {
           const bool main = list == &variants;

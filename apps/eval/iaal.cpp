@@ -123,12 +123,12 @@ void Iaal::reset(const IaalVariant& v) {
   rec_->bind(*model_, ro);  // binds and resets; cannot fail for a loaded model and valid options
 }
 
-Eigen::MatrixXd robot_target(const Demo& d, int n) {
+Eigen::MatrixXd robot_target(const Demo& d, int n, double from) {
   Eigen::MatrixXd out(n, 3);
   const double t0 = d.t.front(), dur = d.duration();
   std::size_t j = 0;
   for (int k = 0; k < n; ++k) {
-    const double tk = t0 + dur * k / (n - 1.0);
+    const double tk = t0 + from + (dur - from) * k / (n - 1.0);
     while (j + 1 < d.t.size() && d.t[j + 1] < tk) ++j;
     if (j + 1 >= d.t.size()) {
       out.row(k) = d.r.back().transpose();

@@ -99,8 +99,9 @@ class Iaal {
   Eigen::Vector3d t_ = Eigen::Vector3d::Zero();
 };
 
-/// A demo's robot trajectory at n phases k / (n - 1) of its duration (linear in time).
-Eigen::MatrixXd robot_target(const Demo& d, int n);
+/// A demo's robot trajectory at n times evenly spaced over [from, duration] (seconds after its
+/// first sample; from = 0: the n phases k / (n - 1) of its duration), linear in time.
+Eigen::MatrixXd robot_target(const Demo& d, int n, double from = 0.0);
 double path_rms(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b);
 
 }  // namespace mf::apps

@@ -1,4 +1,5 @@
 #include "train/planning_train.hpp"
+#include "common/text.hpp"
 
 #include <Eigen/Cholesky>
 #include <Eigen/Dense>
@@ -20,11 +21,6 @@ namespace {
 constexpr int kDeskJ = 32, kDeskF = 64;
 using DeskChain = mf::Chain<double, kDeskJ, kDeskF>;
 
-std::string fmt(const char* f, double v) {
-  char b[96];
-  std::snprintf(b, sizeof b, f, v);
-  return b;
-}
 
 void pack_chain(const RobotDescription& r, std::vector<std::uint32_t>& types, std::vector<double>& data) {
   types.clear();

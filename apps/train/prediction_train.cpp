@@ -1,4 +1,5 @@
 #include "train/prediction_train.hpp"
+#include "common/text.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -17,11 +18,6 @@ namespace mf::apps {
 
 namespace {
 
-std::string fmt(const char* f, double v) {
-  char b[96];
-  std::snprintf(b, sizeof b, f, v);
-  return b;
-}
 
 // Position at time tq of a path whose rows are evenly spaced over [t0, t0 + span] (held outside).
 Eigen::RowVector3d at_time(const Eigen::MatrixXd& path, double t0, double span, double tq) {

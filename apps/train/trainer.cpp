@@ -1,4 +1,5 @@
 #include "train/trainer.hpp"
+#include "common/text.hpp"
 
 #include <Eigen/Cholesky>
 #include <algorithm>
@@ -17,11 +18,6 @@ namespace mf::apps {
 
 namespace {
 
-std::string fmt(const char* f, double v) {
-  char b[64];
-  std::snprintf(b, sizeof b, f, v);
-  return b;
-}
 
 void say(const TrainOptions& o, const std::string& s) {
   if (o.log) o.log(s);
