@@ -377,6 +377,11 @@ std::vector<unsigned char> serialize_model(const TrainedModel& m, const Capaciti
     for (int i = 0; i < M; ++i) {
       wr.scalar(i < nd ? m.demo_onset[static_cast<std::size_t>(i)] : 0.0);
       wr.scalar(i < nd ? m.demo_motion_duration[static_cast<std::size_t>(i)] : 1.0);
+      const double whole = i < nd && static_cast<std::size_t>(i) < m.demo_duration.size()
+                               ? m.demo_duration[static_cast<std::size_t>(i)]
+                               : (i < nd ? m.demo_onset[static_cast<std::size_t>(i)] + m.demo_motion_duration[static_cast<std::size_t>(i)]
+                                         : 1.0);
+      wr.scalar(whole);
     }
     wr.end();
   }

@@ -115,6 +115,7 @@ struct TrainedModel {
   std::vector<Eigen::MatrixXd> demo_human_motion;  ///< T x 3 each (data frame, normalised phase)
   std::vector<Eigen::MatrixXd> demo_robot_motion;  ///< T x 3 each (robot frame, same phases)
   std::vector<double> demo_onset, demo_motion_duration;  ///< s
+  std::vector<double> demo_duration;  ///< s, each demo's recording (first to last sample); empty: onset + motion
   double predict_ridge = 1.0, predict_temp = 1.0, predict_shape = 0.0;
   int motion_pause = 0;  ///< grid samples; 0: a pause never starts a new motion
   int switch_window = 0;  ///< grid samples of the change-of-intention rule; 0 off

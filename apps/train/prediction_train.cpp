@@ -266,6 +266,7 @@ void train_prediction(TrainResult& res, const TrainOptions& opt, const Capacitie
   m.demo_robot_motion.clear();
   m.demo_onset.clear();
   m.demo_motion_duration.clear();
+  m.demo_duration.clear();
   int longest_pause = 0;
   for (const PreparedDemo& d : res.demos) {
     const Eigen::Index n = d.hv.rows();
@@ -291,6 +292,7 @@ void train_prediction(TrainResult& res, const TrainOptions& opt, const Capacitie
     const double onset = static_cast<double>(on) * dt;
     m.demo_onset.push_back(onset);
     m.demo_motion_duration.push_back(std::max(dt, static_cast<double>(end - on) * dt));
+    m.demo_duration.push_back(std::max(d.duration, onset));
     m.demo_human_motion.push_back(normalised_path(d.hx.middleRows(on, end - on + 1), S));
     m.demo_robot_motion.push_back(normalised_path(to_robot_frame(m, d.rx).middleRows(on, end - on + 1), S));
   }

@@ -354,7 +354,7 @@ TEST_CASE("predictor before the onset: the onset is predicted later than now fro
         const int k = static_cast<int>(m.demo_cluster[i]);
         int members = 0;
         for (int j = 0; j < m.num_demos; ++j) members += static_cast<int>(m.demo_cluster[j]) == k;
-        const double o = m.demo_timing[2 * i];
+        const double o = m.demo_timing[3 * i];
         if (o > P.now_s) {
           ws += P.responsibility[k] / members;
           os += P.responsibility[k] / members * o;
@@ -582,7 +582,7 @@ TEST_CASE("predictor: the recognizer's onset is the trainer's rule and its track
     CHECK(mo.onset_index() == static_cast<std::uint64_t>(sp.onset[i]));
     CHECK(mo.onsets() == 1);
     CHECK(mo.steps_since_onset() == tr.t.size() - 1 - static_cast<std::size_t>(sp.onset[i]));
-    CHECK(rig.model().demo_timing[2 * i] == Approx(sp.onset[i] * rig.model().dt));
+    CHECK(rig.model().demo_timing[3 * i] == Approx(sp.onset[i] * rig.model().dt));
     double x[3];
     mo.at(0.0, x);
     for (int c = 0; c < 3; ++c) CHECK(x[c] == Approx(tr.p[static_cast<std::size_t>(sp.onset[i])][c]).margin(1e-12));

@@ -418,7 +418,7 @@ TEST_CASE("node: periodic replanning while running - plan message", "[node][plan
   // Each plan spans the predicted rest of the motion: positive, at most the longest training
   // motion's span; the last one is the node's plan_duration_s().
   double longest = 0;
-  for (int i = 0; i < m.num_demos; ++i) longest = std::max(longest, static_cast<double>(m.demo_timing[2 * i + 1]));
+  for (int i = 0; i < m.num_demos; ++i) longest = std::max(longest, static_cast<double>(m.demo_timing[3 * i + 1]));
   CHECK(r.node->plan_duration_s() == Approx(plans.back().dt * (Cfg::kSteps - 1)));
   for (std::size_t i = 0; i < plans.size(); ++i) {
     const RecPlan& p = plans[i];

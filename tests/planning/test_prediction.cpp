@@ -204,14 +204,14 @@ TEST_CASE("fixture predictor: a demo left out is never used (its bytes changed: 
   };
   change(ma->demo_robot_motion, 3 * NT * i, 3 * NT, 0.2);
   change(ma->demo_human_motion, 3 * NT * i, 3 * NT, -0.1);
-  change(ma->demo_timing, 2 * i, 2, 0.7);
+  change(ma->demo_timing, 3 * i, 3, 0.7);
   std::uint32_t zero = 0;
   std::memcpy(b.data() + mf::format::kOffCrc, &zero, 4);
   const std::uint32_t crc = mf::format::crc32(b.data(), b.size);
   std::memcpy(b.data() + mf::format::kOffCrc, &crc, 4);
   auto mb = std::make_unique<mf::Model<Cfg>>();
   REQUIRE(mf::load_model<Cfg>(b.data(), b.size, mb.get()) == mf::Status::kOk);
-  REQUIRE(mb->demo_timing[2 * i] == Approx(ma->demo_timing[2 * i] + 0.7));
+  REQUIRE(mb->demo_timing[3 * i] == Approx(ma->demo_timing[3 * i] + 0.7));
 
   auto ra = std::make_unique<mf::Recognizer<Cfg>>(), rb = std::make_unique<mf::Recognizer<Cfg>>();
   auto pa = std::make_unique<mf::Predictor<Cfg>>(), pb = std::make_unique<mf::Predictor<Cfg>>();

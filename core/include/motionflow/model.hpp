@@ -43,6 +43,7 @@ struct Model {
   static constexpr int F = Cfg::kFeatures;
   static constexpr int NF = Cfg::kFrames;
   static constexpr int kDemoRobotStride = 3 * Steps + 6;
+  static constexpr int kDemoTimingStride = 3;
 
   bool valid = false;
   std::uint64_t id = 0;
@@ -90,7 +91,7 @@ struct Model {
   // Partner prediction (with planning; predictor.hpp).
   const T* demo_human_motion = nullptr;  ///< M x 3 Steps, data frame, from each demo's onset
   const T* demo_robot_motion = nullptr;  ///< M x 3 Steps, robot frame, same phases
-  const T* demo_timing = nullptr;        ///< M x 2: onset (s), motion duration (s)
+  const T* demo_timing = nullptr;        ///< M x kDemoTimingStride: onset, motion duration, recording duration (s)
   T predict_ridge = T(0), predict_temp = T(0), predict_shape = T(0);
   int motion_pause = 0;  ///< grid samples (recognition; 0 = a pause never starts a new motion)
   int switch_window = 0;  ///< grid samples of the change-of-intention rule (recognizer.hpp); 0 off
@@ -180,7 +181,7 @@ Status load_model(const void* bytes, std::size_t size, Model<Cfg>* out, LoadDiag
       {SectionId::kJointNames, 1, static_cast<std::uint64_t>(Cfg::kJoints) * kLabelBytes, true},
       {SectionId::kDemoHumanMotion, sb, static_cast<std::uint64_t>(M) * 3 * S, true},
       {SectionId::kDemoRobotMotion, sb, static_cast<std::uint64_t>(M) * 3 * S, true},
-      {SectionId::kDemoTiming, sb, static_cast<std::uint64_t>(M) * 2, true},
+      {SectionId::kDemoTiming, sb, static_cast<std::uint64_t>(M) * Model<Cfg>::kDemoTimingStride, true},
   };
   auto ref = [&](SectionId id) -> const detail::SectionRef& { return sec[static_cast<int>(id)]; };
   if (!ref(SectionId::kCounts).present)
@@ -352,7 +353,7 @@ Status load_model(const void* bytes, std::size_t size, Model<Cfg>* out, LoadDiag
     if (!(params[kPredictShape] >= 0.0)) return detail::fail(diag, Status::kModelBadParameter, ps, kPredictShape);
     const T* timing = sptr(SectionId::kDemoTiming);
     for (int i = 0; i < nd; ++i)
-      if (!(timing[2 * i] >= T(0)) || !(timing[2 * i + 1] > T(0)))
+      if (!(timing[3 * i] >= T(0)) || !(timing[3 * i + 1] > T(0)) || !(timing[3 * i + 2] >= timing[3 * i]))
         return detail::fail(diag, Status::kModelBadParameter, static_cast<std::uint32_t>(SectionId::kDemoTiming), i);
     const T* covl = sptr(SectionId::kGrpCovFactor);
     for (int i = 0; i < S; ++i)

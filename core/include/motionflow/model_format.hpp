@@ -63,7 +63,7 @@ enum class SectionId : std::uint32_t {
   // Partner prediction (planning group; predictor.hpp), each demo from its human onset to its end:
   kDemoHumanMotion = 19, ///< S[M * 3 T]               human path at T normalised phases (data frame)
   kDemoRobotMotion = 20, ///< S[M * 3 T]               robot path at the same phases (robot frame)
-  kDemoTiming = 21,      ///< S[M * 2]                 onset (s after the demo's first sample), motion duration (s)
+  kDemoTiming = 21,      ///< S[M * 3]                 onset (s after the demo's first sample), motion duration (s), recording duration (s)
 };
 constexpr int kSectionIdMax = 21;
 

@@ -19,10 +19,12 @@
 //        R_k(phi) = sum_i gamma_i R_i(phi),  gamma_i = 1 / n_k + (c_i - mean c) / sqrt(n_k),
 //      an affine combination of the members' partner paths (the gammas sum to one), and the log
 //      marginal likelihood L_k of y.
-//   3. Duration: M maximises L_k + a log-normal prior fitted to the members' M_i over kDurations
-//      log-spaced candidates in [M_min / 2, 2 M_max] (at most the given duration minus o, when
-//      PredictRequest::duration_s tells it); the prior median before two samples are observed.
-//      M below tau is a motion already over: its end is held.
+//   3. Duration: M maximises L_k + a log-normal prior over kDurations log-spaced candidates in
+//      [M_min / 2, 2 M_max] (at most the given duration minus o, when PredictRequest::duration_s
+//      tells it); the prior median before two samples are observed. The prior: the members' log
+//      M_i, or, with the duration D told, log (D - o) + the members' log (M_i / (D_i - o_i)) (the
+//      share of a recording after its onset that is motion). M below tau is a motion already
+//      over: its end is held.
 //   4. Mixture: pi_k = softmax((-d_k^2 + shape L_k / P) / temp) (temp, shape trained; uniform
 //      before the first windowed sample); clusters below 1e-6 of the largest pi are dropped. The
 //      path is sum_k pi_k R_k at each output time, each cluster at its own phase min(1, (t - o) /
@@ -166,7 +168,7 @@ class Predictor {
       double ws = 0, os = 0;
       for (int k = 0; k < nk; ++k)
         for (int a = 0; a < used_[k]; ++a) {
-          const double o = static_cast<double>(m.demo_timing[2 * list_[k][a]]);
+          const double o = static_cast<double>(m.demo_timing[Model<Cfg>::kDemoTimingStride * list_[k][a]]);
           if (o > P.now_s) {
             ws += static_cast<double>(P.responsibility[k]) / used_[k];
             os += static_cast<double>(P.responsibility[k]) / used_[k] * o;
@@ -195,9 +197,11 @@ class Predictor {
       const double cap = rq.duration_s > 0 ? (rq.duration_s - P.onset_s > dt ? rq.duration_s - P.onset_s : dt) : 1e300;
       double mk, lk;
       if (nobs_ >= 2) {
-        mk = estimate_duration(k, cap, &lk);  // with its conditioning
+        mk = estimate_duration(k, cap, rq.duration_s > 0 ? cap : 0.0, &lk);  // with its conditioning
       } else {
-        mk = prior_duration(k);
+        double ml, sl;
+        duration_prior(k, rq.duration_s > 0 ? cap : 0.0, &ml, &sl);
+        mk = std::exp(ml);
         mk = mk < cap ? mk : cap;
         lk = condition(k, mk);
       }
@@ -312,10 +316,25 @@ class Predictor {
   const T* start_of(int i) const noexcept { return m_->demo_robot + Model<Cfg>::kDemoRobotStride * i; }
   const T* robot(int i) const noexcept { return m_->demo_robot_motion + 3 * S * i; }
 
-  double prior_duration(int k) const noexcept {
-    double s = 0;
-    for (int a = 0; a < used_[k]; ++a) s += std::log(static_cast<double>(m_->demo_timing[2 * list_[k][a] + 1]));
-    return std::exp(s / used_[k]);
+  // Log-normal prior of cluster k's motion duration: mean and sd of log M. Without the
+  // recording's duration, the members' log M_i; with it (remaining = that duration minus the
+  // onset), log remaining + the members' log (M_i / (D_i - o_i)): which share of what follows the
+  // onset is motion. The sd is at least kMinLogSd.
+  static constexpr double kMinLogSd = 0.05;
+  void duration_prior(int k, double remaining, double* mean, double* sd) const noexcept {
+    const int n = used_[k];
+    double s = 0, s2 = 0;
+    for (int a = 0; a < n; ++a) {
+      const T* tm = m_->demo_timing + Model<Cfg>::kDemoTimingStride * list_[k][a];
+      const double after = static_cast<double>(tm[2] - tm[0]);
+      const double v = remaining > 0 ? std::log(static_cast<double>(tm[1]) / (after > static_cast<double>(tm[1]) ? after : static_cast<double>(tm[1])))
+                                     : std::log(static_cast<double>(tm[1]));
+      s += v;
+      s2 += v * v;
+    }
+    const double mu = s / n, var = s2 / n - mu * mu;
+    *mean = mu + (remaining > 0 ? std::log(remaining) : 0.0);
+    *sd = n > 1 && var > kMinLogSd * kMinLogSd ? std::sqrt(var) : kMinLogSd;
   }
 
   // Members' mean and per-coordinate variance of the human path at phase phi.
@@ -339,19 +358,15 @@ class Predictor {
   // The best of kDurations candidates: log marginal likelihood of the observed samples under the
   // cluster's Gaussian at that duration (condition()) + a log-normal prior fitted to the members'
   // motion durations. Leaves coef_[k] and *score (its log marginal likelihood) of the best.
-  double estimate_duration(int k, double cap, double* score) noexcept {
-    double lo = 1e300, hi = 0, ml = 0, ml2 = 0;
+  double estimate_duration(int k, double cap, double remaining, double* score) noexcept {
+    double lo = 1e300, hi = 0, ml, sl;
     const int n = used_[k];
     for (int a = 0; a < n; ++a) {
-      const double mi = static_cast<double>(m_->demo_timing[2 * list_[k][a] + 1]);
+      const double mi = static_cast<double>(m_->demo_timing[Model<Cfg>::kDemoTimingStride * list_[k][a] + 1]);
       lo = mi < lo ? mi : lo;
       hi = mi > hi ? mi : hi;
-      ml += std::log(mi);
-      ml2 += std::log(mi) * std::log(mi);
     }
-    ml /= n;
-    double sl = n > 1 ? std::sqrt((ml2 / n - ml * ml) > 0 ? (ml2 / n - ml * ml) : 0.0) : 0.0;
-    sl = sl > 0.1 ? sl : 0.1;
+    duration_prior(k, remaining, &ml, &sl);
     const double dt = m_->dt;
     lo = 0.5 * lo > dt ? 0.5 * lo : dt;
     hi = 2 * hi < cap ? 2 * hi : cap;
