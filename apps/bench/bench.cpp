@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "common/demos_csv.hpp"
+#include "common/obstacle_on_path.hpp"
 #include "motionflow/planner.hpp"
 #include "motionflow/port/model_file.hpp"
 #include "motionflow/predictor.hpp"
@@ -152,9 +153,7 @@ int run(const std::string& model_path, const mf::apps::DemoSet& demos, int pushe
     planner->plan(rq, plan.get());
     CALLGRIND_TOGGLE_COLLECT;
     CALLGRIND_DUMP_STATS_AT("replan");
-    rq.num_obstacles = 1;
-    for (int c = 0; c < 3; ++c) rq.obstacles[0].center[c] = plan->ee[Cfg::kSteps / 2][c];
-    rq.obstacles[0].radius = static_cast<T>(0.05);
+    mf::apps::obstacle_on_path(*plan, rq, static_cast<T>(0.05));
     CALLGRIND_TOGGLE_COLLECT;
     planner->plan(rq, plan.get());
     CALLGRIND_TOGGLE_COLLECT;
@@ -184,24 +183,23 @@ int run(const std::string& model_path, const mf::apps::DemoSet& demos, int pushe
   }
   for (int with_obstacle = 0; with_obstacle < 2; ++with_obstacle) {
     std::vector<double> ps_ns;
-    int rounds_max = 0;
+    int rounds_max = 0, not_ok = 0;
     for (int k = 0; k < plans; ++k) {
       auto rq = request(static_cast<std::size_t>(k));
       if (with_obstacle) {
         planner->plan(rq, plan.get());
-        rq.num_obstacles = 1;
-        for (int c = 0; c < 3; ++c) rq.obstacles[0].center[c] = plan->ee[Cfg::kSteps / 2][c];
-        rq.obstacles[0].radius = static_cast<T>(0.05);
+        mf::apps::obstacle_on_path(*plan, rq, static_cast<T>(0.05));
       }
       const auto a = Clock::now();
-      planner->plan(rq, plan.get());
+      if (planner->plan(rq, plan.get()) != mf::Status::kOk) ++not_ok;
       ps_ns.push_back(std::chrono::duration<double, std::nano>(Clock::now() - a).count());
       rounds_max = std::max(rounds_max, plan->rounds);
     }
     const Stats s = stats(ps_ns);
-    std::printf("replan %s (%d runs): median %.2f ms, p99 %.2f ms, worst %.2f ms, mean %.2f ms%s\n",
-                with_obstacle ? "with a sphere on the path" : "without obstacles", plans, s.median * 1e-6, s.p99 * 1e-6,
-                s.max * 1e-6, s.mean * 1e-6, with_obstacle ? (" (up to " + std::to_string(rounds_max) + " rounds)").c_str() : "");
+    std::printf("replan %s (%d runs, %d not kOk): median %.2f ms, p99 %.2f ms, worst %.2f ms, mean %.2f ms%s\n",
+                with_obstacle ? "with a sphere on the path" : "without obstacles", plans, not_ok, s.median * 1e-6,
+                s.p99 * 1e-6, s.max * 1e-6, s.mean * 1e-6,
+                with_obstacle ? (" (up to " + std::to_string(rounds_max) + " rounds)").c_str() : "");
   }
   return 0;
 }

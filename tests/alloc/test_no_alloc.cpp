@@ -4,7 +4,6 @@
 
 #include <catch2/catch.hpp>
 
-#include <cmath>
 #include <memory>
 
 #include "motionflow/model.hpp"
@@ -71,6 +70,7 @@ TEMPLATE_TEST_CASE("recognizer push, descriptor and demo weights allocate nothin
 #include <iterator>
 
 #include "motionflow/planner.hpp"
+#include "common/obstacle_on_path.hpp"
 #include "motionflow/predictor.hpp"
 
 TEST_CASE("a full replan (recognize, final pose, GRP sampling, reward, obstacles) allocates nothing", "[alloc]") {
@@ -104,22 +104,7 @@ TEST_CASE("a full replan (recognize, final pose, GRP sampling, reward, obstacles
   const auto rest = planner->chain().rest_posture();
   for (int j = 0; j < Cfg::kJoints; ++j) rq.q_now[j] = rest[j];
   st[4] = planner->plan(rq, plan.get());
-  // A sphere on the plan where it is farthest from both its pinned ends (the start q_now and the
-  // predicted end: a sphere over either cannot be cleared), at most 5 cm and 40 % of that distance.
-  int t_obs = 0;
-  double d_obs = 0.0;
-  for (int t = 0; t < Cfg::kSteps; ++t) {
-    double d0 = 0.0, d1 = 0.0;
-    for (int c = 0; c < 3; ++c) {
-      d0 += (plan->ee[t][c] - plan->ee[0][c]) * (plan->ee[t][c] - plan->ee[0][c]);
-      d1 += (plan->ee[t][c] - plan->ee[Cfg::kSteps - 1][c]) * (plan->ee[t][c] - plan->ee[Cfg::kSteps - 1][c]);
-    }
-    const double d = std::sqrt(d0 < d1 ? d0 : d1);
-    if (d > d_obs) d_obs = d, t_obs = t;
-  }
-  rq.num_obstacles = 1;
-  for (int c = 0; c < 3; ++c) rq.obstacles[0].center[c] = plan->ee[t_obs][c];
-  rq.obstacles[0].radius = d_obs * 0.4 < 0.05 ? d_obs * 0.4 : 0.05;
+  const double d_obs = mf::apps::obstacle_on_path(*plan, rq, 0.05);  // away from the pinned ends
   st[5] = planner->plan(rq, plan.get());
   const mf::test::AllocStats s = mf::test::alloc_guard_end();
   for (mf::Status x : st) CHECK(x == mf::Status::kOk);

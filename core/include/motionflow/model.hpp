@@ -348,7 +348,8 @@ Status load_model(const void* bytes, std::size_t size, Model<Cfg>* out, LoadDiag
     for (int j = 0; j < Cfg::kJoints; ++j)
       if (jn[j * kLabelBytes + kLabelBytes - 1] != '\0')
         return detail::fail(diag, Status::kModelBadParameter, static_cast<std::uint32_t>(SectionId::kJointNames), j);
-    for (int f : {kPredictRidge, kPredictTemp})
+    const int positive_prediction[] = {kPredictRidge, kPredictTemp};
+    for (int f : positive_prediction)
       if (!(params[f] > 0.0)) return detail::fail(diag, Status::kModelBadParameter, ps, f);
     if (!(params[kPredictShape] >= 0.0)) return detail::fail(diag, Status::kModelBadParameter, ps, kPredictShape);
     const T* timing = sptr(SectionId::kDemoTiming);
