@@ -21,6 +21,8 @@
 #   MF_SKIP_HOOKS=1     do not run toolchains/tests.d/*.sh
 #   MF_CLEAN=1          delete each target's build directory before configuring it
 #   MF_SKIP_SETUP=1     do not run toolchains/setup.sh
+#   MF_CCACHE=0         compile without the cache (default: ccache in MF_CCACHE_DIR,
+#                       ~/.cache/motionflow-ccache; build directories made before keep their launcher)
 set -uo pipefail
 
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -70,6 +72,11 @@ print_summary() {
   [ -n "$MCU_SIZE" ] && echo "Cortex-M7 image mf_mcu_demo.elf: $MCU_SIZE"
   cpu_since 0
   echo "wall: setup ${T_SETUP} s, total $((SECONDS - T_START)) s; cpu (user+sys): ${DCPU} s; logs in build-logs/"
+  if [ -n "${CMAKE_CXX_COMPILER_LAUNCHER:-}" ]; then
+    echo "compilation cache $CCACHE_DIR: $(ccache --print-stats 2>/dev/null | awk -F'\t' '
+      $1 == "direct_cache_hit" || $1 == "preprocessed_cache_hit" { h += $2 }
+      $1 == "cache_miss" { m = $2 } END { printf "%d hits, %d misses", h, m }')"
+  fi
   echo "$TOTAL_PASS passed, $TOTAL_FAIL failed"
 }
 
@@ -196,6 +203,18 @@ export MF_BUILD_DIR="$ROOT/${DIR[ci]}"        # native Release build, also passe
 export MF_ASAN_BUILD_DIR="$ROOT/${DIR[asan]}"
 export MF_JOBS=2
 export CMAKE_BUILD_PARALLEL_LEVEL=2
+
+# Compilation cache, outside the checkout (a fresh clone reuses what an earlier run compiled):
+# every stage's first configure takes ccache as its compiler launcher (CMake reads these
+# variables when a build directory is created). Paths are relative to the checkout, so a clone
+# at another path hits too. MF_CCACHE=0 builds without it.
+if [ "${MF_CCACHE:-1}" = 1 ] && command -v ccache >/dev/null; then
+  export CCACHE_DIR="${MF_CCACHE_DIR:-${XDG_CACHE_HOME:-$HOME/.cache}/motionflow-ccache}"
+  export CCACHE_BASEDIR="$ROOT" CCACHE_NOHASHDIR=1 CCACHE_MAXSIZE="${CCACHE_MAXSIZE:-4G}"
+  export CMAKE_C_COMPILER_LAUNCHER=ccache CMAKE_CXX_COMPILER_LAUNCHER=ccache
+  mkdir -p "$CCACHE_DIR"
+  ccache --zero-stats >/dev/null
+fi
 
 for t in "${TARGETS[@]}"; do
   if [ -z "${DIR[$t]+x}" ]; then

@@ -8,7 +8,7 @@ PKGS=(
   g++-aarch64-linux-gnu g++-arm-linux-gnueabihf
   gcc-arm-none-eabi libstdc++-arm-none-eabi-newlib libnewlib-arm-none-eabi
   qemu-user
-  clang libclang-rt-14-dev valgrind gnuplot-nox
+  clang libclang-rt-14-dev valgrind gnuplot-nox ccache
 )
 PKGS_NORECOMMENDS=(qemu-system-arm)
 missing=()
