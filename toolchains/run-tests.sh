@@ -208,12 +208,16 @@ export CMAKE_BUILD_PARALLEL_LEVEL=2
 # every stage's first configure takes ccache as its compiler launcher (CMake reads these
 # variables when a build directory is created). Paths are relative to the checkout, so a clone
 # at another path hits too. MF_CCACHE=0 builds without it.
-if [ "${MF_CCACHE:-1}" = 1 ] && command -v ccache >/dev/null; then
-  export CCACHE_DIR="${MF_CCACHE_DIR:-${XDG_CACHE_HOME:-$HOME/.cache}/motionflow-ccache}"
+# Without ccache or a writable cache directory the stages compile without it.
+MF_CCACHE_DIR="${MF_CCACHE_DIR:-${XDG_CACHE_HOME:-${HOME:-/tmp}/.cache}/motionflow-ccache}"
+if [ "${MF_CCACHE:-1}" = 1 ] && command -v ccache >/dev/null && mkdir -p "$MF_CCACHE_DIR" 2>/dev/null &&
+  [ -w "$MF_CCACHE_DIR" ]; then
+  export CCACHE_DIR="$MF_CCACHE_DIR"
   export CCACHE_BASEDIR="$ROOT" CCACHE_NOHASHDIR=1 CCACHE_MAXSIZE="${CCACHE_MAXSIZE:-4G}"
   export CMAKE_C_COMPILER_LAUNCHER=ccache CMAKE_CXX_COMPILER_LAUNCHER=ccache
-  mkdir -p "$CCACHE_DIR"
   ccache --zero-stats >/dev/null
+else
+  echo "run-tests: compiling without a cache (MF_CCACHE=${MF_CCACHE:-1}, $MF_CCACHE_DIR)"
 fi
 
 for t in "${TARGETS[@]}"; do

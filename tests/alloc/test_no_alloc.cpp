@@ -69,8 +69,8 @@ TEMPLATE_TEST_CASE("recognizer push, descriptor and demo weights allocate nothin
 #include <fstream>
 #include <iterator>
 
-#include "motionflow/planner.hpp"
 #include "common/obstacle_on_path.hpp"
+#include "motionflow/planner.hpp"
 #include "motionflow/predictor.hpp"
 
 TEST_CASE("a full replan (recognize, final pose, GRP sampling, reward, obstacles) allocates nothing", "[alloc]") {
