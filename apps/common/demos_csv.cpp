@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "atomic_file.hpp"
+#include "text.hpp"
 
 namespace mf::apps {
 namespace {
@@ -225,6 +226,14 @@ void write_demos_csv(const std::string& path, const std::vector<Demo>& demos) {
   const std::string text = format_demos_csv(demos);
   const std::string err = write_file_atomic(path, text.data(), text.size());
   if (!err.empty()) throw DataError(err);
+}
+
+void check_resample_span(const std::string& path, const Demo& d, double t0, double t1, double dt) {
+  const double n = (t1 - t0) / dt;
+  if (!(n <= kMaxResampledSamples))
+    throw DataError(path + ": demo '" + d.id + "' spans " + fmt("%.6g", t1 - t0) + " s: " + fmt("%.3g", n) +
+                    " samples at " + fmt("%g", 1.0 / dt) + " Hz, more than " + fmt("%.0f", kMaxResampledSamples) +
+                    " (a stamp far off?)");
 }
 
 }  // namespace mf::apps

@@ -53,4 +53,11 @@ DemoSet parse_demos_csv(const std::string& text, const std::string& path, const 
 void write_demos_csv(const std::string& path, const std::vector<Demo>& demos);
 std::string format_demos_csv(const std::vector<Demo>& demos);
 
+/// Most grid samples one demo may be resampled to (28 h at 10 Hz): one stamp far off (t = 1e300)
+/// would otherwise make resampling run and grow without bound.
+constexpr double kMaxResampledSamples = 1e6;
+/// Throws DataError naming the file and demo when d resampled at step dt over [t0, t1] would
+/// exceed kMaxResampledSamples.
+void check_resample_span(const std::string& path, const Demo& d, double t0, double t1, double dt);
+
 }  // namespace mf::apps

@@ -75,6 +75,7 @@ void run(const Args& a) {
     const double t0 = t.front() - a.rest, t1 = t.back() + a.rest;
     std::vector<double> times;
     if (a.rate > 0) {
+      check_resample_span(in.path, d, t0, t1, 1.0 / a.rate);
       for (long k = 0; t0 + static_cast<double>(k) / a.rate <= t1 + 1e-9; ++k) times.push_back(t0 + static_cast<double>(k) / a.rate);
     } else {
       if (a.rest > 0) times.push_back(t0);

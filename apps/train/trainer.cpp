@@ -186,6 +186,7 @@ std::vector<PreparedDemo> prepare_demos(const DemoSet& set, double rate, int min
     p.label = d.label;
     p.t0 = d.t.front();
     p.duration = d.duration();
+    check_resample_span(set.path, d, d.t.front(), d.t.back(), dt);
     p.hx = resample(d.t, d.h, dt);
     if (!d.r.empty()) p.rx = resample(d.t, d.r, dt);
     if (p.hx.rows() < min_samples)

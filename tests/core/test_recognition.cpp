@@ -369,3 +369,16 @@ TEST_CASE("rest gate: samples at rest leave the window as it is, streaming equal
   CHECK(entered.size() < tr.t.size() - 15);
   CHECK(entered.front() >= 9);
 }
+
+TEST_CASE("grid resampler: a far-off stamp saturates the pending count instead of an out-of-range cast",
+          "[recognition][resampler]") {
+  mf::GridResampler<double, 3> rs;
+  rs.reset(0.1);
+  const double x[3] = {0.0, 0.0, 0.0};
+  rs.push(0.0, x, [](const double*) {});
+  CHECK(rs.pending(0.25) == 2);
+  CHECK(rs.pending(-1.0) == 0);
+  constexpr std::uint64_t kMax = std::numeric_limits<std::uint64_t>::max();
+  for (double t : {1e18, 1e19, 1e300, std::numeric_limits<double>::max()}) CHECK(rs.pending(t) == kMax);
+  CHECK(rs.pending(1e17) == static_cast<std::uint64_t>(1e18));  // below 2^63: exact
+}

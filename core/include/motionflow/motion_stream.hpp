@@ -21,6 +21,8 @@ class GridResampler {
  public:
   /// Tolerance (fraction of dt) under which a sample time counts as lying on a grid time.
   static constexpr double kGridTolerance = 1e-6;
+  /// pending() returns UINT64_MAX from this grid index on (2^63: every value below converts exactly).
+  static constexpr double kSaturate = 9223372036854775808.0;
 
   void reset(double dt) noexcept {
     dt_ = dt;
@@ -37,6 +39,7 @@ class GridResampler {
     if (!have_) return 1;
     const double k = std::floor((t - t0_) / dt_ + kGridTolerance);
     if (!(k >= static_cast<double>(next_))) return 0;
+    if (!(k < kSaturate)) return ~std::uint64_t(0);  // far beyond any capacity (no out-of-range cast)
     return static_cast<std::uint64_t>(k) - next_ + 1;
   }
 
