@@ -207,8 +207,7 @@ export CMAKE_BUILD_PARALLEL_LEVEL=2
 # Compilation cache, outside the checkout (a fresh clone reuses what an earlier run compiled):
 # every stage's first configure takes ccache as its compiler launcher (CMake reads these
 # variables when a build directory is created). Paths are relative to the checkout, so a clone
-# at another path hits too. MF_CCACHE=0 builds without it.
-# Without ccache or a writable cache directory the stages compile without it.
+# at another path hits too. MF_CCACHE=0, no ccache or no writable cache directory: no cache.
 MF_CCACHE_DIR="${MF_CCACHE_DIR:-${XDG_CACHE_HOME:-${HOME:-/tmp}/.cache}/motionflow-ccache}"
 if [ "${MF_CCACHE:-1}" = 1 ] && command -v ccache >/dev/null && mkdir -p "$MF_CCACHE_DIR" 2>/dev/null &&
   [ -w "$MF_CCACHE_DIR" ]; then
