@@ -1,11 +1,9 @@
-cmake_minimum_required(VERSION 3.20)
+cmake_minimum_required(VERSION 3.21...3.25)
 project(motionflow VERSION 0.1.0 DESCRIPTION "Nonparametric motion flow model for human-robot cooperation" LANGUAGES C CXX)
 
-set(CMAKE_CXX_STANDARD 17)
-set(CMAKE_CXX_STANDARD_REQUIRED ON)
-set(CMAKE_CXX_EXTENSIONS OFF)
-if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
-  set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
+# Only as the top-level project: a default build type (a parent project keeps its own).
+if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type (default Release)" FORCE)
 endif()
 
 # Bare-metal targets (Cortex-M7) build the core and the MCU image only.
@@ -15,14 +13,30 @@ else()
   set(MF_BARE_METAL OFF)
 endif()
 
-option(MF_WERROR "Treat warnings as errors in core/" OFF)
+# Tests, tools, DDS, install rules and the header check default to ON only when motionflow is the
+# top-level project: a consumer using add_subdirectory(motionflow) gets motionflow::core and
+# motionflow::port alone (and what it turns on).
+option(MF_WERROR "Treat warnings as errors (every target linking motionflow_build_options)" OFF)
 option(MF_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
-option(MF_BUILD_TESTS "Build the Catch2 test suite" ON)
-option(MF_BUILD_APPS "Build the desktop tools and the node" ON)
-option(MF_BUILD_DDS "Build the Cyclone DDS transport and the node" ON)
+option(MF_BUILD_TESTS "Build the Catch2 test suite" ${PROJECT_IS_TOP_LEVEL})
+option(MF_BUILD_APPS "Build the desktop tools and the node" ${PROJECT_IS_TOP_LEVEL})
+option(MF_BUILD_DDS "Build the Cyclone DDS transport (motionflow::dds) and the node" ${PROJECT_IS_TOP_LEVEL})
 option(MF_BUILD_FUZZ "Build libFuzzer targets (clang only)" OFF)
+option(MF_HEADER_CHECK "Compile every core header on its own, -fno-exceptions -fno-rtti, every preset (core/header_check)" ${PROJECT_IS_TOP_LEVEL})
+option(MF_INSTALL "Generate the install rules and the package config" ${PROJECT_IS_TOP_LEVEL})
 
-set(MF_WARNINGS -Wall -Wextra -Wpedantic -Wconversion -Wdouble-promotion -Wshadow)
+# motionflow_build_options: what every motionflow target is compiled with, linked PRIVATE
+# (installed targets: PRIVATE $<BUILD_INTERFACE:motionflow_build_options>; it is not installed or
+# exported). C++17 without extensions, our warnings on C++ sources (C sources, e.g. the
+# idlc-generated ones, compile as they come), -Werror with MF_WERROR. Nothing here reaches a
+# consumer: motionflow::core states cxx_std_17 as its own usage requirement.
+set(CMAKE_CXX_EXTENSIONS OFF)  # this project's targets only (a variable: a parent is not affected)
+set(MF_WARNINGS -Wall -Wextra -Wpedantic -Wconversion -Wdouble-promotion -Wshadow)  # for target_compile_options; prefer the target
+add_library(motionflow_build_options INTERFACE)
+target_compile_features(motionflow_build_options INTERFACE cxx_std_17)
+target_compile_options(motionflow_build_options INTERFACE
+  "$<$<COMPILE_LANGUAGE:CXX>:${MF_WARNINGS}>"
+  "$<$<AND:$<BOOL:${MF_WERROR}>,$<COMPILE_LANGUAGE:CXX>>:-Werror>")
 
 if(MF_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
@@ -30,6 +44,7 @@ if(MF_SANITIZE)
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+include(GNUInstallDirs)
 
 add_subdirectory(core)
 
@@ -40,9 +55,11 @@ if(MF_BARE_METAL)
 endif()
 
 add_subdirectory(port)
-# apps/ always builds its libraries (CSV, trainer, MIP: used by the tests on every target);
-# MF_BUILD_APPS adds the executables and their CLI.
-add_subdirectory(apps)
+# apps/ builds its libraries (CSV, trainer, MIP: used by the tests on every target) when anything
+# here needs them; MF_BUILD_APPS adds the executables and their CLI.
+if(MF_BUILD_APPS OR MF_BUILD_TESTS OR MF_BUILD_FUZZ)
+  add_subdirectory(apps)
+endif()
 if(MF_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
@@ -50,13 +67,17 @@ elseif(MF_BUILD_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()
 
-# ---- install / package config -------------------------------------------------------------
-include(GNUInstallDirs)
+# ---- install / package config (MF_INSTALL) ---------------------------------------------------
+# motionflow::core and motionflow::port (port/os: model files at boot, clocks), their headers
+# under include/motionflow/, and motionflowConfig.cmake (finds Eigen3 for the consumer).
+if(NOT MF_INSTALL)
+  return()
+endif()
 include(CMakePackageConfigHelpers)
-install(TARGETS motionflow_core EXPORT motionflowTargets
+install(TARGETS motionflow_core motionflow_port EXPORT motionflowTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(DIRECTORY core/include/motionflow DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY core/include/motionflow port/os/include/motionflow DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT motionflowTargets NAMESPACE motionflow:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/motionflow)
 configure_package_config_file(cmake/motionflowConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/motionflowConfig.cmake

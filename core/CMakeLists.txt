@@ -6,13 +6,16 @@ set_target_properties(motionflow_core PROPERTIES OUTPUT_NAME motionflow_core EXP
 target_include_directories(motionflow_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(motionflow_core PUBLIC Eigen3::Eigen)
+target_link_libraries(motionflow_core PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:motionflow_build_options>)
 target_compile_features(motionflow_core PUBLIC cxx_std_17)
 # Eigen must never allocate behind our back in the core; fixed-size types only.
 target_compile_definitions(motionflow_core PUBLIC EIGEN_MPL2_ONLY)
-target_compile_options(motionflow_core PRIVATE ${MF_WARNINGS} -fno-exceptions -fno-rtti)
-if(MF_WERROR)
-  target_compile_options(motionflow_core PRIVATE -Werror)
-endif()
+# The core's own sources without exceptions and RTTI; its header templates are checked the same
+# way for every preset by header_check/ (a consumer may build with or without them).
+target_compile_options(motionflow_core PRIVATE -fno-exceptions -fno-rtti)
 # The random number generator gives the same bits on every platform: no FMA contraction there.
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/rng.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+
+if(MF_HEADER_CHECK)
+  add_subdirectory(header_check)
+endif()

@@ -2,4 +2,4 @@
 add_library(motionflow_mip STATIC mip.cpp)
 target_include_directories(motionflow_mip PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(motionflow_mip PUBLIC motionflow_apps_common Eigen3::Eigen)
-target_compile_options(motionflow_mip PRIVATE ${MF_WARNINGS})
+target_link_libraries(motionflow_mip PRIVATE motionflow_build_options)

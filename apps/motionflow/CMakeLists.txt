@@ -12,4 +12,4 @@ configure_file(${CMAKE_CURRENT_BINARY_DIR}/gen/commands_decl.inc.tmp ${CMAKE_CUR
 add_executable(motionflow main.cpp)
 target_include_directories(motionflow PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/gen)
 target_link_libraries(motionflow PRIVATE motionflow_apps_common CLI11::CLI11 ${MF_CMD_LIBS})
-target_compile_options(motionflow PRIVATE ${MF_WARNINGS})
+target_link_libraries(motionflow PRIVATE motionflow_build_options)

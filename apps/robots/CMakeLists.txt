@@ -13,4 +13,4 @@ add_custom_command(OUTPUT ${MF_ROBOTS_HDR}
 add_library(motionflow_robots STATIC robots.cpp ${MF_ROBOTS_HDR})
 target_include_directories(motionflow_robots PUBLIC ${PROJECT_SOURCE_DIR}/apps PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/gen)
 target_link_libraries(motionflow_robots PUBLIC motionflow_train PRIVATE urdfdom::urdfdom_model)
-target_compile_options(motionflow_robots PRIVATE ${MF_WARNINGS})
+target_link_libraries(motionflow_robots PRIVATE motionflow_build_options)

@@ -10,7 +10,7 @@ endif()
 add_executable(test_e2e test_e2e.cpp)
 target_link_libraries(test_e2e PRIVATE mf_test_main motionflow::dds motionflow::port motionflow_apps_common)
 target_include_directories(test_e2e PRIVATE ${PROJECT_SOURCE_DIR}/apps ${PROJECT_SOURCE_DIR}/tests)
-target_compile_options(test_e2e PRIVATE ${MF_WARNINGS})
+target_link_libraries(test_e2e PRIVATE motionflow_build_options)
 target_compile_definitions(test_e2e PRIVATE
   MF_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   MF_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}"

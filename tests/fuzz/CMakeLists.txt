@@ -21,7 +21,8 @@ set(MF_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=unde
 function(mf_add_fuzzer name)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE ${ARGN})
-  target_compile_options(${name} PRIVATE ${MF_WARNINGS} ${MF_FUZZ_FLAGS})
+  target_link_libraries(${name} PRIVATE motionflow_build_options)
+  target_compile_options(${name} PRIVATE ${MF_FUZZ_FLAGS})
   target_link_options(${name} PRIVATE ${MF_FUZZ_FLAGS})
 endfunction()
 

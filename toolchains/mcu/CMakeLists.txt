@@ -42,10 +42,7 @@ mf_mcu_image(mf_mcu_demo mcu_main.cpp)
 add_dependencies(mf_mcu_demo mf_mcu_data)
 target_include_directories(mf_mcu_demo PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/gen ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(mf_mcu_demo PRIVATE motionflow::core)
-target_compile_options(mf_mcu_demo PRIVATE ${MF_WARNINGS})
-if(MF_WERROR)
-  target_compile_options(mf_mcu_demo PRIVATE -Werror)
-endif()
+target_link_libraries(mf_mcu_demo PRIVATE motionflow_build_options)
 
 mf_mcu_image(mf_mcu_exit_status_check exit_status_check.c)
 
