@@ -8,7 +8,7 @@ endif()
 add_library(motionflow_apps_common STATIC common/demos_csv.cpp common/atomic_file.cpp)
 target_include_directories(motionflow_apps_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(motionflow_apps_common PUBLIC motionflow::core Eigen3::Eigen)
-target_compile_options(motionflow_apps_common PRIVATE ${MF_WARNINGS})
+target_link_libraries(motionflow_apps_common PRIVATE motionflow_build_options)
 
 # Subcommand libraries (mf_cmd_<name>) and other app parts; `motionflow` itself comes last so
 # that it sees every mf_cmd_* target.

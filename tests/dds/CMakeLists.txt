@@ -11,14 +11,14 @@ set(MF_DDS_TEST_ENV "CYCLONEDDS_URI=file://${MF_DDS_LOOPBACK_XML}")
 # The other process of the wire tests.
 add_executable(mf_dds_test_peer peer.cpp)
 target_link_libraries(mf_dds_test_peer PRIVATE motionflow::dds)
-target_compile_options(mf_dds_test_peer PRIVATE ${MF_WARNINGS})
+target_link_libraries(mf_dds_test_peer PRIVATE motionflow_build_options)
 
 # Like mf_add_test, plus the loopback environment and a time limit per test case.
 function(mf_add_dds_test name)
   cmake_parse_arguments(A "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${A_SOURCES})
   target_link_libraries(${name} PRIVATE mf_test_main motionflow::dds ${A_LIBS})
-  target_compile_options(${name} PRIVATE ${MF_WARNINGS})
+  target_link_libraries(${name} PRIVATE motionflow_build_options)
   target_compile_definitions(${name} PRIVATE MF_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     MF_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}")
   catch_discover_tests(${name} TEST_PREFIX "${name}:" DISCOVERY_TIMEOUT 120
