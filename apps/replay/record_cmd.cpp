@@ -165,7 +165,7 @@ void run(const RecordArgs& a) {
           ++n_invalid;
           continue;
         }
-        const std::uint32_t K = m.probabilities._length;
+        const std::uint32_t K = m.probabilities_._length;
         if (!intention_header) {
           std::fprintf(fi,
                        "recv_time,stamp,sequence,sample_count,most_likely,label,confidence,goal_valid,goal_x,goal_y,"
@@ -174,19 +174,19 @@ void run(const RecordArgs& a) {
           std::fputc('\n', fi);
           intention_header = true;
         }
-        if (!warned_id && !info.id.empty() && info.id != m.model_id) {
+        if (!warned_id && !info.id.empty() && info.id != m.model_id_) {
           std::fprintf(stderr, "motionflow record: warning: intentions come from model %s, --model is %s\n",
-                       m.model_id, info.id.c_str());
+                       m.model_id_, info.id.c_str());
           warned_id = true;
         }
         const char* label = "";
-        if (m.most_likely >= 0 && static_cast<std::size_t>(m.most_likely) < info.labels.size())
-          label = info.labels[static_cast<std::size_t>(m.most_likely)].c_str();
-        mfd::format_time(m.header.stamp, st, sizeof st);
-        std::fprintf(fi, "%.6f,%s,%u,%u,%d,%s,%.6f,%d,%.6f,%.6f,%.6f,%s", recv, st, m.sequence_number,
-                     m.sample_count, m.most_likely, label, m.confidence, m.goal_valid ? 1 : 0, m.goal.x, m.goal.y,
-                     m.goal.z, m.model_id);
-        for (std::uint32_t k = 0; k < K; ++k) std::fprintf(fi, ",%.6g", m.probabilities._buffer[k]);
+        if (m.most_likely_ >= 0 && static_cast<std::size_t>(m.most_likely_) < info.labels.size())
+          label = info.labels[static_cast<std::size_t>(m.most_likely_)].c_str();
+        mfd::format_time(m.header_.stamp_, st, sizeof st);
+        std::fprintf(fi, "%.6f,%s,%u,%u,%d,%s,%.6f,%d,%.6f,%.6f,%.6f,%s", recv, st, m.sequence_number_,
+                     m.sample_count_, m.most_likely_, label, m.confidence_, m.goal_valid_ ? 1 : 0, m.goal_.x_, m.goal_.y_,
+                     m.goal_.z_, m.model_id_);
+        for (std::uint32_t k = 0; k < K; ++k) std::fprintf(fi, ",%.6g", m.probabilities_._buffer[k]);
         std::fputc('\n', fi);
         ++n_int;
       }
@@ -202,21 +202,21 @@ void run(const RecordArgs& a) {
           ++n_invalid;
           continue;
         }
-        const std::uint32_t J = m.joint_names._length;
+        const std::uint32_t J = m.joint_names_._length;
         if (!plan_header) {
           std::fprintf(fp, "recv_time,stamp,plan,point,time_from_start");
           for (std::uint32_t j = 0; j < J; ++j) std::fprintf(fp, ",q%u", j);
           std::fputc('\n', fp);
           std::fprintf(fp, "# joints:");
-          for (std::uint32_t j = 0; j < J; ++j) std::fprintf(fp, " %s", m.joint_names._buffer[j]);
-          std::fprintf(fp, "; frame_id: %s\n", m.header.frame_id);
+          for (std::uint32_t j = 0; j < J; ++j) std::fprintf(fp, " %s", m.joint_names_._buffer[j]);
+          std::fprintf(fp, "; frame_id: %s\n", m.header_.frame_id_);
           plan_header = true;
         }
-        mfd::format_time(m.header.stamp, st, sizeof st);
-        for (std::uint32_t k = 0; k < m.points._length; ++k) {
-          const mfd::msg::JointTrajectoryPoint& pt = m.points._buffer[k];
-          std::fprintf(fp, "%.6f,%s,%zu,%u,%.6f", recv, st, n_plan, k, mfd::to_seconds(pt.time_from_start));
-          for (std::uint32_t j = 0; j < pt.positions._length; ++j) std::fprintf(fp, ",%.9g", pt.positions._buffer[j]);
+        mfd::format_time(m.header_.stamp_, st, sizeof st);
+        for (std::uint32_t k = 0; k < m.points_._length; ++k) {
+          const mfd::msg::JointTrajectoryPoint& pt = m.points_._buffer[k];
+          std::fprintf(fp, "%.6f,%s,%zu,%u,%.6f", recv, st, n_plan, k, mfd::to_seconds(pt.time_from_start_));
+          for (std::uint32_t j = 0; j < pt.positions_._length; ++j) std::fprintf(fp, ",%.9g", pt.positions_._buffer[j]);
           std::fputc('\n', fp);
         }
         ++n_plan;
@@ -233,18 +233,18 @@ void run(const RecordArgs& a) {
           ++n_invalid;
           continue;
         }
-        mfd::format_time(m.header.stamp, st, sizeof st);
+        mfd::format_time(m.header_.stamp_, st, sizeof st);
         std::fprintf(fs, "%.6f,%s,%u,%s,%s,%llu,%llu,%llu,%llu,%llu,%llu,%u,%.1f,%.1f,%.1f,%.1f,%.1f,%.1f,%.1f,%.1f,",
-                     recv, st, static_cast<unsigned>(m.state), mfd::to_string(static_cast<mfd::NodeState>(m.state)),
-                     m.model_id, static_cast<unsigned long long>(m.samples_received),
-                     static_cast<unsigned long long>(m.rejected_samples),
-                     static_cast<unsigned long long>(m.dropped_samples),
-                     static_cast<unsigned long long>(m.deadline_misses),
-                     static_cast<unsigned long long>(m.intentions_published),
-                     static_cast<unsigned long long>(m.plans_published), m.stats_window, m.last_recognise_us,
-                     m.median_recognise_us, m.p99_recognise_us, m.max_recognise_us, m.last_plan_us, m.median_plan_us,
-                     m.p99_plan_us, m.max_plan_us);
-        csv_string(fs, m.message);
+                     recv, st, static_cast<unsigned>(m.state_), mfd::to_string(static_cast<mfd::NodeState>(m.state_)),
+                     m.model_id_, static_cast<unsigned long long>(m.samples_received_),
+                     static_cast<unsigned long long>(m.rejected_samples_),
+                     static_cast<unsigned long long>(m.dropped_samples_),
+                     static_cast<unsigned long long>(m.deadline_misses_),
+                     static_cast<unsigned long long>(m.intentions_published_),
+                     static_cast<unsigned long long>(m.plans_published_), m.stats_window_, m.last_recognise_us_,
+                     m.median_recognise_us_, m.p99_recognise_us_, m.max_recognise_us_, m.last_plan_us_, m.median_plan_us_,
+                     m.p99_plan_us_, m.max_plan_us_);
+        csv_string(fs, m.message_);
         std::fputc('\n', fs);
         ++n_status;
       }

@@ -211,16 +211,16 @@ void run(const ReplayArgs& a) {
       if (const mfd::Result r = buf.fill(stamp, h.x(), h.y(), h.z(), a.frame_id.c_str()); !r.ok())
         fail(std::string("sample: ") + r.message());
       mfd::msg::PointStamped m = buf.msg();
-      if (it.kind == Kind::nan) m.point.y = std::numeric_limits<double>::quiet_NaN();
-      if (it.kind == Kind::malformed) m.header.stamp.nanosec = 1500000000u;  // not a valid ROS 2 time
+      if (it.kind == Kind::nan) m.point_.y_ = std::numeric_limits<double>::quiet_NaN();
+      if (it.kind == Kind::malformed) m.header_.stamp_.nanosec_ = 1500000000u;  // not a valid ROS 2 time
       if (!w.write(m).ok()) ++write_errors;
       if (it.kind == Kind::good) last_good = stamp;
       ++sent[static_cast<int>(it.kind)];
       if (log) {
         char st[48];
-        mfd::format_time(m.header.stamp, st, sizeof st);
+        mfd::format_time(m.header_.stamp_, st, sizeof st);
         std::fprintf(log, "%d,%s,%s,%s,%d,%s,%.9g,%.9g,%.9g\n", pass, kind_name(it.kind), dm.id.c_str(),
-                     dm.label.c_str(), it.sample, st, m.point.x, m.point.y, m.point.z);
+                     dm.label.c_str(), it.sample, st, m.point_.x_, m.point_.y_, m.point_.z_);
       }
     }
     if (!a.loop) break;

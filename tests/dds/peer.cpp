@@ -58,7 +58,7 @@ int echo(const mfd::Participant& p, const std::string& type, std::int64_t timeou
     if (mfd::Result r = in.wait(timeout_ns); !r) return fail("echo wait", r);
     if (mfd::Result r = in.take(); !r) return fail("echo take", r);
     for (std::size_t i = 0; i < in.count(); ++i) {
-      if (in[i].header.stamp.sec == -1) {
+      if (in[i].header_.stamp_.sec_ == -1) {
         (void)out.wait_for_acks(5 * kSecond);
         say("done");
         return 0;
@@ -149,33 +149,33 @@ int publish_bad_plans(const mfd::Participant& p, const char* topic) {
   char frame[] = "base";
   mfd::msg::JointTrajectoryPoint pt{};
   mfd::msg::JointTrajectory m{};
-  m.header.frame_id = frame;
+  m.header_.frame_id_ = frame;
   // 1: 300 joints with 100-character names, one point with 300 positions.
-  m.header.stamp.sec = 1;
-  m.joint_names = {300, 300, names, false};
-  pt.positions = {300, 300, vals, false};
-  m.points = {1, 1, &pt, false};
+  m.header_.stamp_.sec_ = 1;
+  m.joint_names_ = {300, 300, names, false};
+  pt.positions_ = {300, 300, vals, false};
+  m.points_ = {1, 1, &pt, false};
   if (mfd::Result r = w.write(m); !r) return fail("write 1", r);
   // 2: 3 short-named joints, a point with 2 positions.
   static char n3[] = "j";
   static char* names3[3] = {n3, n3, n3};
-  m.header.stamp.sec = 2;
-  m.joint_names = {3, 3, names3, false};
-  pt.positions = {2, 2, vals, false};
+  m.header_.stamp_.sec_ = 2;
+  m.joint_names_ = {3, 3, names3, false};
+  pt.positions_ = {2, 2, vals, false};
   if (mfd::Result r = w.write(m); !r) return fail("write 2", r);
   // 3: NaN position.
   static double nan_vals[3] = {0.0, std::nan(""), 1.0};
-  m.header.stamp.sec = 3;
-  pt.positions = {3, 3, nan_vals, false};
+  m.header_.stamp_.sec_ = 3;
+  pt.positions_ = {3, 3, nan_vals, false};
   if (mfd::Result r = w.write(m); !r) return fail("write 3", r);
   // 4: nanosec out of range in the header.
-  m.header.stamp.sec = 4;
-  m.header.stamp.nanosec = 2000000000u;
-  pt.positions = {3, 3, vals, false};
+  m.header_.stamp_.sec_ = 4;
+  m.header_.stamp_.nanosec_ = 2000000000u;
+  pt.positions_ = {3, 3, vals, false};
   if (mfd::Result r = w.write(m); !r) return fail("write 4", r);
   // 99: a good one.
-  m.header.stamp.sec = 99;
-  m.header.stamp.nanosec = 0;
+  m.header_.stamp_.sec_ = 99;
+  m.header_.stamp_.nanosec_ = 0;
   if (mfd::Result r = w.write(m); !r) return fail("write 99", r);
   if (mfd::Result r = w.wait_for_acks(10 * kSecond); !r) return fail("publish-bad-plans acks", r);
   say("done");

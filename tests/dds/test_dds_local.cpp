@@ -116,39 +116,39 @@ TEST_CASE("topic names follow the ROS 2 rt/ convention", "[dds][topics]") {
 TEST_CASE("ROS 2 time conversion", "[dds][convert]") {
   mfd::msg::Time t{};
   REQUIRE(mfd::to_ros_time(1.5, t));
-  CHECK(t.sec == 1);
-  CHECK(t.nanosec == 500000000u);
+  CHECK(t.sec_ == 1);
+  CHECK(t.nanosec_ == 500000000u);
   REQUIRE(mfd::to_ros_time(-0.25, t));
-  CHECK(t.sec == -1);
-  CHECK(t.nanosec == 750000000u);
+  CHECK(t.sec_ == -1);
+  CHECK(t.nanosec_ == 750000000u);
   REQUIRE(mfd::to_ros_time(0.9999999999, t));  // rounds up to the next second
-  CHECK(t.sec == 1);
-  CHECK(t.nanosec == 0u);
+  CHECK(t.sec_ == 1);
+  CHECK(t.nanosec_ == 0u);
   CHECK(mfd::to_seconds(t) == 1.0);
   CHECK(mfd::to_ros_time(std::nan(""), t).code() == Errc::bad_parameter);
   CHECK(mfd::to_ros_time(3e9, t).code() == Errc::bad_parameter);
   CHECK(mfd::to_ros_time(std::numeric_limits<double>::infinity(), t).code() == Errc::bad_parameter);
   mfd::msg::Duration d{};
   REQUIRE(mfd::to_ros_duration(2.000000001, d));
-  CHECK(d.sec == 2);
-  CHECK(d.nanosec == 1u);
+  CHECK(d.sec_ == 2);
+  CHECK(d.nanosec_ == 1u);
 }
 
 TEST_CASE("PointStamped converter", "[dds][convert]") {
   mfd::PointStampedBuffer b;
   REQUIRE(b.fill(3.25, 1.0, 2.0, 3.0, "world"));
-  CHECK(b.msg().header.stamp.sec == 3);
-  CHECK(b.msg().header.stamp.nanosec == 250000000u);
-  CHECK(std::string(b.msg().header.frame_id) == "world");
-  CHECK(b.msg().point.z == 3.0);
+  CHECK(b.msg().header_.stamp_.sec_ == 3);
+  CHECK(b.msg().header_.stamp_.nanosec_ == 250000000u);
+  CHECK(std::string(b.msg().header_.frame_id_) == "world");
+  CHECK(b.msg().point_.z_ == 3.0);
   REQUIRE(b.fill(0, 0, 0, 0, nullptr));  // null frame = ""
-  CHECK(std::string(b.msg().header.frame_id).empty());
+  CHECK(std::string(b.msg().header_.frame_id_).empty());
   const std::string f64(64, 'f'), f65(65, 'f');
   REQUIRE(b.fill(1, 0, 0, 0, f64.c_str()));
   const mfd::Result r = b.fill(2, 0, 0, 0, f65.c_str());
   CHECK(r.code() == Errc::capacity_exceeded);
   CHECK(contains(r.message(), "frame_id"));
-  CHECK(b.msg().header.stamp.sec == 1);  // unchanged by the refused fill
+  CHECK(b.msg().header_.stamp_.sec_ == 1);  // unchanged by the refused fill
   CHECK(b.fill(1, std::nan(""), 0, 0, "w").code() == Errc::bad_parameter);
 
   mfd::HandSample s;
@@ -174,20 +174,20 @@ TEST_CASE("JointTrajectory converter: layout, strides, and capacity errors", "[d
   v.dt_s = 0.25;
   REQUIRE(b->fill(7.0, "base", v));
   const JointTrajectory& m = b->msg();
-  REQUIRE(m.joint_names._length == 3);
-  CHECK(std::string(m.joint_names._buffer[2]) == "j2");
-  CHECK_FALSE(m.joint_names._release);
-  REQUIRE(m.points._length == 4);
-  CHECK_FALSE(m.points._release);
+  REQUIRE(m.joint_names_._length == 3);
+  CHECK(std::string(m.joint_names_._buffer[2]) == "j2");
+  CHECK_FALSE(m.joint_names_._release);
+  REQUIRE(m.points_._length == 4);
+  CHECK_FALSE(m.points_._release);
   for (std::uint32_t p = 0; p < 4; ++p) {
-    REQUIRE(m.points._buffer[p].positions._length == 3);
-    CHECK_FALSE(m.points._buffer[p].positions._release);
-    for (std::uint32_t j = 0; j < 3; ++j) CHECK(m.points._buffer[p].positions._buffer[j] == 10.0 * p + j);
-    CHECK(m.points._buffer[p].velocities._length == 0);
-    CHECK(m.points._buffer[p].effort._length == 0);
+    REQUIRE(m.points_._buffer[p].positions_._length == 3);
+    CHECK_FALSE(m.points_._buffer[p].positions_._release);
+    for (std::uint32_t j = 0; j < 3; ++j) CHECK(m.points_._buffer[p].positions_._buffer[j] == 10.0 * p + j);
+    CHECK(m.points_._buffer[p].velocities_._length == 0);
+    CHECK(m.points_._buffer[p].effort_._length == 0);
   }
-  CHECK(m.points._buffer[3].time_from_start.sec == 1);
-  CHECK(m.points._buffer[3].time_from_start.nanosec == 250000000u);
+  CHECK(m.points_._buffer[3].time_from_start_.sec_ == 1);
+  CHECK(m.points_._buffer[3].time_from_start_.nanosec_ == 250000000u);
   CHECK(mfd::validate(m));
 
   // Bounds: each violation is a clear capacity error and leaves the message as it was.
@@ -239,9 +239,9 @@ TEST_CASE("JointTrajectory converter: layout, strides, and capacity errors", "[d
   CHECK(b->fill(8.0, "base", too).code() == Errc::bad_parameter);
 
   // Nothing above changed the message.
-  CHECK(b->msg().header.stamp.sec == 7);
-  CHECK(b->msg().points._length == 4);
-  CHECK(b->msg().points._buffer[3].positions._buffer[2] == 32.0);
+  CHECK(b->msg().header_.stamp_.sec_ == 7);
+  CHECK(b->msg().points_._length == 4);
+  CHECK(b->msg().points_._buffer[3].positions_._buffer[2] == 32.0);
 
   // Exactly at capacity is fine.
   std::vector<double> full(mfd::kMaxJoints * mfd::kMaxPoints, 1.0);
@@ -253,7 +253,7 @@ TEST_CASE("JointTrajectory converter: layout, strides, and capacity errors", "[d
   cap.velocities = full.data();
   cap.accelerations = full.data();
   REQUIRE(b->fill(9.0, "base", cap));
-  CHECK(b->msg().points._length == 256u);
+  CHECK(b->msg().points_._length == 256u);
   CHECK(mfd::validate(b->msg()));
 }
 
@@ -277,9 +277,9 @@ TEST_CASE("Intention and NodeStatus converters: bounds and truncation", "[dds][c
   iv.model_id = "m1";
   iv.confidence = probs[4];
   REQUIRE(ib.fill(iv));
-  CHECK(ib.msg().probabilities._length == 5);
-  CHECK_FALSE(ib.msg().probabilities._release);
-  CHECK(ib.msg().most_likely == 4);
+  CHECK(ib.msg().probabilities_._length == 5);
+  CHECK_FALSE(ib.msg().probabilities_._release);
+  CHECK(ib.msg().most_likely_ == 4);
   CHECK(mfd::validate(ib.msg()));
 
   mfd::NodeStatusBuffer sb;
@@ -288,7 +288,7 @@ TEST_CASE("Intention and NodeStatus converters: bounds and truncation", "[dds][c
   const std::string longmsg(300, 'e');
   sv.message = longmsg.c_str();
   REQUIRE(sb.fill(sv));
-  const std::string got = sb.msg().message;
+  const std::string got = sb.msg().message_;
   CHECK(got.size() == static_cast<std::size_t>(mfd::kMaxMessageLength));
   CHECK(got.substr(got.size() - 3) == "...");
   sv.state = static_cast<mfd::NodeState>(9);
@@ -303,60 +303,60 @@ TEST_CASE("Intention and NodeStatus converters: bounds and truncation", "[dds][c
 TEST_CASE("validate() rejects bad received messages without crashing", "[dds][validate]") {
   char frame[] = "w";
   PointStamped ps{};
-  ps.header.frame_id = frame;
-  ps.point.x = std::nan("");
+  ps.header_.frame_id_ = frame;
+  ps.point_.x_ = std::nan("");
   CHECK(mfd::validate(ps).code() == Errc::bad_sample);
-  ps.point.x = 0;
-  ps.header.stamp.nanosec = 1000000000u;
+  ps.point_.x_ = 0;
+  ps.header_.stamp_.nanosec_ = 1000000000u;
   CHECK(mfd::validate(ps).code() == Errc::bad_sample);
-  ps.header.stamp.nanosec = 0;
-  ps.header.frame_id = nullptr;
+  ps.header_.stamp_.nanosec_ = 0;
+  ps.header_.frame_id_ = nullptr;
   CHECK(mfd::validate(ps).code() == Errc::bad_sample);
-  ps.header.frame_id = frame;
+  ps.header_.frame_id_ = frame;
   CHECK(mfd::validate(ps));
 
   char n0[] = "a", n1[] = "b";
   char* names[2] = {n0, n1};
   double pos[3] = {1, 2, 3};
   JointTrajectory jt{};
-  jt.header.frame_id = frame;
-  jt.joint_names = {2, 2, names, false};
+  jt.header_.frame_id_ = frame;
+  jt.joint_names_ = {2, 2, names, false};
   mfd::msg::JointTrajectoryPoint pt{};
-  pt.positions = {3, 3, pos, false};  // 3 positions for 2 joints
-  jt.points = {1, 1, &pt, false};
+  pt.positions_ = {3, 3, pos, false};  // 3 positions for 2 joints
+  jt.points_ = {1, 1, &pt, false};
   mfd::Result r = mfd::validate(jt);
   CHECK(r.code() == Errc::bad_sample);
   CHECK(contains(r.message(), "3 positions for 2 joints"));
-  pt.positions._length = 2;
+  pt.positions_._length = 2;
   CHECK(mfd::validate(jt));
-  pt.velocities = {1, 1, pos, false};
+  pt.velocities_ = {1, 1, pos, false};
   CHECK(mfd::validate(jt).code() == Errc::bad_sample);
-  pt.velocities = {0, 0, nullptr, false};
-  jt.joint_names._length = 17;  // claims more names than the bound
+  pt.velocities_ = {0, 0, nullptr, false};
+  jt.joint_names_._length = 17;  // claims more names than the bound
   CHECK(mfd::validate(jt).code() == Errc::bad_sample);
-  jt.joint_names._length = 2;
-  jt.points._buffer = nullptr;
+  jt.joint_names_._length = 2;
+  jt.points_._buffer = nullptr;
   CHECK(mfd::validate(jt).code() == Errc::bad_sample);
 
   mfd::msg::Intention in{};
   char model[] = "m";
-  in.header.frame_id = frame;
-  in.model_id = model;
+  in.header_.frame_id_ = frame;
+  in.model_id_ = model;
   double p2[2] = {0.5, 0.5};
-  in.probabilities = {2, 2, p2, false};
-  in.most_likely = 2;
+  in.probabilities_ = {2, 2, p2, false};
+  in.most_likely_ = 2;
   CHECK(mfd::validate(in).code() == Errc::bad_sample);
-  in.most_likely = 1;
+  in.most_likely_ = 1;
   CHECK(mfd::validate(in));
 
   mfd::msg::NodeStatus st{};
   char text[] = "";
-  st.header.frame_id = frame;
-  st.model_id = model;
-  st.message = text;
-  st.state = 7;
+  st.header_.frame_id_ = frame;
+  st.model_id_ = model;
+  st.message_ = text;
+  st.state_ = 7;
   CHECK(mfd::validate(st).code() == Errc::bad_sample);
-  st.state = 2;
+  st.state_ = 2;
   CHECK(mfd::validate(st));
 }
 
@@ -419,9 +419,9 @@ TEST_CASE("in-process write/take: order, capacity, compaction, moves", "[dds][en
     REQUIRE(r.take());
     CHECK(r.count() == (k < 2 ? 4u : 2u));
     for (std::size_t i = 0; i < r.count(); ++i) {
-      seqs.push_back(r[i].header.stamp.sec);
+      seqs.push_back(r[i].header_.stamp_.sec_);
       CHECK(r.info(i).valid_data);
-      CHECK(std::string(r[i].header.frame_id) == (r[i].header.stamp.sec % 2 ? "odd" : "even-frame"));
+      CHECK(std::string(r[i].header_.frame_id_) == (r[i].header_.stamp_.sec_ % 2 ? "odd" : "even-frame"));
     }
   }
   REQUIRE(seqs.size() == 10);
@@ -441,7 +441,7 @@ TEST_CASE("in-process write/take: order, capacity, compaction, moves", "[dds][en
   REQUIRE(r2.wait(5 * kSecond));
   REQUIRE(r2.take());
   REQUIRE(r2.count() == 1);
-  CHECK(r2[0].header.stamp.sec == 42);
+  CHECK(r2[0].header_.stamp_.sec_ == 42);
 
   // A writer's end shows as an invalid sample, which take() counts but does not return.
   { mfd::Writer<PointStamped> gone = std::move(w2); }
@@ -544,7 +544,7 @@ TEST_CASE("participants of one domain in one process share it, the domain lives 
   REQUIRE(r.wait(5 * kSecond));
   REQUIRE(r.take());
   REQUIRE(r.count() == 1);
-  CHECK(r[0].header.stamp.sec == 5);
+  CHECK(r[0].header_.stamp_.sec_ == 5);
 }
 
 TEST_CASE("message type names are the ROS 2 ones", "[dds][types]") {
@@ -609,9 +609,9 @@ TEST_CASE("bytes on the wire are XCDR1 little-endian, laid out as ROS 2's CDR", 
     REQUIRE(w.wait_for_readers(1, 5 * kSecond));
     char frame[] = "ab";
     PointStamped m{};
-    m.header.stamp = {1, 2u};
-    m.header.frame_id = frame;
-    m.point = {1.0, 2.0, 3.0};
+    m.header_.stamp_ = {1, 2u};
+    m.header_.frame_id_ = frame;
+    m.point_ = {1.0, 2.0, 3.0};
     REQUIRE(w.write(m));
     std::vector<unsigned char> want = {0x00, 0x01, 0x00, 0x00};  // CDR_LE, options 0
     put4(want, 1);

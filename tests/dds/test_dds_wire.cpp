@@ -21,9 +21,8 @@
 #include <thread>
 #include <vector>
 
+#include "child_process.hpp"
 #include "motionflow/dds/dds.hpp"
-
-extern char** environ;
 
 namespace mfd = mf::dds;
 using mfd::msg::Intention;
@@ -35,83 +34,10 @@ namespace {
 
 constexpr std::int64_t kSecond = 1'000'000'000LL;
 
-// ---- a child process with its stdout on a pipe -------------------------------------------------
-class Peer {
+// ---- the peer process -------------------------------------------------------------------------
+class Peer : public mf::test::ChildProcess {
  public:
-  explicit Peer(const std::vector<std::string>& args) {
-    int fds[2];
-    if (pipe(fds) != 0) return;
-    posix_spawn_file_actions_t fa;
-    posix_spawn_file_actions_init(&fa);
-    posix_spawn_file_actions_adddup2(&fa, fds[1], STDOUT_FILENO);
-    posix_spawn_file_actions_addclose(&fa, fds[0]);
-    posix_spawn_file_actions_addclose(&fa, fds[1]);
-    std::vector<std::string> all;
-    all.push_back(MF_DDS_TEST_PEER);
-    all.insert(all.end(), args.begin(), args.end());
-    std::vector<char*> argv;
-    for (std::string& s : all) argv.push_back(&s[0]);
-    argv.push_back(nullptr);
-    if (posix_spawn(&pid_, MF_DDS_TEST_PEER, &fa, nullptr, argv.data(), environ) != 0) pid_ = -1;
-    posix_spawn_file_actions_destroy(&fa);
-    close(fds[1]);
-    out_ = fds[0];
-  }
-  ~Peer() {
-    if (pid_ > 0) {
-      kill(pid_, SIGKILL);
-      int st = 0;
-      waitpid(pid_, &st, 0);
-    }
-    if (out_ >= 0) close(out_);
-  }
-  Peer(const Peer&) = delete;
-  Peer& operator=(const Peer&) = delete;
-
-  bool started() const { return pid_ > 0; }
-
-  /// Reads the child's stdout until a line equal to want, or timeout.
-  bool wait_line(const std::string& want, int timeout_ms) {
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
-    for (;;) {
-      for (std::size_t nl; (nl = buf_.find('\n')) != std::string::npos;) {
-        const std::string line = buf_.substr(0, nl);
-        buf_.erase(0, nl + 1);
-        if (line == want) return true;
-      }
-      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
-      if (left.count() <= 0 || out_ < 0) return false;
-      pollfd pfd{out_, POLLIN, 0};
-      if (poll(&pfd, 1, static_cast<int>(left.count())) <= 0) return false;
-      char chunk[256];
-      const ssize_t n = read(out_, chunk, sizeof chunk);
-      if (n <= 0) return false;  // child closed stdout
-      buf_.append(chunk, static_cast<std::size_t>(n));
-    }
-  }
-
-  /// Exit code of the child, or -1 if it did not end within timeout_ms (it is then killed).
-  int wait_exit(int timeout_ms) {
-    if (pid_ <= 0) return -1;
-    for (int waited = 0; waited <= timeout_ms; waited += 10) {
-      int st = 0;
-      if (waitpid(pid_, &st, WNOHANG) == pid_) {
-        pid_ = -1;
-        return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-    kill(pid_, SIGKILL);
-    int st = 0;
-    waitpid(pid_, &st, 0);
-    pid_ = -1;
-    return -1;
-  }
-
- private:
-  pid_t pid_ = -1;
-  int out_ = -1;
-  std::string buf_;
+  explicit Peer(const std::vector<std::string>& args) : ChildProcess(MF_DDS_TEST_PEER, args) {}
 };
 
 // Loopback only for this process (and every child it spawns) and the participant.
@@ -127,16 +53,16 @@ mfd::Participant loopback_participant(int domain) {
 // ---- echo round trips ------------------------------------------------------------------------
 // An empty message: strings point at "" (Cyclone needs non-null strings to write).
 char g_empty[] = "";
-void fill_empty(PointStamped& m) { m.header.frame_id = g_empty; }
-void fill_empty(JointTrajectory& m) { m.header.frame_id = g_empty; }
+void fill_empty(PointStamped& m) { m.header_.frame_id_ = g_empty; }
+void fill_empty(JointTrajectory& m) { m.header_.frame_id_ = g_empty; }
 void fill_empty(Intention& m) {
-  m.header.frame_id = g_empty;
-  m.model_id = g_empty;
+  m.header_.frame_id_ = g_empty;
+  m.model_id_ = g_empty;
 }
 void fill_empty(NodeStatus& m) {
-  m.header.frame_id = g_empty;
-  m.model_id = g_empty;
-  m.message = g_empty;
+  m.header_.frame_id_ = g_empty;
+  m.model_id_ = g_empty;
+  m.message_ = g_empty;
 }
 
 template <typename T>
@@ -178,7 +104,7 @@ class Echo {
     // Stop marker: an empty message with header.stamp.sec = -1.
     T stop{};
     fill_empty(stop);
-    stop.header.stamp.sec = -1;
+    stop.header_.stamp_.sec_ = -1;
     (void)w_.write(stop);
     CHECK(peer_.wait_line("done", 10000));
     CHECK(peer_.wait_exit(10000) == 0);
@@ -193,10 +119,10 @@ class Echo {
 std::string repeat_char(char c, std::size_t n) { return std::string(n, c); }
 
 void check_header(const mfd::msg::Header& a, const mfd::msg::Header& b) {
-  CHECK(a.stamp.sec == b.stamp.sec);
-  CHECK(a.stamp.nanosec == b.stamp.nanosec);
-  REQUIRE(a.frame_id != nullptr);
-  CHECK(std::string(a.frame_id) == std::string(b.frame_id));
+  CHECK(a.stamp_.sec_ == b.stamp_.sec_);
+  CHECK(a.stamp_.nanosec_ == b.stamp_.nanosec_);
+  REQUIRE(a.frame_id_ != nullptr);
+  CHECK(std::string(a.frame_id_) == std::string(b.frame_id_));
 }
 
 void check_seq(const dds_sequence_double& a, const dds_sequence_double& b) {
@@ -205,57 +131,57 @@ void check_seq(const dds_sequence_double& a, const dds_sequence_double& b) {
 }
 
 void check_equal(const JointTrajectory& got, const JointTrajectory& want) {
-  check_header(got.header, want.header);
-  REQUIRE(got.joint_names._length == want.joint_names._length);
-  for (std::uint32_t j = 0; j < want.joint_names._length; ++j)
-    CHECK(std::string(got.joint_names._buffer[j]) == std::string(want.joint_names._buffer[j]));
-  REQUIRE(got.points._length == want.points._length);
-  for (std::uint32_t p = 0; p < want.points._length; ++p) {
-    const auto& a = got.points._buffer[p];
-    const auto& b = want.points._buffer[p];
-    check_seq(a.positions, b.positions);
-    check_seq(a.velocities, b.velocities);
-    check_seq(a.accelerations, b.accelerations);
-    check_seq(a.effort, b.effort);
-    CHECK(a.time_from_start.sec == b.time_from_start.sec);
-    CHECK(a.time_from_start.nanosec == b.time_from_start.nanosec);
+  check_header(got.header_, want.header_);
+  REQUIRE(got.joint_names_._length == want.joint_names_._length);
+  for (std::uint32_t j = 0; j < want.joint_names_._length; ++j)
+    CHECK(std::string(got.joint_names_._buffer[j]) == std::string(want.joint_names_._buffer[j]));
+  REQUIRE(got.points_._length == want.points_._length);
+  for (std::uint32_t p = 0; p < want.points_._length; ++p) {
+    const auto& a = got.points_._buffer[p];
+    const auto& b = want.points_._buffer[p];
+    check_seq(a.positions_, b.positions_);
+    check_seq(a.velocities_, b.velocities_);
+    check_seq(a.accelerations_, b.accelerations_);
+    check_seq(a.effort_, b.effort_);
+    CHECK(a.time_from_start_.sec_ == b.time_from_start_.sec_);
+    CHECK(a.time_from_start_.nanosec_ == b.time_from_start_.nanosec_);
   }
 }
 
 void check_equal(const Intention& got, const Intention& want) {
-  check_header(got.header, want.header);
-  CHECK(std::string(got.model_id) == std::string(want.model_id));
-  CHECK(got.sequence_number == want.sequence_number);
-  CHECK(got.sample_count == want.sample_count);
-  check_seq(got.probabilities, want.probabilities);
-  CHECK(got.most_likely == want.most_likely);
-  CHECK(got.confidence == want.confidence);
-  CHECK(got.goal_valid == want.goal_valid);
-  CHECK(got.goal.x == want.goal.x);
-  CHECK(got.goal.y == want.goal.y);
-  CHECK(got.goal.z == want.goal.z);
+  check_header(got.header_, want.header_);
+  CHECK(std::string(got.model_id_) == std::string(want.model_id_));
+  CHECK(got.sequence_number_ == want.sequence_number_);
+  CHECK(got.sample_count_ == want.sample_count_);
+  check_seq(got.probabilities_, want.probabilities_);
+  CHECK(got.most_likely_ == want.most_likely_);
+  CHECK(got.confidence_ == want.confidence_);
+  CHECK(got.goal_valid_ == want.goal_valid_);
+  CHECK(got.goal_.x_ == want.goal_.x_);
+  CHECK(got.goal_.y_ == want.goal_.y_);
+  CHECK(got.goal_.z_ == want.goal_.z_);
 }
 
 void check_equal(const NodeStatus& got, const NodeStatus& want) {
-  check_header(got.header, want.header);
-  CHECK(got.state == want.state);
-  CHECK(std::string(got.model_id) == std::string(want.model_id));
-  CHECK(got.samples_received == want.samples_received);
-  CHECK(got.rejected_samples == want.rejected_samples);
-  CHECK(got.dropped_samples == want.dropped_samples);
-  CHECK(got.deadline_misses == want.deadline_misses);
-  CHECK(got.intentions_published == want.intentions_published);
-  CHECK(got.plans_published == want.plans_published);
-  CHECK(got.stats_window == want.stats_window);
-  CHECK(got.last_recognise_us == want.last_recognise_us);
-  CHECK(got.median_recognise_us == want.median_recognise_us);
-  CHECK(got.p99_recognise_us == want.p99_recognise_us);
-  CHECK(got.max_recognise_us == want.max_recognise_us);
-  CHECK(got.last_plan_us == want.last_plan_us);
-  CHECK(got.median_plan_us == want.median_plan_us);
-  CHECK(got.p99_plan_us == want.p99_plan_us);
-  CHECK(got.max_plan_us == want.max_plan_us);
-  CHECK(std::string(got.message) == std::string(want.message));
+  check_header(got.header_, want.header_);
+  CHECK(got.state_ == want.state_);
+  CHECK(std::string(got.model_id_) == std::string(want.model_id_));
+  CHECK(got.samples_received_ == want.samples_received_);
+  CHECK(got.rejected_samples_ == want.rejected_samples_);
+  CHECK(got.dropped_samples_ == want.dropped_samples_);
+  CHECK(got.deadline_misses_ == want.deadline_misses_);
+  CHECK(got.intentions_published_ == want.intentions_published_);
+  CHECK(got.plans_published_ == want.plans_published_);
+  CHECK(got.stats_window_ == want.stats_window_);
+  CHECK(got.last_recognise_us_ == want.last_recognise_us_);
+  CHECK(got.median_recognise_us_ == want.median_recognise_us_);
+  CHECK(got.p99_recognise_us_ == want.p99_recognise_us_);
+  CHECK(got.max_recognise_us_ == want.max_recognise_us_);
+  CHECK(got.last_plan_us_ == want.last_plan_us_);
+  CHECK(got.median_plan_us_ == want.median_plan_us_);
+  CHECK(got.p99_plan_us_ == want.p99_plan_us_);
+  CHECK(got.max_plan_us_ == want.max_plan_us_);
+  CHECK(std::string(got.message_) == std::string(want.message_));
 }
 
 }  // namespace
@@ -278,14 +204,14 @@ TEST_CASE("wire: PointStamped round trip through a second process", "[dds][wire]
   for (const Case& c : cases) {
     REQUIRE(b.fill(c.t, c.x, c.y, c.z, c.frame.c_str()));
     const PointStamped& got = echo.roundtrip(b.msg());
-    check_header(got.header, b.msg().header);
-    CHECK(std::memcmp(&got.point, &b.msg().point, sizeof got.point) == 0);
+    check_header(got.header_, b.msg().header_);
+    CHECK(std::memcmp(&got.point_, &b.msg().point_, sizeof got.point_) == 0);
     mfd::HandSample s;
     REQUIRE(mfd::to_hand_sample(got, s));
     CHECK(s.t == Approx(c.t).margin(1e-9));
     CHECK(s.x == c.x);
   }
-  CHECK(b.msg().header.stamp.sec == 1700000000);
+  CHECK(b.msg().header_.stamp_.sec_ == 1700000000);
 }
 
 TEST_CASE("wire: JointTrajectory round trip - empty, typical, full capacity, effort", "[dds][wire]") {
@@ -299,8 +225,8 @@ TEST_CASE("wire: JointTrajectory round trip - empty, typical, full capacity, eff
     REQUIRE(b->fill(3.0, "", v));
     const JointTrajectory& got = echo.roundtrip(b->msg());
     check_equal(got, b->msg());
-    CHECK(got.joint_names._length == 0);
-    CHECK(got.points._length == 0);
+    CHECK(got.joint_names_._length == 0);
+    CHECK(got.points_._length == 0);
   }
   {  // the default preset's plan: 7 joints x 50 steps, positions + velocities
     constexpr int J = 7, T = 50;
@@ -321,10 +247,10 @@ TEST_CASE("wire: JointTrajectory round trip - empty, typical, full capacity, eff
     REQUIRE(b->fill(12.75, "base", v));
     const JointTrajectory& got = echo.roundtrip(b->msg());
     check_equal(got, b->msg());
-    CHECK(got.points._buffer[49].time_from_start.sec == 1);
-    CHECK(got.points._buffer[49].time_from_start.nanosec == 960000000u);
-    CHECK(got.points._buffer[0].accelerations._length == 0);
-    CHECK(got.points._buffer[0].effort._length == 0);
+    CHECK(got.points_._buffer[49].time_from_start_.sec_ == 1);
+    CHECK(got.points_._buffer[49].time_from_start_.nanosec_ == 960000000u);
+    CHECK(got.points_._buffer[0].accelerations_._length == 0);
+    CHECK(got.points_._buffer[0].effort_._length == 0);
     CHECK(mfd::validate(got));
   }
   {  // full capacity: 16 joints x 256 points, all three arrays, 64-char names (~100 KB, fragmented)
@@ -354,9 +280,9 @@ TEST_CASE("wire: JointTrajectory round trip - empty, typical, full capacity, eff
     REQUIRE(b->fill(99.0, repeat_char('F', mfd::kMaxFrameIdLength).c_str(), v));
     const JointTrajectory& got = echo.roundtrip(b->msg());
     check_equal(got, b->msg());
-    CHECK(got.joint_names._length == 16);
-    CHECK(got.points._length == 256);
-    CHECK(std::strlen(got.joint_names._buffer[15]) == 64);
+    CHECK(got.joint_names_._length == 16);
+    CHECK(got.points_._length == 256);
+    CHECK(std::strlen(got.joint_names_._buffer[15]) == 64);
     CHECK(mfd::validate(got));
   }
   {  // effort (our buffers never write it): a hand-built message with the writer-side trick
@@ -365,19 +291,19 @@ TEST_CASE("wire: JointTrajectory round trip - empty, typical, full capacity, eff
     double pos[2] = {1.0, 2.0}, eff[2] = {1.5, -2.5};
     char frame[] = "tool";
     JointTrajectory m{};
-    m.header.stamp.sec = 5;
-    m.header.stamp.nanosec = 999999999u;
-    m.header.frame_id = frame;
-    m.joint_names = {2, 2, names, false};
+    m.header_.stamp_.sec_ = 5;
+    m.header_.stamp_.nanosec_ = 999999999u;
+    m.header_.frame_id_ = frame;
+    m.joint_names_ = {2, 2, names, false};
     mfd::msg::JointTrajectoryPoint pt{};
-    pt.positions = {2, 2, pos, false};
-    pt.effort = {2, 2, eff, false};
-    pt.time_from_start = {-1, 5u};
-    m.points = {1, 1, &pt, false};
+    pt.positions_ = {2, 2, pos, false};
+    pt.effort_ = {2, 2, eff, false};
+    pt.time_from_start_ = {-1, 5u};
+    m.points_ = {1, 1, &pt, false};
     const JointTrajectory& got = echo.roundtrip(m);
     check_equal(got, m);
-    CHECK(got.points._buffer[0].effort._buffer[1] == -2.5);
-    CHECK(got.points._buffer[0].time_from_start.sec == -1);
+    CHECK(got.points_._buffer[0].effort_._buffer[1] == -2.5);
+    CHECK(got.points_._buffer[0].time_from_start_.sec_ == -1);
   }
 }
 
@@ -393,8 +319,8 @@ TEST_CASE("wire: Intention round trip - no clusters, some, full capacity", "[dds
     REQUIRE(b.fill(v));
     const Intention& got = echo.roundtrip(b.msg());
     check_equal(got, b.msg());
-    CHECK(got.most_likely == -1);
-    CHECK(got.probabilities._length == 0);
+    CHECK(got.most_likely_ == -1);
+    CHECK(got.probabilities_._length == 0);
   }
   {
     const double probs[5] = {0.05, 0.1, 0.7, 0.1, 0.05};
@@ -431,7 +357,7 @@ TEST_CASE("wire: Intention round trip - no clusters, some, full capacity", "[dds
     REQUIRE(b.fill(v));
     const Intention& got = echo.roundtrip(b.msg());
     check_equal(got, b.msg());
-    CHECK(got.probabilities._length == 64);
+    CHECK(got.probabilities_._length == 64);
   }
 }
 
@@ -463,7 +389,7 @@ TEST_CASE("wire: NodeStatus round trip - every state, extreme counters, long mes
     REQUIRE(b.fill(v));
     const NodeStatus& got = echo.roundtrip(b.msg());
     check_equal(got, b.msg());
-    CHECK(got.state == static_cast<std::uint8_t>(s));
+    CHECK(got.state_ == static_cast<std::uint8_t>(s));
     CHECK(mfd::validate(got));
     ++i;
   }
@@ -483,8 +409,8 @@ TEST_CASE("wire: best-effort reader receives from a best-effort writer in anothe
     REQUIRE(r.take());
     for (std::size_t i = 0; i < r.count(); ++i) {
       CHECK(mfd::validate(r[i]));
-      CHECK(std::string(r[i].header.frame_id) == "hand_frame");
-      seqs.push_back(r[i].header.stamp.sec);
+      CHECK(std::string(r[i].header_.frame_id_) == "hand_frame");
+      seqs.push_back(r[i].header_.stamp_.sec_);
     }
   }
   CHECK(peer.wait_exit(10000) == 0);
@@ -508,9 +434,9 @@ TEST_CASE("wire: reliable plan topic delivers all of N plans written back to bac
   REQUIRE(r.take());
   for (std::size_t i = 0; i < r.count(); ++i) {
     REQUIRE(mfd::validate(r[i]));
-    CHECK(r[i].points._length == 50);
-    CHECK(r[i].points._buffer[0].positions._buffer[0] == static_cast<double>(r[i].header.stamp.sec));
-    seqs.push_back(r[i].header.stamp.sec);
+    CHECK(r[i].points_._length == 50);
+    CHECK(r[i].points_._buffer[0].positions_._buffer[0] == static_cast<double>(r[i].header_.stamp_.sec_));
+    seqs.push_back(r[i].header_.stamp_.sec_);
   }
   REQUIRE(seqs.size() == static_cast<std::size_t>(N));
   for (int i = 0; i < N; ++i) CHECK(seqs[static_cast<std::size_t>(i)] == i);
@@ -531,10 +457,10 @@ TEST_CASE("wire: latched status reaches a reader that joins after it was written
     got = r.count();
   }
   REQUIRE(got == 1);  // keep last 1: only the newest of the three
-  CHECK(r[0].state == static_cast<std::uint8_t>(mfd::NodeState::running));
-  CHECK(r[0].samples_received == 2000u);
-  CHECK(std::string(r[0].message) == "running since 102 s");
-  CHECK(std::string(r[0].model_id) == "peer-model");
+  CHECK(r[0].state_ == static_cast<std::uint8_t>(mfd::NodeState::running));
+  CHECK(r[0].samples_received_ == 2000u);
+  CHECK(std::string(r[0].message_) == "running since 102 s");
+  CHECK(std::string(r[0].model_id_) == "peer-model");
 }
 
 TEST_CASE("wire: a reader survives its writer's process ending and a new one starting", "[dds][wire]") {
@@ -552,7 +478,7 @@ TEST_CASE("wire: a reader survives its writer's process ending and a new one sta
     while (seqs.size() < 10 && std::chrono::steady_clock::now() < deadline) {
       if (!r.wait(kSecond)) continue;
       REQUIRE(r.take());
-      for (std::size_t i = 0; i < r.count(); ++i) seqs.push_back(r[i].header.stamp.sec);
+      for (std::size_t i = 0; i < r.count(); ++i) seqs.push_back(r[i].header_.stamp_.sec_);
     }
     return seqs;
   };
@@ -594,8 +520,8 @@ TEST_CASE("wire: messages that break motionflow's bounds arrive, are flagged by 
     CHECK(v.code() == mfd::Errc::bad_sample);
     CHECK(std::strstr(v.message(), expect[i]) != nullptr);
   }
-  CHECK(r[0].joint_names._length == 300);  // Cyclone grew the slot's buffers to fit
-  CHECK(std::strlen(r[0].joint_names._buffer[299]) == 100);
-  CHECK(r[4].header.stamp.sec == 99);
+  CHECK(r[0].joint_names_._length == 300);  // Cyclone grew the slot's buffers to fit
+  CHECK(std::strlen(r[0].joint_names_._buffer[299]) == 100);
+  CHECK(r[4].header_.stamp_.sec_ == 99);
   CHECK(mfd::validate(r[4]));
 }

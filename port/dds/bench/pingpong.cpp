@@ -59,7 +59,7 @@ int pong(const Options& o, const std::string& config) {
     if (!in.wait(10'000'000'000LL)) return 2;
     if (!in.take()) return 3;
     for (std::size_t i = 0; i < in.count(); ++i) {
-      if (in[i].header.stamp.sec == kStop) return 0;
+      if (in[i].header_.stamp_.sec_ == kStop) return 0;
       (void)out.write(in[i]);
     }
   }
@@ -98,7 +98,7 @@ int ping(const Options& o, const std::string& config, Buf& buf, void (*set)(Buf&
       if (!in.wait(1'000'000'000LL)) break;  // 1 s: count it lost
       (void)in.take();
       for (std::size_t k = 0; k < in.count(); ++k)
-        if (in[k].header.stamp.sec == i) got = true;
+        if (in[k].header_.stamp_.sec_ == i) got = true;
     }
     const auto t1 = Clock::now();
     if (!got) {

@@ -61,9 +61,9 @@ Result to_stamp(double t_s, std::int32_t& sec, std::uint32_t& nanosec, const cha
 bool finite3(double a, double b, double c) noexcept { return std::isfinite(a) && std::isfinite(b) && std::isfinite(c); }
 
 Result validate_header(const msg::Header& h, const char* what) noexcept {
-  if (h.stamp.nanosec >= 1000000000u)
-    return Result::error(Errc::bad_sample, "%s: header.stamp.nanosec %u >= 1e9", what, h.stamp.nanosec);
-  if (Result r = check_bounded(h.frame_id, kMaxFrameIdLength, "header.frame_id"); !r)
+  if (h.stamp_.nanosec_ >= 1000000000u)
+    return Result::error(Errc::bad_sample, "%s: header.stamp.nanosec %u >= 1e9", what, h.stamp_.nanosec_);
+  if (Result r = check_bounded(h.frame_id_, kMaxFrameIdLength, "header.frame_id"); !r)
     return Result::error(Errc::bad_sample, "%s: %s", what, r.message());
   return Result();
 }
@@ -76,8 +76,8 @@ Result to_ros_time(double t_s, msg::Time& out) noexcept {
   std::uint32_t ns = 0;
   Result r = to_stamp(t_s, sec, ns, "to_ros_time");
   if (r) {
-    out.sec = sec;
-    out.nanosec = ns;
+    out.sec_ = sec;
+    out.nanosec_ = ns;
   }
   return r;
 }
@@ -87,27 +87,27 @@ Result to_ros_duration(double d_s, msg::Duration& out) noexcept {
   std::uint32_t ns = 0;
   Result r = to_stamp(d_s, sec, ns, "to_ros_duration");
   if (r) {
-    out.sec = sec;
-    out.nanosec = ns;
+    out.sec_ = sec;
+    out.nanosec_ = ns;
   }
   return r;
 }
 
-double to_seconds(const msg::Time& t) noexcept { return static_cast<double>(t.sec) + static_cast<double>(t.nanosec) / kNsPerS; }
+double to_seconds(const msg::Time& t) noexcept { return static_cast<double>(t.sec_) + static_cast<double>(t.nanosec_) / kNsPerS; }
 void format_time(const msg::Time& t, char* buf, std::size_t n) noexcept {
-  if (t.sec >= 0)
-    std::snprintf(buf, n, "%d.%09u", t.sec, t.nanosec);
+  if (t.sec_ >= 0)
+    std::snprintf(buf, n, "%d.%09u", t.sec_, t.nanosec_);
   else
     std::snprintf(buf, n, "%.9f", to_seconds(t));
 }
 double to_seconds(const msg::Duration& d) noexcept {
-  return static_cast<double>(d.sec) + static_cast<double>(d.nanosec) / kNsPerS;
+  return static_cast<double>(d.sec_) + static_cast<double>(d.nanosec_) / kNsPerS;
 }
 
 // ---- PointStamped --------------------------------------------------------------------------
 PointStampedBuffer::PointStampedBuffer() noexcept : msg_{} {
   frame_id_[0] = '\0';
-  msg_.header.frame_id = frame_id_;
+  msg_.header_.frame_id_ = frame_id_;
 }
 
 Result PointStampedBuffer::fill(double t_s, double x, double y, double z, const char* frame_id) noexcept {
@@ -115,23 +115,23 @@ Result PointStampedBuffer::fill(double t_s, double x, double y, double z, const 
   if (Result r = to_ros_time(t_s, stamp); !r) return r;
   if (!finite3(x, y, z)) return Result::error(Errc::bad_parameter, "PointStamped: position is not finite");
   if (Result r = copy_bounded(frame_id_, kMaxFrameIdLength, frame_id, "PointStamped: frame_id"); !r) return r;
-  msg_.header.stamp = stamp;
-  msg_.header.frame_id = frame_id_;
-  msg_.point.x = x;
-  msg_.point.y = y;
-  msg_.point.z = z;
+  msg_.header_.stamp_ = stamp;
+  msg_.header_.frame_id_ = frame_id_;
+  msg_.point_.x_ = x;
+  msg_.point_.y_ = y;
+  msg_.point_.z_ = z;
   return Result();
 }
 
 Result to_hand_sample(const msg::PointStamped& in, HandSample& out) noexcept {
-  if (Result r = validate_header(in.header, "PointStamped"); !r) return r;
-  const double t = to_seconds(in.header.stamp);
-  if (!finite3(in.point.x, in.point.y, in.point.z))
+  if (Result r = validate_header(in.header_, "PointStamped"); !r) return r;
+  const double t = to_seconds(in.header_.stamp_);
+  if (!finite3(in.point_.x_, in.point_.y_, in.point_.z_))
     return Result::error(Errc::bad_sample, "PointStamped: position is not finite");
   out.t = t;
-  out.x = in.point.x;
-  out.y = in.point.y;
-  out.z = in.point.z;
+  out.x = in.point_.x_;
+  out.y = in.point_.y_;
+  out.z = in.point_.z_;
   return Result();
 }
 
@@ -143,14 +143,14 @@ Result validate(const msg::PointStamped& m) noexcept {
 // ---- JointTrajectory -----------------------------------------------------------------------
 JointTrajectoryBuffer::JointTrajectoryBuffer() noexcept : msg_{} {
   frame_id_[0] = '\0';
-  msg_.header.frame_id = frame_id_;
+  msg_.header_.frame_id_ = frame_id_;
   for (int j = 0; j < kMaxJoints; ++j) {
     names_[j][0] = '\0';
     name_ptrs_[j] = names_[j];
   }
   for (int p = 0; p < kMaxPoints; ++p) points_[p] = msg::JointTrajectoryPoint{};
-  point_seq(msg_.joint_names, name_ptrs_, 0, kMaxJoints);
-  point_seq(msg_.points, points_, 0, kMaxPoints);
+  point_seq(msg_.joint_names_, name_ptrs_, 0, kMaxJoints);
+  point_seq(msg_.points_, points_, 0, kMaxPoints);
 }
 
 Result JointTrajectoryBuffer::fill(double stamp_s, const char* frame_id, const PlanView& plan) noexcept {
@@ -197,13 +197,13 @@ Result JointTrajectoryBuffer::fill(double stamp_s, const char* frame_id, const P
   if (Result r = to_ros_time(stamp_s, stamp); !r) return r;
   if (Result r = copy_bounded(frame_id_, kMaxFrameIdLength, frame_id, "JointTrajectory: frame_id"); !r) return r;
 
-  msg_.header.stamp = stamp;
-  msg_.header.frame_id = frame_id_;
+  msg_.header_.stamp_ = stamp;
+  msg_.header_.frame_id_ = frame_id_;
   for (int j = 0; j < J; ++j) {
     (void)copy_bounded(names_[j], kMaxNameLength, plan.joint_names[j], "joint name");
     name_ptrs_[j] = names_[j];
   }
-  point_seq(msg_.joint_names, name_ptrs_, static_cast<std::uint32_t>(J), kMaxJoints);
+  point_seq(msg_.joint_names_, name_ptrs_, static_cast<std::uint32_t>(J), kMaxJoints);
   double* dst[3] = {positions_, velocities_, accelerations_};
   const std::uint32_t uj = static_cast<std::uint32_t>(J);
   for (int p = 0; p < T; ++p) {
@@ -213,34 +213,34 @@ Result JointTrajectoryBuffer::fill(double stamp_s, const char* frame_id, const P
       if (src[k] != nullptr)
         for (int j = 0; j < J; ++j) row[j] = src[k][p * ps + j * js];
       const std::uint32_t len = src[k] != nullptr ? uj : 0u;
-      if (k == 0) point_seq(pt.positions, row, len, kMaxJoints);
-      if (k == 1) point_seq(pt.velocities, row, len, kMaxJoints);
-      if (k == 2) point_seq(pt.accelerations, row, len, kMaxJoints);
+      if (k == 0) point_seq(pt.positions_, row, len, kMaxJoints);
+      if (k == 1) point_seq(pt.velocities_, row, len, kMaxJoints);
+      if (k == 2) point_seq(pt.accelerations_, row, len, kMaxJoints);
     }
-    point_seq(pt.effort, static_cast<double*>(nullptr), 0, 0);
+    point_seq(pt.effort_, static_cast<double*>(nullptr), 0, 0);
     const double t = plan.time_from_start_s != nullptr ? plan.time_from_start_s[p] : plan.t0_s + p * plan.dt_s;
-    (void)to_ros_duration(t, pt.time_from_start);
+    (void)to_ros_duration(t, pt.time_from_start_);
   }
-  point_seq(msg_.points, points_, static_cast<std::uint32_t>(T), kMaxPoints);
+  point_seq(msg_.points_, points_, static_cast<std::uint32_t>(T), kMaxPoints);
   return Result();
 }
 
 Result validate(const msg::JointTrajectory& m) noexcept {
-  if (Result r = validate_header(m.header, "JointTrajectory"); !r) return r;
-  const std::uint32_t J = m.joint_names._length;
-  const std::uint32_t T = m.points._length;
+  if (Result r = validate_header(m.header_, "JointTrajectory"); !r) return r;
+  const std::uint32_t J = m.joint_names_._length;
+  const std::uint32_t T = m.points_._length;
   if (J > static_cast<std::uint32_t>(kMaxJoints))
     return Result::error(Errc::bad_sample, "JointTrajectory: %u joints exceed kMaxJoints %d", J, kMaxJoints);
   if (T > static_cast<std::uint32_t>(kMaxPoints))
     return Result::error(Errc::bad_sample, "JointTrajectory: %u points exceed kMaxPoints %d", T, kMaxPoints);
-  if ((J > 0 && m.joint_names._buffer == nullptr) || (T > 0 && m.points._buffer == nullptr))
+  if ((J > 0 && m.joint_names_._buffer == nullptr) || (T > 0 && m.points_._buffer == nullptr))
     return Result::error(Errc::bad_sample, "JointTrajectory: null sequence buffer");
   for (std::uint32_t j = 0; j < J; ++j)
-    if (Result r = check_bounded(m.joint_names._buffer[j], kMaxNameLength, "joint name"); !r)
+    if (Result r = check_bounded(m.joint_names_._buffer[j], kMaxNameLength, "joint name"); !r)
       return Result::error(Errc::bad_sample, "JointTrajectory: joint %u: %s", j, r.message());
   for (std::uint32_t p = 0; p < T; ++p) {
-    const msg::JointTrajectoryPoint& pt = m.points._buffer[p];
-    const dds_sequence_double* seqs[4] = {&pt.positions, &pt.velocities, &pt.accelerations, &pt.effort};
+    const msg::JointTrajectoryPoint& pt = m.points_._buffer[p];
+    const dds_sequence_double* seqs[4] = {&pt.positions_, &pt.velocities_, &pt.accelerations_, &pt.effort_};
     const char* names[4] = {"positions", "velocities", "accelerations", "effort"};
     for (int k = 0; k < 4; ++k) {
       const std::uint32_t n = seqs[k]->_length;
@@ -253,7 +253,7 @@ Result validate(const msg::JointTrajectory& m) noexcept {
         if (!std::isfinite(seqs[k]->_buffer[j]))
           return Result::error(Errc::bad_sample, "JointTrajectory: point %u: %s[%u] not finite", p, names[k], j);
     }
-    if (pt.time_from_start.nanosec >= 1000000000u)
+    if (pt.time_from_start_.nanosec_ >= 1000000000u)
       return Result::error(Errc::bad_sample, "JointTrajectory: point %u: time_from_start.nanosec >= 1e9", p);
   }
   return Result();
@@ -263,10 +263,10 @@ Result validate(const msg::JointTrajectory& m) noexcept {
 IntentionBuffer::IntentionBuffer() noexcept : msg_{} {
   frame_id_[0] = '\0';
   model_id_[0] = '\0';
-  msg_.header.frame_id = frame_id_;
-  msg_.model_id = model_id_;
-  point_seq(msg_.probabilities, probabilities_, 0, kMaxClusters);
-  msg_.most_likely = -1;
+  msg_.header_.frame_id_ = frame_id_;
+  msg_.model_id_ = model_id_;
+  point_seq(msg_.probabilities_, probabilities_, 0, kMaxClusters);
+  msg_.most_likely_ = -1;
 }
 
 Result IntentionBuffer::fill(const IntentionView& v) noexcept {
@@ -288,35 +288,35 @@ Result IntentionBuffer::fill(const IntentionView& v) noexcept {
   if (Result r = copy_bounded(frame, kMaxFrameIdLength, v.frame_id, "Intention: frame_id"); !r) return r;
   if (Result r = copy_bounded(model_id_, kMaxModelIdLength, v.model_id, "Intention: model_id"); !r) return r;
   std::memcpy(frame_id_, frame, sizeof frame);
-  msg_.header.stamp = stamp;
-  msg_.header.frame_id = frame_id_;
-  msg_.model_id = model_id_;
-  msg_.sequence_number = v.sequence_number;
-  msg_.sample_count = v.sample_count;
+  msg_.header_.stamp_ = stamp;
+  msg_.header_.frame_id_ = frame_id_;
+  msg_.model_id_ = model_id_;
+  msg_.sequence_number_ = v.sequence_number;
+  msg_.sample_count_ = v.sample_count;
   for (int k = 0; k < v.clusters; ++k) probabilities_[k] = v.probabilities[k];
-  point_seq(msg_.probabilities, probabilities_, static_cast<std::uint32_t>(v.clusters), kMaxClusters);
-  msg_.most_likely = v.most_likely;
-  msg_.confidence = v.confidence;
-  msg_.goal_valid = v.goal_valid;
-  msg_.goal.x = v.goal[0];
-  msg_.goal.y = v.goal[1];
-  msg_.goal.z = v.goal[2];
+  point_seq(msg_.probabilities_, probabilities_, static_cast<std::uint32_t>(v.clusters), kMaxClusters);
+  msg_.most_likely_ = v.most_likely;
+  msg_.confidence_ = v.confidence;
+  msg_.goal_valid_ = v.goal_valid;
+  msg_.goal_.x_ = v.goal[0];
+  msg_.goal_.y_ = v.goal[1];
+  msg_.goal_.z_ = v.goal[2];
   return Result();
 }
 
 Result validate(const msg::Intention& m) noexcept {
-  if (Result r = validate_header(m.header, "Intention"); !r) return r;
-  if (Result r = check_bounded(m.model_id, kMaxModelIdLength, "Intention: model_id"); !r) return r;
-  const std::uint32_t K = m.probabilities._length;
+  if (Result r = validate_header(m.header_, "Intention"); !r) return r;
+  if (Result r = check_bounded(m.model_id_, kMaxModelIdLength, "Intention: model_id"); !r) return r;
+  const std::uint32_t K = m.probabilities_._length;
   if (K > static_cast<std::uint32_t>(kMaxClusters))
     return Result::error(Errc::bad_sample, "Intention: %u probabilities exceed kMaxClusters %d", K, kMaxClusters);
-  if (K > 0 && m.probabilities._buffer == nullptr) return Result::error(Errc::bad_sample, "Intention: null probabilities");
+  if (K > 0 && m.probabilities_._buffer == nullptr) return Result::error(Errc::bad_sample, "Intention: null probabilities");
   for (std::uint32_t k = 0; k < K; ++k)
-    if (!std::isfinite(m.probabilities._buffer[k]))
+    if (!std::isfinite(m.probabilities_._buffer[k]))
       return Result::error(Errc::bad_sample, "Intention: probabilities[%u] not finite", k);
-  if (m.most_likely < -1 || m.most_likely >= static_cast<std::int64_t>(K))
-    return Result::error(Errc::bad_sample, "Intention: most_likely %d outside [-1, %u)", static_cast<int>(m.most_likely), K);
-  if (!std::isfinite(m.confidence) || !finite3(m.goal.x, m.goal.y, m.goal.z))
+  if (m.most_likely_ < -1 || m.most_likely_ >= static_cast<std::int64_t>(K))
+    return Result::error(Errc::bad_sample, "Intention: most_likely %d outside [-1, %u)", static_cast<int>(m.most_likely_), K);
+  if (!std::isfinite(m.confidence_) || !finite3(m.goal_.x_, m.goal_.y_, m.goal_.z_))
     return Result::error(Errc::bad_sample, "Intention: confidence or goal not finite");
   return Result();
 }
@@ -326,9 +326,9 @@ NodeStatusBuffer::NodeStatusBuffer() noexcept : msg_{} {
   frame_id_[0] = '\0';
   model_id_[0] = '\0';
   message_[0] = '\0';
-  msg_.header.frame_id = frame_id_;
-  msg_.model_id = model_id_;
-  msg_.message = message_;
+  msg_.header_.frame_id_ = frame_id_;
+  msg_.model_id_ = model_id_;
+  msg_.message_ = message_;
 }
 
 Result NodeStatusBuffer::fill(const NodeStatusView& v) noexcept {
@@ -353,36 +353,36 @@ Result NodeStatusBuffer::fill(const NodeStatusView& v) noexcept {
     std::memcpy(message_, text, kMaxMessageLength - 3);
     std::memcpy(message_ + kMaxMessageLength - 3, "...", 4);
   }
-  msg_.header.stamp = stamp;
-  msg_.header.frame_id = frame_id_;
-  msg_.state = static_cast<std::uint8_t>(v.state);
-  msg_.model_id = model_id_;
-  msg_.samples_received = v.samples_received;
-  msg_.rejected_samples = v.rejected_samples;
-  msg_.dropped_samples = v.dropped_samples;
-  msg_.deadline_misses = v.deadline_misses;
-  msg_.intentions_published = v.intentions_published;
-  msg_.plans_published = v.plans_published;
-  msg_.stats_window = v.stats_window;
-  msg_.last_recognise_us = v.recognise.last_us;
-  msg_.median_recognise_us = v.recognise.median_us;
-  msg_.p99_recognise_us = v.recognise.p99_us;
-  msg_.max_recognise_us = v.recognise.max_us;
-  msg_.last_plan_us = v.plan.last_us;
-  msg_.median_plan_us = v.plan.median_us;
-  msg_.p99_plan_us = v.plan.p99_us;
-  msg_.max_plan_us = v.plan.max_us;
-  msg_.message = message_;
+  msg_.header_.stamp_ = stamp;
+  msg_.header_.frame_id_ = frame_id_;
+  msg_.state_ = static_cast<std::uint8_t>(v.state);
+  msg_.model_id_ = model_id_;
+  msg_.samples_received_ = v.samples_received;
+  msg_.rejected_samples_ = v.rejected_samples;
+  msg_.dropped_samples_ = v.dropped_samples;
+  msg_.deadline_misses_ = v.deadline_misses;
+  msg_.intentions_published_ = v.intentions_published;
+  msg_.plans_published_ = v.plans_published;
+  msg_.stats_window_ = v.stats_window;
+  msg_.last_recognise_us_ = v.recognise.last_us;
+  msg_.median_recognise_us_ = v.recognise.median_us;
+  msg_.p99_recognise_us_ = v.recognise.p99_us;
+  msg_.max_recognise_us_ = v.recognise.max_us;
+  msg_.last_plan_us_ = v.plan.last_us;
+  msg_.median_plan_us_ = v.plan.median_us;
+  msg_.p99_plan_us_ = v.plan.p99_us;
+  msg_.max_plan_us_ = v.plan.max_us;
+  msg_.message_ = message_;
   return Result();
 }
 
 Result validate(const msg::NodeStatus& m) noexcept {
-  if (Result r = validate_header(m.header, "NodeStatus"); !r) return r;
-  if (m.state > static_cast<std::uint8_t>(NodeState::fault))
-    return Result::error(Errc::bad_sample, "NodeStatus: state %u unknown", static_cast<unsigned>(m.state));
-  if (Result r = check_bounded(m.model_id, kMaxModelIdLength, "NodeStatus: model_id"); !r) return r;
+  if (Result r = validate_header(m.header_, "NodeStatus"); !r) return r;
+  if (m.state_ > static_cast<std::uint8_t>(NodeState::fault))
+    return Result::error(Errc::bad_sample, "NodeStatus: state %u unknown", static_cast<unsigned>(m.state_));
+  if (Result r = check_bounded(m.model_id_, kMaxModelIdLength, "NodeStatus: model_id"); !r) return r;
   // Another publisher's message may be longer than ours: accept any length.
-  if (m.message == nullptr) return Result::error(Errc::bad_sample, "NodeStatus: message is null");
+  if (m.message_ == nullptr) return Result::error(Errc::bad_sample, "NodeStatus: message is null");
   return Result();
 }
 

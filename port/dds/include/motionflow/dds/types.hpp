@@ -42,11 +42,11 @@ constexpr int kMaxMessageLength = 255;  ///< NodeStatus.message, characters (lon
 // ---- NodeStatus.state ----------------------------------------------------------------------
 /// NodeStatus.state values (the constants of motionflow_msgs/msg/NodeStatus).
 enum class NodeState : std::uint8_t {
-  booting = motionflow_msgs_msg_dds__NodeStatus_Constants_BOOTING,  ///< starting, model not loaded
-  waiting = motionflow_msgs_msg_dds__NodeStatus_Constants_WAITING,  ///< model loaded, no hand data
-  running = motionflow_msgs_msg_dds__NodeStatus_Constants_RUNNING,  ///< recognising and planning
-  holding = motionflow_msgs_msg_dds__NodeStatus_Constants_HOLDING,  ///< alive, output paused (stale data)
-  fault = motionflow_msgs_msg_dds__NodeStatus_Constants_FAULT,      ///< stopped by an error (see message)
+  booting = motionflow_msgs_msg_dds__NodeStatus_Constants_BOOTING_,  ///< starting, model not loaded
+  waiting = motionflow_msgs_msg_dds__NodeStatus_Constants_WAITING_,  ///< model loaded, no hand data
+  running = motionflow_msgs_msg_dds__NodeStatus_Constants_RUNNING_,  ///< recognising and planning
+  holding = motionflow_msgs_msg_dds__NodeStatus_Constants_HOLDING_,  ///< alive, output paused (stale data)
+  fault = motionflow_msgs_msg_dds__NodeStatus_Constants_FAULT_,      ///< stopped by an error (see message)
 };
 const char* to_string(NodeState s) noexcept;
 
