@@ -11,6 +11,7 @@
 
 #include "common/command.hpp"
 #include "common/demos_csv.hpp"
+#include "common/text.hpp"
 #include "synth/families.hpp"
 #include "synth/synth.hpp"
 
@@ -38,12 +39,6 @@ std::string family_list() {
 [[noreturn]] void fail(const std::string& msg) {
   std::fprintf(stderr, "motionflow synth: error: %s\n", msg.c_str());
   throw CommandExit{2};
-}
-
-std::string fmt_g(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%g", v);
-  return buf;
 }
 
 // Accepts a non-negative decimal integer <= max (given as digits) and strips its leading zeros, so
@@ -99,10 +94,10 @@ void run_family(const SynthArgs& a) {
   if (a.fraction_given) fo.test_fraction = a.opt.test_fraction;
   try {
     validate(fo);
-    if (a.rate_given && !(a.opt.rate >= 1.0)) throw std::invalid_argument("--rate must be between 1 and 1000 Hz, got " + fmt_g(a.opt.rate));
-    if (a.noise_given && a.opt.noise_sd < 0) throw std::invalid_argument("--noise must be in [0, 0.05] m, got " + fmt_g(a.opt.noise_sd));
+    if (a.rate_given && !(a.opt.rate >= 1.0)) throw std::invalid_argument("--rate must be between 1 and 1000 Hz, got " + fmt("%g", a.opt.rate));
+    if (a.noise_given && a.opt.noise_sd < 0) throw std::invalid_argument("--noise must be in [0, 0.05] m, got " + fmt("%g", a.opt.noise_sd));
     if (a.fraction_given && a.opt.test_fraction < 0)
-      throw std::invalid_argument("--test-fraction must be in [0, 1], got " + fmt_g(a.opt.test_fraction));
+      throw std::invalid_argument("--test-fraction must be in [0, 1], got " + fmt("%g", a.opt.test_fraction));
   } catch (const std::invalid_argument& e) {
     fail(e.what());
   }
@@ -145,7 +140,7 @@ void run(const SynthArgs& a) {
   }
   const int n_test = test_count(a.opt);
   if (!a.out_dir.empty() && (n_test == 0 || n_test == a.opt.per_mode))
-    fail("--test-fraction " + fmt_g(a.opt.test_fraction) + " with --per-mode " +
+    fail("--test-fraction " + fmt("%g", a.opt.test_fraction) + " with --per-mode " +
          std::to_string(a.opt.per_mode) + " leaves " + (n_test == 0 ? "test.csv" : "train.csv") +
          " empty (it needs at least one demo per mode; use --out-all for a single file)");
 

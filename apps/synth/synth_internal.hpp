@@ -8,47 +8,23 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <cstdio>
 #include <string>
 #include <utility>
 #include <vector>
+
+#include "common/random.hpp"
+#include "common/text.hpp"
 
 namespace mf::synth::detail {
 
 constexpr double kPi = 3.14159265358979323846;
 
-// ---- random numbers: splitmix64 seeding + xoshiro256** -----------------------------------------
-inline std::uint64_t splitmix64(std::uint64_t& s) {
-  s += 0x9E3779B97F4A7C15ULL;
-  std::uint64_t z = s;
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  return z ^ (z >> 31);
-}
-
-class Rng {
+// ---- random numbers: xoshiro256** (apps/common/random.hpp) seeded per stream --------------------
+class Rng : public apps::Xoshiro256 {
  public:
   // One independent stream per (seed, stream id): the splitmix64 output for the id, xor the seed,
   // seeds a splitmix64 sequence whose first four outputs are the xoshiro256** state.
-  Rng(std::uint64_t seed, std::uint64_t stream) {
-    std::uint64_t h = stream;
-    std::uint64_t sm = seed ^ splitmix64(h);
-    for (auto& w : s_) w = splitmix64(sm);
-  }
-  std::uint64_t next() {
-    const std::uint64_t result = rotl(s_[1] * 5, 7) * 9;
-    const std::uint64_t t = s_[1] << 17;
-    s_[2] ^= s_[0];
-    s_[3] ^= s_[1];
-    s_[1] ^= s_[2];
-    s_[0] ^= s_[3];
-    s_[2] ^= t;
-    s_[3] = rotl(s_[3], 45);
-    return result;
-  }
-  /// U[0,1) with 53 random bits.
-  double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
-  double uniform(double a, double b) { return a + (b - a) * uniform(); }
+  Rng(std::uint64_t seed, std::uint64_t stream) : Xoshiro256(seed ^ apps::splitmix64(stream)) {}
   /// N(0,1) by Box-Muller (cosine branch only; two uniforms per normal).
   double normal() {
     const double u1 = 1.0 - uniform();  // (0, 1]
@@ -62,10 +38,6 @@ class Rng {
       if (std::fabs(z) <= 2.5) return sd * z;
     }
   }
-
- private:
-  static std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
-  std::uint64_t s_[4];
 };
 
 // ---- tiny exact 3-vector (no SIMD, no contraction) ----------------------------------------------
@@ -134,13 +106,6 @@ inline std::vector<double> stratified(Rng& rng, int n, double lo, double hi) {
     f[static_cast<std::size_t>(k)] =
         lo + (hi - lo) * ((static_cast<double>(perm[static_cast<std::size_t>(k)]) + rng.uniform()) / static_cast<double>(n));
   return f;
-}
-
-/// "%g" of v (option values in error messages).
-inline std::string fmt(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%g", v);
-  return buf;
 }
 
 /// "<label>_<index + 1>" with the number zero-padded to max(2, digits(n)).
