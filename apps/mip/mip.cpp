@@ -15,6 +15,9 @@
 #include <stdexcept>
 #include <tuple>
 
+#include "common/kmeans.hpp"
+#include "common/random.hpp"
+
 namespace mf::mip {
 namespace {
 
@@ -22,23 +25,6 @@ constexpr double kLog2Pi = 1.8378770664093454835606594728112;
 
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
-
-// SplitMix64: the same numbers on every platform (std distributions are implementation-defined).
-struct Rng {
-  std::uint64_t s;
-  explicit Rng(std::uint64_t seed) : s(seed) {}
-  std::uint64_t next() {
-    std::uint64_t z = (s += 0x9e3779b97f4a7c15ULL);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return z ^ (z >> 31);
-  }
-  double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }  // [0, 1)
-  std::size_t index(std::size_t n) {
-    auto i = static_cast<std::size_t>(uniform() * static_cast<double>(n));
-    return std::min(i, n - 1);
-  }
-};
 
 [[noreturn]] void bad(const std::string& what) { throw std::invalid_argument("mip: " + what); }
 
@@ -198,63 +184,6 @@ void m_step(const MatrixXd& X, const MatrixXd& resp, const VectorXd& point_ll, c
   }
   const double total = std::accumulate(g.pi.begin(), g.pi.end(), 0.0);
   for (auto& p : g.pi) p /= total;
-}
-
-// k-means++ seeding followed by Lloyd iterations; returns the hard assignment.
-std::vector<Eigen::Index> kmeans(const MatrixXd& X, Eigen::Index K, Rng& rng) {
-  const auto N = X.rows();
-  const auto Nu = static_cast<std::size_t>(N);
-  MatrixXd C(K, X.cols());
-  std::vector<Eigen::Index> chosen;
-  chosen.push_back(static_cast<Eigen::Index>(rng.index(Nu)));
-  C.row(0) = X.row(chosen[0]);
-  VectorXd d2 = (X.rowwise() - C.row(0)).rowwise().squaredNorm();
-  for (Eigen::Index c = 1; c < K; ++c) {
-    const double total = d2.sum();
-    Eigen::Index pick = -1;
-    if (total > 0.0) {
-      const double u = rng.uniform() * total;
-      double acc = 0.0;
-      for (Eigen::Index i = 0; i < N; ++i) {
-        acc += d2(i);
-        if (d2(i) > 0.0 && (acc > u || pick < 0)) {
-          pick = i;
-          if (acc > u) break;
-        }
-      }
-    }
-    if (pick < 0) {  // all points coincide with a centre: take the first point not chosen yet
-      for (Eigen::Index i = 0; i < N && pick < 0; ++i)
-        if (std::find(chosen.begin(), chosen.end(), i) == chosen.end()) pick = i;
-    }
-    chosen.push_back(pick);
-    C.row(c) = X.row(pick);
-    d2 = d2.cwiseMin((X.rowwise() - C.row(c)).rowwise().squaredNorm());
-  }
-  std::vector<Eigen::Index> assign(Nu, -1);
-  for (int it = 0; it < 100; ++it) {
-    bool changed = false;
-    for (Eigen::Index i = 0; i < N; ++i) {
-      Eigen::Index best = 0;
-      (C.rowwise() - X.row(i)).rowwise().squaredNorm().minCoeff(&best);
-      if (assign[static_cast<std::size_t>(i)] != best) {
-        assign[static_cast<std::size_t>(i)] = best;
-        changed = true;
-      }
-    }
-    if (!changed) break;
-    for (Eigen::Index c = 0; c < K; ++c) {
-      Eigen::RowVectorXd s = Eigen::RowVectorXd::Zero(X.cols());
-      double n = 0.0;
-      for (Eigen::Index i = 0; i < N; ++i)
-        if (assign[static_cast<std::size_t>(i)] == c) {
-          s += X.row(i);
-          n += 1.0;
-        }
-      if (n > 0.0) C.row(c) = s / n;  // empty cluster keeps its centre
-    }
-  }
-  return assign;
 }
 
 MatrixXd spd_inverse(const Eigen::LLT<MatrixXd>& llt, Eigen::Index n) {
@@ -547,8 +476,8 @@ Gmm fit_gmm(const MatrixXd& X, const GmmOptions& opt, const VectorXd& reg_scale_
   Gmm best;
   bool have = false;
   for (int rs = 0; rs < opt.restarts; ++rs) {
-    Rng rng(opt.seed + 0x632be59bd9b4e019ULL * static_cast<std::uint64_t>(rs + 1));
-    const std::vector<Eigen::Index> assign = kmeans(X, K, rng);
+    apps::SplitMix64 rng(opt.seed + 0x632be59bd9b4e019ULL * static_cast<std::uint64_t>(rs + 1));
+    const std::vector<int> assign = apps::kmeans(X, static_cast<int>(K), rng, apps::KMeansOptions{1, 100}).assignment;
     MatrixXd resp = MatrixXd::Zero(N, K);
     for (Eigen::Index i = 0; i < N; ++i) resp(i, assign[static_cast<std::size_t>(i)]) = 1.0;
     VectorXd point_ll = VectorXd::Zero(N);
@@ -736,7 +665,7 @@ TuneResult tune(const std::vector<apps::Demo>& demos, const MipOptions& base, co
   const std::size_t F = (grid.folds <= 1 || static_cast<std::size_t>(grid.folds) >= N) ? N : static_cast<std::size_t>(grid.folds);
   std::vector<std::size_t> perm(N);
   std::iota(perm.begin(), perm.end(), 0);
-  Rng rng(grid.fold_seed);
+  apps::SplitMix64 rng(grid.fold_seed);
   for (std::size_t i = N - 1; i > 0; --i) std::swap(perm[i], perm[rng.index(i + 1)]);
   std::vector<std::size_t> fold_of(N);
   for (std::size_t i = 0; i < N; ++i) fold_of[perm[i]] = i % F;

@@ -1,5 +1,5 @@
-// Spectral clustering (Ng, Jordan, Weiss 2002) of a symmetric distance matrix, k-means++ with a
-// fixed seed, and clustering scores. Desktop code (dynamic Eigen).
+// Spectral clustering (Ng, Jordan, Weiss 2002) of a symmetric distance matrix (its k-means:
+// common/kmeans.hpp, SplitMix64 from the seed), and clustering scores. Desktop code (dynamic Eigen).
 #pragma once
 
 #include <Eigen/Core>
@@ -21,29 +21,10 @@ struct SpectralResult {
 /// lowest inertia). Deterministic for a given seed.
 SpectralResult spectral_cluster(const Eigen::MatrixXd& A, int k, std::uint64_t seed, int restarts = 20);
 
-/// k-means with k-means++ seeding over rows of X; best of `restarts` by inertia.
-std::vector<int> kmeans(const Eigen::MatrixXd& X, int k, std::uint64_t seed, int restarts, double* inertia = nullptr);
-
 /// Adjusted Rand index of two labelings of the same items.
 double adjusted_rand_index(const std::vector<int>& a, const std::vector<int>& b);
 
 /// Maps string labels to integers (order of first appearance).
 std::vector<int> label_ids(const std::vector<std::string>& labels);
-
-/// Deterministic 64-bit generator for desktop code (splitmix64).
-class SplitMix64 {
- public:
-  explicit SplitMix64(std::uint64_t seed) : s_(seed) {}
-  std::uint64_t next() {
-    std::uint64_t z = (s_ += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-  }
-  double uniform() { return static_cast<double>(next() >> 11) * (1.0 / 9007199254740992.0); }
-
- private:
-  std::uint64_t s_;
-};
 
 }  // namespace mf::apps
