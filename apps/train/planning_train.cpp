@@ -21,7 +21,6 @@ namespace {
 constexpr int kDeskJ = 32, kDeskF = 64;
 using DeskChain = mf::Chain<double, kDeskJ, kDeskF>;
 
-
 void pack_chain(const RobotDescription& r, std::vector<std::uint32_t>& types, std::vector<double>& data) {
   types.clear();
   data.clear();
@@ -197,36 +196,38 @@ Eigen::VectorXd dmrl_fit(const Eigen::MatrixXd& U, const Eigen::MatrixXd& D, int
   return A.ldlt().solve(Kuu * mu);
 }
 
-void train_planning(TrainResult& res, const TrainOptions& opt, const Capacities& caps) {
-  TrainedModel& m = res.model;
-  const auto& demos = res.demos;
-  const int n = static_cast<int>(demos.size());
-  const int S = caps.steps();
-  const int K = caps.clusters();
-  const int nk = static_cast<int>(m.clusters.size());
-  auto say = [&](const std::string& s) {
-    if (opt.log) opt.log(s);
-    res.report.notes.push_back(s);
-  };
+namespace {
 
-  // ---- robot and frame -------------------------------------------------------------------
+// ---- train_planning's steps, in order (docs/training.md, docs/planning.md) ---------------------
+
+// A progress line, also kept in the report's notes.
+void note(TrainResult& res, const TrainOptions& opt, const std::string& s) {
+  if (opt.log) opt.log(s);
+  res.report.notes.push_back(s);
+}
+
+// Every robot grid position of every demo (data frame).
+std::vector<Eigen::Vector3d> robot_points(const std::vector<PreparedDemo>& demos) {
   std::vector<Eigen::Vector3d> pts;
   for (const auto& d : demos)
     for (Eigen::Index t = 0; t < d.rx.rows(); ++t) pts.push_back(d.rx.row(t).transpose());
+  return pts;
+}
+
+// The arm: the given one, or (no chain) a Cartesian robot whose x, y, z limits span the data
+// plus a quarter of its extent. Throws when the preset cannot hold it.
+RobotDescription choose_robot(TrainResult& res, const TrainOptions& opt, const Capacities& caps,
+                              const std::vector<Eigen::Vector3d>& pts) {
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
   for (const auto& p : pts) {
     lo = lo.cwiseMin(p);
     hi = hi.cwiseMax(p);
   }
   RobotDescription robot = opt.robot;
-  m.data_to_robot_scale = 1.0;
-  m.data_to_robot_R.setIdentity();
-  m.data_to_robot_t.setZero();
   if (robot.chain.empty()) {
-    // Cartesian: joints are x, y, z with limits spanning the data plus a quarter of its extent.
     const double margin = 0.25 * (hi - lo).maxCoeff() + 1e-6;
     robot = cartesian_robot(lo.array() - margin, hi.array() + margin);
-    say("arm: cartesian, limits = robot data box + " + fmt("%.3g", margin) + " m");
+    note(res, opt, "arm: cartesian, limits = robot data box + " + fmt("%.3g", margin) + " m");
   }
   if (robot.joints() > caps.joints())
     throw ModelError("preset '" + caps.name + "' holds " + std::to_string(caps.joints()) + " joints; robot '" + robot.name +
@@ -234,71 +235,88 @@ void train_planning(TrainResult& res, const TrainOptions& opt, const Capacities&
   if (static_cast<int>(robot.chain.size()) > caps.frames())
     throw ModelError("preset '" + caps.name + "' holds " + std::to_string(caps.frames()) + " chain frames; robot '" +
                      robot.name + "' has " + std::to_string(robot.chain.size()));
-  const int iters = 40;
-  // Rest posture: IK of the mean robot start, from the zero pose (clamped into the limits).
-  {
-    Eigen::Vector3d start = Eigen::Vector3d::Zero();
-    for (const auto& d : demos) start += d.rx.row(0).transpose();
-    start /= n;
-    for (auto& f : robot.chain)
-      if (f.type != format::FrameType::kFixed) f.rest = 0.5 * (f.lower + f.upper);
-    DesktopArm arm0(robot);
-    const double damping0 = 0.05 * std::max(arm0.reach(), 0.1);
-    // Reachability of the data in the robot's own frame; else scale + translate it into the
-    // arm's workspace (a sphere in front of the shoulder), as the paper did for Manipulator-X.
-    if (robot.kind != format::ArmKind::kCartesian) {
-      const double tol = 0.01 * std::max(arm0.reach(), 0.1);
-      int unreachable = 0;
-      for (std::size_t i = 0; i < pts.size(); i += 3) {
-        Eigen::VectorXd q = arm0.rest();
-        if (arm0.ik(pts[i], q, iters, damping0) > tol) ++unreachable;
-      }
-      if (unreachable > 0) {
-        const Eigen::Vector3d shoulder = arm0.point(arm0.rest(), 3);
-        const double R = arm0.reach();
-        const Eigen::Vector3d center = shoulder + Eigen::Vector3d(0.55 * R, 0, 0);
-        Eigen::Vector3d c = Eigen::Vector3d::Zero();
-        for (const auto& p : pts) c += p;
-        c /= static_cast<double>(pts.size());
-        double rd = 0;
-        for (const auto& p : pts) rd = std::max(rd, (p - c).norm());
-        const double s = std::min(1.0, 0.35 * R / std::max(rd, 1e-9));
-        m.data_to_robot_scale = s;
-        m.data_to_robot_t = center - s * c;
-        say("arm: " + std::to_string(unreachable) + " of " + std::to_string((pts.size() + 2) / 3) +
-            " sampled robot positions out of reach: data scaled by " + fmt("%.4g", s) + " and moved into the workspace");
-      } else {
-        say("arm: all sampled robot positions reachable in the data frame (identity transform)");
-      }
-    }
-    for (auto& p : pts) p = m.data_to_robot_scale * (m.data_to_robot_R * p) + m.data_to_robot_t;
-    start = m.data_to_robot_scale * (m.data_to_robot_R * start) + m.data_to_robot_t;
-    Eigen::VectorXd q = arm0.rest();
-    arm0.ik(start, q, 4 * iters, damping0);
-    int j = 0;
-    for (auto& f : robot.chain)
-      if (f.type != format::FrameType::kFixed) f.rest = std::min(std::max(q[j++], f.lower), f.upper);
-  }
-  auto to_robot = [&](const Eigen::MatrixXd& X) {
-    Eigen::MatrixXd Y = (m.data_to_robot_scale * (X * m.data_to_robot_R.transpose())).rowwise() + m.data_to_robot_t.transpose();
-    return Y;
-  };
+  return robot;
+}
 
-  // Robot paths at S normalised times, final positions and normalised-time final velocities.
+// The data -> robot transform and the rest posture. Reachability of the data in the robot's own
+// frame (every third point); else scale + translate it into the arm's workspace (a sphere in
+// front of the shoulder), as the paper did for Manipulator-X. Rest posture: IK of the mean robot
+// start, from the middle of the limits (clamped into the limits).
+void place_robot(TrainResult& res, const TrainOptions& opt, RobotDescription& robot, const std::vector<Eigen::Vector3d>& pts,
+                 int iters) {
+  TrainedModel& m = res.model;
+  const auto& demos = res.demos;
+  m.data_to_robot_scale = 1.0;
+  m.data_to_robot_R.setIdentity();
+  m.data_to_robot_t.setZero();
+  Eigen::Vector3d start = Eigen::Vector3d::Zero();
+  for (const auto& d : demos) start += d.rx.row(0).transpose();
+  start /= static_cast<int>(demos.size());
+  for (auto& f : robot.chain)
+    if (f.type != format::FrameType::kFixed) f.rest = 0.5 * (f.lower + f.upper);
+  DesktopArm arm0(robot);
+  const double damping0 = 0.05 * std::max(arm0.reach(), 0.1);
+  if (robot.kind != format::ArmKind::kCartesian) {
+    const double tol = 0.01 * std::max(arm0.reach(), 0.1);
+    int unreachable = 0;
+    for (std::size_t i = 0; i < pts.size(); i += 3) {
+      Eigen::VectorXd q = arm0.rest();
+      if (arm0.ik(pts[i], q, iters, damping0) > tol) ++unreachable;
+    }
+    if (unreachable > 0) {
+      const Eigen::Vector3d shoulder = arm0.point(arm0.rest(), 3);
+      const double R = arm0.reach();
+      const Eigen::Vector3d center = shoulder + Eigen::Vector3d(0.55 * R, 0, 0);
+      Eigen::Vector3d c = Eigen::Vector3d::Zero();
+      for (const auto& p : pts) c += p;
+      c /= static_cast<double>(pts.size());
+      double rd = 0;
+      for (const auto& p : pts) rd = std::max(rd, (p - c).norm());
+      const double s = std::min(1.0, 0.35 * R / std::max(rd, 1e-9));
+      m.data_to_robot_scale = s;
+      m.data_to_robot_t = center - s * c;
+      note(res, opt, "arm: " + std::to_string(unreachable) + " of " + std::to_string((pts.size() + 2) / 3) +
+                         " sampled robot positions out of reach: data scaled by " + fmt("%.4g", s) + " and moved into the workspace");
+    } else {
+      note(res, opt, "arm: all sampled robot positions reachable in the data frame (identity transform)");
+    }
+  }
+  start = m.data_to_robot_scale * (m.data_to_robot_R * start) + m.data_to_robot_t;
+  Eigen::VectorXd q = arm0.rest();
+  arm0.ik(start, q, 4 * iters, damping0);
+  int j = 0;
+  for (auto& f : robot.chain)
+    if (f.type != format::FrameType::kFixed) f.rest = std::min(std::max(q[j++], f.lower), f.upper);
+}
+
+// Rows of X (data frame) in the robot frame.
+Eigen::MatrixXd to_robot(const TrainedModel& m, const Eigen::MatrixXd& X) {
+  Eigen::MatrixXd Y = (m.data_to_robot_scale * (X * m.data_to_robot_R.transpose())).rowwise() + m.data_to_robot_t.transpose();
+  return Y;
+}
+
+// Robot paths at S normalised times, final positions and normalised-time final velocities.
+void robot_paths(TrainedModel& m, const std::vector<PreparedDemo>& demos, int S) {
   m.demo_robot_path.clear();
   m.demo_final_pos.clear();
   m.demo_final_vel.clear();
   for (const auto& d : demos) {
-    const Eigen::MatrixXd rx = to_robot(d.rx);
+    const Eigen::MatrixXd rx = to_robot(m, d.rx);
     const Eigen::MatrixXd path = normalised_path(rx, S);
     m.demo_robot_path.push_back(path);
     m.demo_final_pos.push_back(path.row(S - 1).transpose());
     const Eigen::Vector3d v = m.data_to_robot_scale * (m.data_to_robot_R * d.rv.row(d.rv.rows() - 1).transpose());
     m.demo_final_vel.push_back(v * d.duration);
   }
+}
 
-  // GRP sampling gains from the data: the spread of the demonstrated robot paths (in joint
-  // space, by IK along each path) around their cluster's mean, per joint.
+// GRP sampling gains from the data: the spread of the demonstrated robot paths (in joint space,
+// by IK along each path) around their cluster's mean, per joint (at least 2 % of its half range).
+// The model then holds the chain and its IK settings.
+void grp_gains(TrainResult& res, const TrainOptions& opt, RobotDescription& robot, int S, int iters) {
+  TrainedModel& m = res.model;
+  const int n = static_cast<int>(res.demos.size());
+  const int nk = static_cast<int>(m.clusters.size());
   DesktopArm arm(robot);
   const double damping = 0.05 * std::max(arm.reach(), 0.1);
   const int nj = arm.joints();
@@ -342,51 +360,57 @@ void train_planning(TrainResult& res, const TrainOptions& opt, const Capacities&
   m.arm_points = robot.points;
   m.ik_iterations = iters;
   m.ik_damping = damping;
-  {
-    std::string g = "GRP gains (rad or m):";
-    for (const auto& f : robot.chain)
-      if (f.type != format::FrameType::kFixed) g += " " + fmt("%.3g", f.gain);
-    say(g);
-  }
+  std::string g = "GRP gains (rad or m):";
+  for (const auto& f : robot.chain)
+    if (f.type != format::FrameType::kFixed) g += " " + fmt("%.3g", f.gain);
+  note(res, opt, g);
+}
 
-  // GRP matrices: anchors at 0, 1 - eps, 1; SE kernel in normalised time.
+// GRP matrices: anchors at 0, 1 - eps, 1; SE kernel in normalised time. Mean: anchors nearly
+// noise-free (the path passes through them); covariance: the anchors' variance 1e-4 leaves a
+// small spread there, and 1e-6 jitter keeps the factor positive definite.
+void grp_matrices(TrainedModel& m, int S) {
   const double eps = m.grp_eps;
-  // Mean: anchors nearly noise-free (the path passes through them); covariance: the anchors'
-  // variance 1e-4 leaves a small spread there, and 1e-6 jitter keeps the factor positive definite.
   const double l_mean = 0.5, l_cov = 0.2, s2_mean = 1e-6, s2_anchor = 1e-4, jitter = 1e-6;
   m.grp_lengthscale = l_cov;
   m.grp_noise_var = s2_anchor;
   const double ta[3] = {0.0, 1.0 - eps, 1.0};
   Eigen::VectorXd ts(S);
   for (int t = 0; t < S; ++t) ts(t) = static_cast<double>(t) / (S - 1);
-  {
-    Eigen::Matrix3d Ka;
-    for (int a = 0; a < 3; ++a)
-      for (int b = 0; b < 3; ++b) Ka(a, b) = se(ta[a], ta[b], l_mean) + (a == b ? s2_mean : 0.0);
-    Eigen::MatrixXd kta(S, 3);
-    for (int t = 0; t < S; ++t)
-      for (int a = 0; a < 3; ++a) kta(t, a) = se(ts(t), ta[a], l_mean);
-    Eigen::MatrixXd Wm = kta * Ka.inverse();
-    // Constant prior mean = the anchors' mean: rows then sum to one (no sag toward zero).
-    for (int t = 0; t < S; ++t) Wm.row(t).array() += (1.0 - Wm.row(t).sum()) / 3.0;
-    m.grp_mean_weights = Wm;
-    Eigen::Matrix3d Kc;
-    for (int a = 0; a < 3; ++a)
-      for (int b = 0; b < 3; ++b) Kc(a, b) = se(ta[a], ta[b], l_cov) + (a == b ? s2_anchor : 0.0);
-    Eigen::MatrixXd kc(S, 3), Kt(S, S);
-    for (int t = 0; t < S; ++t) {
-      for (int a = 0; a < 3; ++a) kc(t, a) = se(ts(t), ta[a], l_cov);
-      for (int u = 0; u < S; ++u) Kt(t, u) = se(ts(t), ts(u), l_cov);
-    }
-    Eigen::MatrixXd C = Kt - kc * Kc.inverse() * kc.transpose();
-    C = 0.5 * (C + C.transpose());
-    C.diagonal().array() += jitter;
-    Eigen::LLT<Eigen::MatrixXd> llt(C);
-    if (llt.info() != Eigen::Success) throw ModelError("internal: GRP covariance is not positive definite");
-    m.grp_cov_factor = llt.matrixL();
+  Eigen::Matrix3d Ka;
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b) Ka(a, b) = se(ta[a], ta[b], l_mean) + (a == b ? s2_mean : 0.0);
+  Eigen::MatrixXd kta(S, 3);
+  for (int t = 0; t < S; ++t)
+    for (int a = 0; a < 3; ++a) kta(t, a) = se(ts(t), ta[a], l_mean);
+  Eigen::MatrixXd Wm = kta * Ka.inverse();
+  // Constant prior mean = the anchors' mean: rows then sum to one (no sag toward zero).
+  for (int t = 0; t < S; ++t) Wm.row(t).array() += (1.0 - Wm.row(t).sum()) / 3.0;
+  m.grp_mean_weights = Wm;
+  Eigen::Matrix3d Kc;
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b) Kc(a, b) = se(ta[a], ta[b], l_cov) + (a == b ? s2_anchor : 0.0);
+  Eigen::MatrixXd kc(S, 3), Kt(S, S);
+  for (int t = 0; t < S; ++t) {
+    for (int a = 0; a < 3; ++a) kc(t, a) = se(ts(t), ta[a], l_cov);
+    for (int u = 0; u < S; ++u) Kt(t, u) = se(ts(t), ts(u), l_cov);
   }
+  Eigen::MatrixXd C = Kt - kc * Kc.inverse() * kc.transpose();
+  C = 0.5 * (C + C.transpose());
+  C.diagonal().array() += jitter;
+  Eigen::LLT<Eigen::MatrixXd> llt(C);
+  if (llt.info() != Eigen::Success) throw ModelError("internal: GRP covariance is not positive definite");
+  m.grp_cov_factor = llt.matrixL();
+}
 
-  // Kernel DMRL reward over (descriptor, robot position).
+// The reward's training pairs (descriptor through the preset's recognizer, robot position in the
+// robot frame) at every grid step of every demo, one row each (K + 3 columns; the descriptor's
+// columns past the model's clusters stay zero); res.reward_demo_pairs[i]: demo i's count.
+Eigen::MatrixXd reward_pairs(TrainResult& res, const Capacities& caps) {
+  const TrainedModel& m = res.model;
+  const auto& demos = res.demos;
+  const int n = static_cast<int>(demos.size());
+  const int nk = static_cast<int>(m.clusters.size());
   std::vector<Eigen::MatrixXd> phis;
   if (caps.name == "sbc")
     phis = descriptors_for<Config<double, SbcCapacity>>(m, demos);
@@ -394,11 +418,11 @@ void train_planning(TrainResult& res, const TrainOptions& opt, const Capacities&
     phis = descriptors_for<Config<double, McuCapacity>>(m, demos);
   else
     throw ModelError("unknown preset '" + caps.name + "'");
-  const int Fd = K + 3;
+  const int Fd = caps.clusters() + 3;
   std::vector<Eigen::VectorXd> feats;
   res.reward_demo_pairs.assign(static_cast<std::size_t>(n), 0);
   for (int i = 0; i < n; ++i) {
-    const Eigen::MatrixXd rx = to_robot(demos[static_cast<std::size_t>(i)].rx);
+    const Eigen::MatrixXd rx = to_robot(m, demos[static_cast<std::size_t>(i)].rx);
     const Eigen::Index len = std::min(rx.rows(), phis[static_cast<std::size_t>(i)].rows());
     for (Eigen::Index t = 0; t < len; ++t) {
       Eigen::VectorXd f = Eigen::VectorXd::Zero(Fd);
@@ -411,6 +435,18 @@ void train_planning(TrainResult& res, const TrainOptions& opt, const Capacities&
   const int nd = static_cast<int>(feats.size());
   Eigen::MatrixXd D(nd, Fd);
   for (int i = 0; i < nd; ++i) D.row(i) = feats[static_cast<std::size_t>(i)].transpose();
+  return D;
+}
+
+// Kernel DMRL reward over (descriptor, robot position): features scaled to [0, 1] by their
+// range, bandwidths by Scott's rule per part, inducing points by farthest-point subsampling,
+// alpha = (lambda K_UU + beta I)^-1 K_UU mu (dmrl_fit), kept in parts for the leave-one-out.
+void fit_reward(TrainResult& res, const Capacities& caps, const Eigen::MatrixXd& D) {
+  TrainedModel& m = res.model;
+  const int n = static_cast<int>(res.demos.size());
+  const int nk = static_cast<int>(m.clusters.size());
+  const int K = caps.clusters();
+  const int nd = static_cast<int>(D.rows()), Fd = static_cast<int>(D.cols());
   m.reward_min = D.colwise().minCoeff().transpose();
   m.reward_max = D.colwise().maxCoeff().transpose();
   Eigen::MatrixXd Ds(nd, Fd);
@@ -421,7 +457,6 @@ void train_planning(TrainResult& res, const TrainOptions& opt, const Capacities&
     else
       Ds.col(f).setZero();
   }
-  // Bandwidths: Scott's rule on the scaled features, per part.
   auto scott = [&](int first, int dims) {
     double var = 0;
     for (int f = first; f < first + dims; ++f) {
@@ -437,29 +472,42 @@ void train_planning(TrainResult& res, const TrainOptions& opt, const Capacities&
   const int nu = static_cast<int>(uidx.size());
   Eigen::MatrixXd U(nu, Fd);
   for (int u = 0; u < nu; ++u) U.row(u) = Ds.row(uidx[static_cast<std::size_t>(u)]);
-  // alpha = (lambda K_UU + beta I)^-1 K_UU mu (dmrl_fit), kept in parts for the leave-one-out.
-  {
-    const Eigen::MatrixXd Kuu = dmrl_kernel(U, U, K, m.reward_len_phi, m.reward_len_x);
-    Eigen::MatrixXd A = m.reward_lambda * Kuu;
-    A.diagonal().array() += m.reward_beta;
-    res.reward_solve = A.ldlt().solve(Kuu);
-    res.reward_demo_sum.clear();
-    Eigen::Index row = 0;
-    for (int i = 0; i < n; ++i) {
-      const int np = res.reward_demo_pairs[static_cast<std::size_t>(i)];
-      res.reward_demo_sum.push_back(dmrl_kernel(U, Ds.middleRows(row, np), K, m.reward_len_phi, m.reward_len_x).rowwise().sum());
-      row += np;
-    }
-    Eigen::VectorXd mu = Eigen::VectorXd::Zero(nu);
-    for (const auto& s : res.reward_demo_sum) mu += s;
-    m.reward_alpha = res.reward_solve * (mu / nd);
+  const Eigen::MatrixXd Kuu = dmrl_kernel(U, U, K, m.reward_len_phi, m.reward_len_x);
+  Eigen::MatrixXd A = m.reward_lambda * Kuu;
+  A.diagonal().array() += m.reward_beta;
+  res.reward_solve = A.ldlt().solve(Kuu);
+  res.reward_demo_sum.clear();
+  Eigen::Index row = 0;
+  for (int i = 0; i < n; ++i) {
+    const int np = res.reward_demo_pairs[static_cast<std::size_t>(i)];
+    res.reward_demo_sum.push_back(dmrl_kernel(U, Ds.middleRows(row, np), K, m.reward_len_phi, m.reward_len_x).rowwise().sum());
+    row += np;
   }
+  Eigen::VectorXd mu = Eigen::VectorXd::Zero(nu);
+  for (const auto& s : res.reward_demo_sum) mu += s;
+  m.reward_alpha = res.reward_solve * (mu / nd);
   m.reward_inducing = U;
+}
+
+}  // namespace
+
+void train_planning(TrainResult& res, const TrainOptions& opt, const Capacities& caps) {
+  TrainedModel& m = res.model;
+  const int S = caps.steps();
+  const int iters = 40;
+  const std::vector<Eigen::Vector3d> pts = robot_points(res.demos);
+  RobotDescription robot = choose_robot(res, opt, caps, pts);
+  place_robot(res, opt, robot, pts, iters);
+  robot_paths(m, res.demos, S);
+  grp_gains(res, opt, robot, S, iters);
+  grp_matrices(m, S);
+  const Eigen::MatrixXd D = reward_pairs(res, caps);
+  fit_reward(res, caps, D);
   m.ess_fraction = opt.ess_fraction;
   m.has_planning = true;
   train_prediction(res, opt, caps);
-  say("reward: " + std::to_string(nd) + " training pairs, " + std::to_string(nu) + " inducing points, bandwidths phi " +
-      fmt("%.3g", m.reward_len_phi) + " x " + fmt("%.3g", m.reward_len_x));
+  note(res, opt, "reward: " + std::to_string(D.rows()) + " training pairs, " + std::to_string(m.reward_inducing.rows()) +
+                     " inducing points, bandwidths phi " + fmt("%.3g", m.reward_len_phi) + " x " + fmt("%.3g", m.reward_len_x));
 }
 
 }  // namespace mf::apps
