@@ -74,9 +74,8 @@ if(NOT MF_INSTALL)
   return()
 endif()
 include(CMakePackageConfigHelpers)
-install(TARGETS motionflow_core motionflow_port EXPORT motionflowTargets
-        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS motionflow_core motionflow_port EXPORT motionflowTargets  # include dirs: their INSTALL_INTERFACE
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY core/include/motionflow port/os/include/motionflow DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT motionflowTargets NAMESPACE motionflow:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/motionflow)
 configure_package_config_file(cmake/motionflowConfig.cmake.in
