@@ -88,6 +88,7 @@ class ObservedMotion {
     const double pos = steps / static_cast<double>(stride_);
     int lo = static_cast<int>(pos);
     if (lo > count_ - 2) lo = count_ - 2;
+    if (lo < 0) lo = 0;  // never taken (one kept sample returned above); tells GCC 12 so (-Warray-bounds, armhf -O3)
     const T f = static_cast<T>(pos - static_cast<double>(lo));
     for (int c = 0; c < D; ++c) x[c] = slot_[lo][c] + f * (slot_[lo + 1][c] - slot_[lo][c]);
   }
