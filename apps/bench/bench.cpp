@@ -100,28 +100,25 @@ int run(const std::string& model_path, const mf::apps::DemoSet& demos, int pushe
     CALLGRIND_DUMP_STATS_AT("recognizer updates");
     std::printf("callgrind dump 1: %d recognizer updates (push + descriptor + demo weights), every sample computed\n", n);
   }
-  std::vector<double> ns;
-  ns.reserve(ts.size());
+  // One recognizer update (push + demo weights) per sample of the stream: its time in ns.
+  auto time_updates = [&] {
+    std::vector<double> ns;
+    ns.reserve(ts.size());
+    for (std::size_t i = 0; i < ts.size(); ++i) {
+      const auto a = Clock::now();
+      rec->push_vec(ts[i], ps[i]);
+      rec->demo_weights(w);
+      ns.push_back(std::chrono::duration<double, std::nano>(Clock::now() - a).count());
+    }
+    return ns;
+  };
   rec->reset();
-  for (std::size_t i = 0; i < ts.size(); ++i) {
-    const auto a = Clock::now();
-    rec->push_vec(ts[i], ps[i]);
-    rec->demo_weights(w);
-    ns.push_back(std::chrono::duration<double, std::nano>(Clock::now() - a).count());
-  }
-  const Stats rs = stats(ns);
+  const Stats rs = stats(time_updates());
   std::printf("recognizer update, every sample computed (%zu samples at %g Hz): median %.0f ns, p99 %.0f ns, max %.0f ns, "
               "mean %.0f ns\n",
-              ns.size(), model->rate, rs.median, rs.p99, rs.max, rs.mean);
+              ts.size(), model->rate, rs.median, rs.p99, rs.max, rs.mean);
   rec->bind(*model);  // the model's own options (rest gate on): the same stream
-  ns.clear();
-  for (std::size_t i = 0; i < ts.size(); ++i) {
-    const auto a = Clock::now();
-    rec->push_vec(ts[i], ps[i]);
-    rec->demo_weights(w);
-    ns.push_back(std::chrono::duration<double, std::nano>(Clock::now() - a).count());
-  }
-  const Stats gs = stats(ns);
+  const Stats gs = stats(time_updates());
   std::printf("recognizer update with the model's rest gate (same stream): median %.0f ns, p99 %.0f ns, mean %.0f ns\n",
               gs.median, gs.p99, gs.mean);
   if (!can_plan || plans <= 0) return 0;

@@ -61,6 +61,16 @@ std::vector<double> duration_factors(std::uint64_t seed, Mode m, int n) {
   return stratified(rng, n, 1.0, 2.0);
 }
 
+// A path from -> to whose two via-point offsets are each a U[lo, hi) bulge along dir plus a
+// truncated N(0, kViaSd^2) per axis, drawn in the order bulge 1, jitter 1, bulge 2, jitter 2.
+Path draw_path(Rng& rng, V3 from, V3 to, double lo, double hi, V3 dir) {
+  const double a1 = rng.uniform(lo, hi);
+  const V3 e1 = truncated_normal3(rng, kViaSd);
+  const double a2 = rng.uniform(lo, hi);
+  const V3 e2 = truncated_normal3(rng, kViaSd);
+  return make_path(from, to, a1 * dir + e1, a2 * dir + e2);
+}
+
 SynthDemo make_demo(const SynthOptions& opt, const ModeParams& mp, int index, double factor) {
   Rng rng(opt.seed, stream_id(mp.mode, index + 1));
   SynthDemo out;
@@ -75,11 +85,7 @@ SynthDemo make_demo(const SynthOptions& opt, const ModeParams& mp, int index, do
   const V3 h_from = from_eigen(Geometry::human_rest()) + truncated_normal3(rng, kHumanStartSd);
   const V3 h_to = mp.human_to + truncated_normal3(rng, kHumanEndSd);
   // 4. human via-point offsets
-  const double ha1 = rng.uniform(mp.human_bulge_lo, mp.human_bulge_hi);
-  const V3 he1 = truncated_normal3(rng, kViaSd);
-  const double ha2 = rng.uniform(mp.human_bulge_lo, mp.human_bulge_hi);
-  const V3 he2 = truncated_normal3(rng, kViaSd);
-  const Path hp = make_path(h_from, h_to, ha1 * mp.human_bulge_dir + he1, ha2 * mp.human_bulge_dir + he2);
+  const Path hp = draw_path(rng, h_from, h_to, mp.human_bulge_lo, mp.human_bulge_hi, mp.human_bulge_dir);
   // 5. human time warp
   const double hc1 = rng.uniform(-kHumanWarp1, kHumanWarp1);
   const double hc2 = rng.uniform(-kHumanWarp2, kHumanWarp2);
@@ -91,11 +97,7 @@ SynthDemo make_demo(const SynthOptions& opt, const ModeParams& mp, int index, do
   const V3 r_from = from_eigen(Geometry::robot_rest()) + truncated_normal3(rng, kRobotStartSd);
   const V3 r_to = (mp.handover ? h_to + mp.robot_to : mp.robot_to) + truncated_normal3(rng, mp.robot_to_sd);
   // 9. robot via-point offsets
-  const double ra1 = rng.uniform(mp.robot_bulge_lo, mp.robot_bulge_hi);
-  const V3 re1 = truncated_normal3(rng, kViaSd);
-  const double ra2 = rng.uniform(mp.robot_bulge_lo, mp.robot_bulge_hi);
-  const V3 re2 = truncated_normal3(rng, kViaSd);
-  const Path rp = make_path(r_from, r_to, ra1 * mp.robot_bulge_dir + re1, ra2 * mp.robot_bulge_dir + re2);
+  const Path rp = draw_path(rng, r_from, r_to, mp.robot_bulge_lo, mp.robot_bulge_hi, mp.robot_bulge_dir);
   // 10. robot time warp
   const double rc1 = rng.uniform(-kRobotWarp1, kRobotWarp1);
   const double rc2 = rng.uniform(-kRobotWarp2, kRobotWarp2);
