@@ -11,6 +11,9 @@
 #include <random>
 #include <vector>
 
+#include "common/kmeans.hpp"
+#include "common/random.hpp"
+
 using mf::apps::Demo;
 using namespace mf::mip;
 
@@ -462,4 +465,43 @@ TEST_CASE("(5) tuning returns values from its grid and is deterministic", "[mip]
   const TuneResult f = tune(s.demos, base, grid);
   REQUIRE(f.evaluated.size() == 2u * 2u * 2u * 2u * 2u);
   REQUIRE(f.best_rms <= a.best_rms);
+}
+
+// The desktop tools' generators (apps/common/random.hpp) reproduce the streams of the copies they
+// replaced (golden values from the former train/clustering.hpp SplitMix64 and synth's Rng).
+TEST_CASE("desktop random numbers: SplitMix64 and xoshiro256** streams are the former ones", "[mip][rng]") {
+  mf::apps::SplitMix64 a(20150601);
+  REQUIRE(a.next() == 0xda5ef7c368aa04c6ULL);
+  REQUIRE(a.next() == 0x4c4068a291c7303bULL);
+  REQUIRE(a.next() == 0xe7e938e7e7519368ULL);
+  REQUIRE(a.uniform() == 0.80713983988269022);
+  std::uint64_t stream = 7;
+  mf::apps::Xoshiro256 x(1 ^ mf::apps::splitmix64(stream));  // synth's Rng(seed 1, stream 7)
+  REQUIRE(x.next() == 0x9c5c7575cd2893f7ULL);
+  REQUIRE(x.next() == 0x760c84b0e202d3edULL);
+  REQUIRE(x.next() == 0xbd3ae2b2908af351ULL);
+  REQUIRE(x.uniform() == 0.5599468611857128);
+  mf::apps::SplitMix64 b(3);
+  for (int i = 0; i < 1000; ++i) REQUIRE(b.index(5) < 5u);
+}
+
+TEST_CASE("k-means (apps/common/kmeans.hpp): separated blobs, numbered by first appearance, deterministic", "[mip][kmeans]") {
+  std::mt19937 g(4);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  const Eigen::Index N = 60;
+  Eigen::MatrixXd X(N, 2);
+  for (Eigen::Index i = 0; i < N; ++i) {
+    const double cx = (i % 3 == 0) ? 5.0 : (i % 3 == 1 ? -5.0 : 0.0);
+    X(i, 0) = cx + 0.3 * n01(g);
+    X(i, 1) = (i % 3 == 2 ? 6.0 : 0.0) + 0.3 * n01(g);
+  }
+  mf::apps::SplitMix64 r1(9), r2(9);
+  const mf::apps::KMeansResult a = mf::apps::kmeans(X, 3, r1, mf::apps::KMeansOptions{5, 300});
+  const mf::apps::KMeansResult b = mf::apps::kmeans(X, 3, r2, mf::apps::KMeansOptions{5, 300});
+  REQUIRE(a.assignment == b.assignment);
+  REQUIRE(a.inertia == b.inertia);
+  for (Eigen::Index i = 0; i < N; ++i) REQUIRE(a.assignment[static_cast<std::size_t>(i)] == static_cast<int>(i % 3));
+  REQUIRE(a.inertia < 0.5 * static_cast<double>(N));  // E = 2 * 0.3^2 per point
+  REQUIRE_THROWS_AS(mf::apps::kmeans(X, 0, r1), std::invalid_argument);
+  REQUIRE_THROWS_AS(mf::apps::kmeans(X, static_cast<int>(N) + 1, r1), std::invalid_argument);
 }
