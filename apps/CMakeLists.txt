@@ -12,7 +12,7 @@ target_link_libraries(motionflow_apps_common PRIVATE motionflow_build_options)
 
 # Subcommand libraries (mf_cmd_<name>) and other app parts; `motionflow` itself comes last so
 # that it sees every mf_cmd_* target.
-foreach(sub synth mip robots train recognize eval datatools replay node bench)
+foreach(sub synth mip robots train recognize eval datatools replay controller node bench)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
     add_subdirectory(${sub})
   endif()

@@ -8,33 +8,30 @@
 
 #include <pthread.h>
 #include <sched.h>
-#include <signal.h>
 #include <sys/mman.h>
 
 #include <cerrno>
-#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <memory>
 #include <string>
 #include <type_traits>
 
+#include "motionflow/controller/dds_transport.hpp"
+#include "motionflow/controller/node.hpp"
 #include "motionflow/dds/dds.hpp"
+#include "motionflow/port/clock.hpp"
 #include "motionflow/port/model_file.hpp"
-#include "node/dds_transport.hpp"
-#include "node/node_logic.hpp"
+#include "motionflow/port/stop_signal.hpp"
 
 namespace {
-
-volatile std::sig_atomic_t g_stop = 0;
-void on_signal(int) { g_stop = 1; }
 
 struct Args {
   std::string model;
   int domain = 0;
   std::string ns;
   std::string hand_topic, intention_topic, plan_topic, status_topic;
-  mf::node::Options opt;
+  mf::controller::Options opt;
   std::string plan_frame = "base";
   double wait_ms = 20;
   bool lock_memory = false;
@@ -49,7 +46,7 @@ constexpr const char* kProg = "motionflow-node";
 
 template <class Cfg>
 int run(const Args& a, const mf::Model<Cfg>& model) {
-  using namespace mf::node;
+  using namespace mf::controller;
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
 
   // Topics.
@@ -93,7 +90,7 @@ int run(const Args& a, const mf::Model<Cfg>& model) {
     std::fprintf(stderr, "%s: error: DDS (domain %d): %s\n", kProg, a.domain, transport->error().c_str());
     return 3;
   }
-  SystemClock clock;
+  mf::port::SystemClock clock;
   auto node = std::make_unique<Node<Cfg>>(opt, *transport, clock);
   if (const mf::Status s = node->bind(model); s != mf::Status::kOk) {
     std::fprintf(stderr, "%s: error: %s: %s: %s\n", kProg, a.model.c_str(), mf::status_name(s), mf::status_message(s));
@@ -123,12 +120,7 @@ int run(const Args& a, const mf::Model<Cfg>& model) {
       std::fprintf(stderr, "%s: loop thread SCHED_FIFO priority %d\n", kProg, a.rt_priority);
   }
 
-  struct sigaction sa;
-  std::memset(&sa, 0, sizeof sa);
-  sa.sa_handler = on_signal;
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
+  mf::port::install_stop_signals();
 
   std::printf("%s: ready: model %s (id %s, %d clusters, %d joints, plans span the predicted rest of the motion), domain %d, "
               "hand '%s', intention '%s', plan '%s', status '%s', queue %zu (DDS history %d)\n",
@@ -140,13 +132,13 @@ int run(const Args& a, const mf::Model<Cfg>& model) {
 
   const std::int64_t t_start = clock.mono_ns();
   const std::int64_t t_end = a.duration_s > 0 ? t_start + static_cast<std::int64_t>(a.duration_s * 1e9) : 0;
-  State last = node->state();
+  NodeState last = node->state();
   std::uint64_t plans_seen = 0;
-  while (!g_stop) {
+  while (!mf::port::stop_requested()) {
     node->step();
     if (a.verbose) {
       if (node->state() != last) {
-        std::fprintf(stderr, "%s: state %s -> %s\n", kProg, state_name(last), state_name(node->state()));
+        std::fprintf(stderr, "%s: state %s -> %s\n", kProg, mf::dds::to_string(last), mf::dds::to_string(node->state()));
         last = node->state();
       }
       if (node->counters().plans != plans_seen) {
@@ -159,7 +151,7 @@ int run(const Args& a, const mf::Model<Cfg>& model) {
     if (t_end && clock.mono_ns() >= t_end) break;
   }
   node->stop();  // finishes (and publishes) a plan in flight
-  node->publish_status(g_stop ? "shutting down (signal)" : "shutting down (--duration)");
+  node->publish_status(mf::port::stop_requested() ? "shutting down (signal)" : "shutting down (--duration)");
   transport->flush(1'000'000'000);
   node->print_summary(stdout);
   return 0;

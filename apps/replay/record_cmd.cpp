@@ -2,10 +2,8 @@
 // writes them to CSV files (docs/node.md): DIR/intentions.csv, DIR/plans.csv, DIR/status.csv.
 #include <CLI/CLI.hpp>
 
-#include <signal.h>
 
 #include <cerrno>
-#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -18,15 +16,14 @@
 #include "motionflow/config.hpp"
 #include "motionflow/dds/dds.hpp"
 #include "motionflow/model.hpp"
+#include "motionflow/port/clock.hpp"
 #include "motionflow/port/model_file.hpp"
+#include "motionflow/port/stop_signal.hpp"
 
 namespace mfd = mf::dds;
 
 namespace mf::apps {
 namespace {
-
-volatile std::sig_atomic_t g_record_stop = 0;
-void on_record_signal(int) { g_record_stop = 1; }
 
 struct RecordArgs {
   std::string out;
@@ -134,12 +131,7 @@ void run(const RecordArgs& a) {
                "max_plan_us,message\n");
   std::fflush(fs);
 
-  struct sigaction sa;
-  std::memset(&sa, 0, sizeof sa);
-  sa.sa_handler = on_record_signal;
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
+  mf::port::install_stop_signals();
 
   std::printf("motionflow record: recording '%s', '%s', '%s' (domain %d) into %s\n", topics.intention.c_str(),
               topics.plan.c_str(), topics.status.c_str(), a.domain, a.out.c_str());
@@ -151,7 +143,7 @@ void run(const RecordArgs& a) {
   const std::int64_t t_end = a.duration_s > 0 ? t_begin + static_cast<std::int64_t>(a.duration_s * 1e9) : 0;
   std::int64_t next_flush = t_begin;
   char st[48];
-  while (!g_record_stop) {
+  while (!mf::port::stop_requested()) {
     std::intptr_t tok[4];
     std::size_t n = 0;
     (void)ws.wait(50'000'000, tok, 4, n);

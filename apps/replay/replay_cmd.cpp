@@ -3,12 +3,10 @@
 // scaled by 1 / --speed), stamped with the wall clock at publication (docs/node.md).
 #include <CLI/CLI.hpp>
 
-#include <signal.h>
 #include <time.h>
 
 #include <cerrno>
 #include <cmath>
-#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <limits>
@@ -19,15 +17,13 @@
 #include "common/command.hpp"
 #include "common/demos_csv.hpp"
 #include "motionflow/dds/dds.hpp"
-#include "motionflow/port/model_file.hpp"
+#include "motionflow/port/clock.hpp"
+#include "motionflow/port/stop_signal.hpp"
 
 namespace mfd = mf::dds;
 
 namespace mf::apps {
 namespace {
-
-volatile std::sig_atomic_t g_replay_stop = 0;
-void on_replay_signal(int) { g_replay_stop = 1; }
 
 struct ReplayArgs {
   std::string csv;
@@ -82,7 +78,7 @@ bool sleep_until(std::int64_t t_ns) {
   timespec ts;
   ts.tv_sec = static_cast<time_t>(t_ns / 1000000000LL);
   ts.tv_nsec = static_cast<long>(t_ns % 1000000000LL);
-  while (!g_replay_stop) {
+  while (!mf::port::stop_requested()) {
     const int rc = clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr);
     if (rc == 0) return true;
     if (rc != EINTR) return true;
@@ -166,12 +162,7 @@ void run(const ReplayArgs& a) {
     std::fprintf(log, "pass,kind,demo,label,index,stamp,x,y,z\n");
   }
 
-  struct sigaction sa;
-  std::memset(&sa, 0, sizeof sa);
-  sa.sa_handler = on_replay_signal;
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
+  mf::port::install_stop_signals();
 
   if (a.wait_s > 0) {
     const mfd::Result r = w.wait_for_readers(1, static_cast<std::int64_t>(a.wait_s * 1e9));
@@ -191,7 +182,7 @@ void run(const ReplayArgs& a) {
   double last_good = std::numeric_limits<double>::quiet_NaN();
   const std::int64_t t_begin = mf::port::monotonic_ns();
   int pass = 0, passes = 0;  // index of the current pass; passes started
-  for (; !g_replay_stop; ++pass) {
+  for (; !mf::port::stop_requested(); ++pass) {
     ++passes;
     const std::int64_t t0 = mf::port::monotonic_ns();
     int demo_seen = -1;
@@ -233,7 +224,7 @@ void run(const ReplayArgs& a) {
               "%zu demos in %d pass%s, %.2f s, on '%s' (domain %d)%s%s\n",
               sent[0] + bad, sent[0], bad, sent[1], sent[2], sent[3], sel.size(), passes,
               passes == 1 ? "" : "es", secs, topic.c_str(), a.domain,
-              g_replay_stop ? ", stopped by a signal" : "",
+              mf::port::stop_requested() ? ", stopped by a signal" : "",
               write_errors ? (", " + std::to_string(write_errors) + " write errors").c_str() : "");
   std::fflush(stdout);
 }

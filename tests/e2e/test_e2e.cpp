@@ -34,9 +34,9 @@ using namespace mf::e2e;
 
 namespace {
 
-using mf::node::test::fixture;
-using mf::node::test::fixture_model_path;
-const std::string kDemos = mf::node::test::fixture_demos_path();
+using mf::controller::test::fixture;
+using mf::controller::test::fixture_model_path;
+const std::string kDemos = mf::controller::test::fixture_demos_path();
 
 struct Pick {
   std::string id, label;
@@ -45,7 +45,7 @@ struct Pick {
 // For each mode, the first test demo that the recognizer labels correctly, with a margin of
 // 0.05 over the runner-up, when played at `speed`.
 std::vector<Pick> pick_demos(double speed) {
-  const mf::node::test::Fixture& L = fixture();
+  const mf::controller::test::Fixture& L = fixture();
   auto rec = std::make_unique<mf::Recognizer<mf::SbcDouble>>();
   REQUIRE(rec->bind(L.model) == mf::Status::kOk);
   std::vector<Pick> out;
@@ -270,7 +270,7 @@ TEST_CASE("e2e: an intention for every sample, the demo's mode recognised, a pla
 
   // (2) The most likely cluster at the end of each demo is the demo's mode, and the node's
   // posterior is the offline recognizer's on the very samples that went over the wire.
-  const mf::node::test::Fixture& L = fixture();
+  const mf::controller::test::Fixture& L = fixture();
   auto rec = std::make_unique<mf::Recognizer<mf::SbcDouble>>();
   REQUIRE(rec->bind(L.model) == mf::Status::kOk);
   std::vector<double> latency_ms;

@@ -1,17 +1,16 @@
-# Unit tests of the node's logic (apps/node/node_logic.*) with a fake transport and clock: no
-# DDS. test_node_alloc counts heap allocations in the steady-state loop with the interposer of
-# tests/alloc (not with sanitizers, which own the allocator).
-if(NOT TARGET motionflow_node_logic)
+# Unit tests of the controller (apps/controller) with a fake transport and clock: no DDS
+# traffic. test_node_alloc counts heap allocations in the steady-state loop with the interposer
+# of tests/alloc (not with sanitizers, which own the allocator).
+if(NOT TARGET motionflow_controller)
   return()
 endif()
 
-mf_add_test(test_node_logic SOURCES test_node_logic.cpp
-  LIBS motionflow_node_logic motionflow_apps_common)
-target_include_directories(test_node_logic PRIVATE ${PROJECT_SOURCE_DIR}/apps)
+mf_add_test(test_node SOURCES test_node.cpp
+  LIBS motionflow_controller motionflow_apps_common)
+target_include_directories(test_node PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 
 if(NOT MF_SANITIZE)
   mf_add_test(test_node_alloc SOURCES test_node_alloc.cpp ${PROJECT_SOURCE_DIR}/tests/alloc/alloc_counter.cpp
-    LIBS motionflow_node_logic motionflow_apps_common)
-  target_include_directories(test_node_alloc PRIVATE ${PROJECT_SOURCE_DIR}/apps ${PROJECT_SOURCE_DIR}/tests
-    ${PROJECT_SOURCE_DIR}/tests/alloc)
+    LIBS motionflow_controller motionflow_apps_common)
+  target_include_directories(test_node_alloc PRIVATE ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/tests/alloc)
 endif()

@@ -12,14 +12,15 @@
 #include <atomic>
 #include <cstdint>
 #include <cstring>
+#include <functional>
 #include <vector>
 
 #include "common/demos_csv.hpp"
-#include "node/node_logic.hpp"
+#include "motionflow/controller/node.hpp"
 
-namespace mf::node::test {
+namespace mf::controller::test {
 
-class FakeClock final : public Clock {
+class FakeClock final : public mf::port::Clock {
  public:
   explicit FakeClock(double wall_base = 1.7e9) : wall_base_(wall_base) {}
   std::int64_t mono_ns() noexcept override { return now_.fetch_add(tick_, std::memory_order_relaxed); }
@@ -60,7 +61,7 @@ struct RecPlan {
 
 struct RecStatus {
   std::int64_t mono = 0;
-  StatusOut s;
+  mf::dds::NodeStatusView s;
   char message[256] = {};
 };
 
@@ -84,9 +85,9 @@ class FakeTransport final : public Transport {
     Arrival a;
     a.at_ns = at_ns;
     a.s.t = clock_.wall_at(at_ns) - latency;
-    a.s.p[0] = x;
-    a.s.p[1] = y;
-    a.s.p[2] = z;
+    a.s.x = x;
+    a.s.y = y;
+    a.s.z = z;
     std::strcpy(a.s.frame_id, "base");
     script_.push_back(a);
     return script_.back().s;
@@ -121,7 +122,7 @@ class FakeTransport final : public Transport {
     return r;
   }
 
-  bool publish_intention(const IntentionOut& m) noexcept override {
+  bool publish_intention(const mf::dds::IntentionView& m) noexcept override {
     if (fail_publish) return false;
     RecIntention r;
     r.stamp = m.stamp_s;
@@ -138,10 +139,10 @@ class FakeTransport final : public Transport {
     return true;
   }
 
-  bool publish_plan(const PlanOut& m) noexcept override {
+  bool publish_plan(double stamp_s, const char* frame_id, const mf::dds::PlanView& m) noexcept override {
     if (fail_publish) return false;
     RecPlan r;
-    r.stamp = m.stamp_s;
+    r.stamp = stamp_s;
     r.mono = clock_.peek();
     r.joints = m.joints;
     r.points = m.points;
@@ -149,14 +150,13 @@ class FakeTransport final : public Transport {
     for (int p = 0; p < m.points && p < 50; ++p)
       for (int j = 0; j < m.joints && j < 7; ++j) r.q[p][j] = m.positions[p * m.point_stride + j];
     r.dt = m.dt_s;
-    r.seed = m.seed;
-    r.cluster = m.cluster;
-    std::strncpy(r.frame_id, m.frame_id, 15);
+    if (plan_info) plan_info(r);  // seed and cluster: not on the wire, from the node
+    std::strncpy(r.frame_id, frame_id, 15);
     if (plans.size() < plans.capacity()) plans.push_back(r);
     return true;
   }
 
-  bool publish_status(const StatusOut& m) noexcept override {
+  bool publish_status(const mf::dds::NodeStatusView& m) noexcept override {
     RecStatus r;
     r.mono = clock_.peek();
     r.s = m;
@@ -174,6 +174,8 @@ class FakeTransport final : public Transport {
   std::vector<RecPlan> plans;
   std::vector<RecStatus> statuses;
   bool fail_publish = false;
+  /// Called for each recorded plan (fills what only the node knows: seed, cluster).
+  std::function<void(RecPlan&)> plan_info;
 
  private:
   FakeClock& clock_;
@@ -182,4 +184,4 @@ class FakeTransport final : public Transport {
   std::atomic<bool> woken_{false};
 };
 
-}  // namespace mf::node::test
+}  // namespace mf::controller::test

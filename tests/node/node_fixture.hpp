@@ -11,7 +11,7 @@
 #include "motionflow/model.hpp"
 #include "motionflow/port/model_file.hpp"
 
-namespace mf::node::test {
+namespace mf::controller::test {
 
 struct Fixture {
   mf::port::ModelFile file;
@@ -47,4 +47,4 @@ inline const mf::apps::Demo& demo(const std::string& id) {
   throw std::runtime_error("no demo " + id);
 }
 
-}  // namespace mf::node::test
+}  // namespace mf::controller::test

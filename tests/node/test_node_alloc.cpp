@@ -10,11 +10,11 @@
 
 #include "alloc/alloc_counter.hpp"
 #include "fake_node_env.hpp"
-#include "node/node_logic.hpp"
+#include "motionflow/controller/node.hpp"
 #include "node_fixture.hpp"
 
-using namespace mf::node;
-using namespace mf::node::test;
+using namespace mf::controller;
+using namespace mf::controller::test;
 
 namespace {
 constexpr std::int64_t kS = 1'000'000'000;

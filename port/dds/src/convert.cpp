@@ -123,21 +123,28 @@ Result PointStampedBuffer::fill(double t_s, double x, double y, double z, const 
   return Result();
 }
 
-Result to_hand_sample(const msg::PointStamped& in, HandSample& out) noexcept {
-  if (Result r = validate_header(in.header_, "PointStamped"); !r) return r;
-  const double t = to_seconds(in.header_.stamp_);
-  if (!finite3(in.point_.x_, in.point_.y_, in.point_.z_))
+Result validate(const msg::PointStamped& m) noexcept {
+  if (Result r = validate_header(m.header_, "PointStamped"); !r) return r;
+  if (!finite3(m.point_.x_, m.point_.y_, m.point_.z_))
     return Result::error(Errc::bad_sample, "PointStamped: position is not finite");
-  out.t = t;
-  out.x = in.point_.x_;
-  out.y = in.point_.y_;
-  out.z = in.point_.z_;
   return Result();
 }
 
-Result validate(const msg::PointStamped& m) noexcept {
-  HandSample s;
-  return to_hand_sample(m, s);
+Result to_hand_sample(const msg::PointStamped& in, HandSample& out) noexcept {
+  out.t = to_seconds(in.header_.stamp_);
+  out.x = in.point_.x_;
+  out.y = in.point_.y_;
+  out.z = in.point_.z_;
+  const char* f = in.header_.frame_id_ ? in.header_.frame_id_ : "";
+  std::size_t n = 0;
+  while (n < static_cast<std::size_t>(kMaxFrameIdLength) && f[n] != '\0') {
+    out.frame_id[n] = f[n];
+    ++n;
+  }
+  out.frame_id[n] = '\0';
+  Result r = validate(in);
+  out.wire_ok = r.ok();
+  return r;
 }
 
 // ---- JointTrajectory -----------------------------------------------------------------------

@@ -45,13 +45,18 @@ class PointStampedBuffer {
   char frame_id_[kMaxFrameIdLength + 1];
 };
 
+/// One hand sample as the controller queues it (numbers, frame id, and whether it passed
+/// validation). Plain data, 104 bytes.
 struct HandSample {
-  double t = 0;  ///< header.stamp in seconds
-  double x = 0, y = 0, z = 0;
+  double t = 0;                ///< header.stamp in seconds
+  double x = 0, y = 0, z = 0;  ///< point (m), in frame_id
+  bool wire_ok = true;         ///< validate() passed
+  char frame_id[kMaxFrameIdLength + 1] = {};  ///< header.frame_id, cut at kMaxFrameIdLength
 };
 
-/// Errc::bad_sample when a coordinate or the stamp is not finite, nanosec >= 1e9, or the frame
-/// id is longer than kMaxFrameIdLength. Does not copy the frame id.
+/// Copies stamp, point and frame id (cut at kMaxFrameIdLength) into out, always, and sets
+/// out.wire_ok to the result of validate(in): Errc::bad_sample when a coordinate or the stamp
+/// is not finite, nanosec >= 1e9, or the frame id is longer than kMaxFrameIdLength.
 Result to_hand_sample(const msg::PointStamped& in, HandSample& out) noexcept;
 Result validate(const msg::PointStamped& m) noexcept;
 

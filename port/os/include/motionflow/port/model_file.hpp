@@ -82,9 +82,4 @@ bool with_sbc_model_file(const std::string& path, ModelFile* file, F&& f, std::s
   return false;
 }
 
-/// Monotonic clock in nanoseconds (CLOCK_MONOTONIC).
-std::int64_t monotonic_ns();
-/// Wall-clock time in seconds since the epoch (CLOCK_REALTIME).
-double realtime_s();
-
 }  // namespace mf::port

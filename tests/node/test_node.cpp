@@ -14,13 +14,14 @@
 #include <vector>
 
 #include "fake_node_env.hpp"
+#include "motionflow/controller/node.hpp"
+#include "motionflow/controller/plan_following.hpp"
 #include "motionflow/model_format.hpp"
 #include "motionflow/recognizer.hpp"
-#include "node/node_logic.hpp"
 #include "node_fixture.hpp"
 
-using namespace mf::node;
-using namespace mf::node::test;
+using namespace mf::controller;
+using namespace mf::controller::test;
 using Cfg = mf::SbcDouble;
 
 namespace {
@@ -40,6 +41,10 @@ struct Rig {
   std::unique_ptr<Node<Cfg>> node;
   explicit Rig(const Options& o = sync_options()) {
     node = std::make_unique<Node<Cfg>>(o, tr, clock);
+    tr.plan_info = [this](RecPlan& p) {
+      p.seed = node->published_plan().seed;
+      p.cluster = node->published_plan().cluster;
+    };
     REQUIRE(node->bind(fixture().model) == mf::Status::kOk);
   }
   void run_until(std::int64_t t) {
@@ -161,13 +166,13 @@ TEST_CASE("interpolate_path: linear between points, clamped to [0, 1]", "[node]"
 // ---- intentions ---------------------------------------------------------------------------------
 TEST_CASE("node: one intention per accepted sample, stamped with the sample", "[node]") {
   Rig r;
-  CHECK(r.node->state() == State::kWaiting);
+  CHECK(r.node->state() == NodeState::waiting);
   REQUIRE(!r.tr.statuses.empty());
-  CHECK(r.tr.statuses.back().s.state == State::kWaiting);
+  CHECK(r.tr.statuses.back().s.state == NodeState::waiting);
   const mf::apps::Demo& d = fixture().demos.demos.front();
   const std::int64_t end = r.tr.add_demo(d, 2 * kS);
   r.run_until(end + 10 * kMs);
-  CHECK(r.node->state() == State::kRunning);
+  CHECK(r.node->state() == NodeState::running);
   REQUIRE(r.tr.intentions.size() == d.t.size());
   const int K = fixture().model.num_clusters;
   for (std::size_t i = 0; i < d.t.size(); ++i) {
@@ -209,7 +214,7 @@ TEST_CASE("node: same descriptor as the offline recognizer on every test demo - 
   const Counters& c = r.node->counters();
   CHECK(c.motions == demos.size());
   CHECK(c.holds == demos.size());
-  CHECK(r.node->state() == State::kHolding);
+  CHECK(r.node->state() == NodeState::holding);
   std::size_t total = 0;
   for (const auto& d : demos) total += d.t.size();
   REQUIRE(r.tr.intentions.size() == total);
@@ -235,8 +240,8 @@ TEST_CASE("node: same descriptor as the offline recognizer on every test demo - 
   // Statuses: HOLDING after each demo, RUNNING at each start.
   std::size_t holding = 0, running = 0;
   for (const RecStatus& s : r.tr.statuses) {
-    if (s.s.state == State::kHolding) ++holding;
-    if (s.s.state == State::kRunning) ++running;
+    if (s.s.state == NodeState::holding) ++holding;
+    if (s.s.state == NodeState::running) ++running;
   }
   CHECK(holding >= demos.size());
   CHECK(running >= demos.size());
@@ -260,7 +265,7 @@ TEST_CASE("node: bad samples are rejected per reason and leave the recognition u
       const int kind = static_cast<int>(k / 3) % 7;
       HandSample& b = dirty.tr.add_point(at, d.h[k].x(), d.h[k].y(), d.h[k].z());
       switch (kind) {
-        case 0: b.p[1] = std::numeric_limits<double>::quiet_NaN(); ++injected[int(Reject::kNonFinite)]; break;
+        case 0: b.y = std::numeric_limits<double>::quiet_NaN(); ++injected[int(Reject::kNonFinite)]; break;
         case 1: b.t = std::numeric_limits<double>::infinity(); ++injected[int(Reject::kNonFinite)]; break;
         case 2: b.wire_ok = false; b.t += 0.0005; ++injected[int(Reject::kMalformed)]; break;
         case 3: b.t -= 1.0; ++injected[int(Reject::kStale)]; break;
@@ -336,11 +341,11 @@ TEST_CASE("node: silence -> HOLDING - the next samples (a restarted publisher) s
   const std::int64_t end_b = r.tr.add_demo(b, start_b);
   fresh.tr.add_demo(b, start_b);
   r.run_until(end_a + 1500 * kMs);
-  CHECK(r.node->state() == State::kHolding);
+  CHECK(r.node->state() == NodeState::holding);
   // HOLDING was published within a step of hold_after.
   bool holding_seen = false;
   for (const RecStatus& s : r.tr.statuses)
-    if (s.s.state == State::kHolding) {
+    if (s.s.state == NodeState::holding) {
       holding_seen = true;
       CHECK(s.mono - end_a >= 1000 * kMs);
       CHECK(s.mono - end_a <= 1100 * kMs);
@@ -349,7 +354,7 @@ TEST_CASE("node: silence -> HOLDING - the next samples (a restarted publisher) s
   CHECK(holding_seen);
   r.run_until(end_b + 10 * kMs);
   fresh.run_until(end_b + 10 * kMs);
-  CHECK(r.node->state() == State::kRunning);
+  CHECK(r.node->state() == NodeState::running);
   CHECK(r.node->counters().holds == 1);
   CHECK(r.node->counters().motions == 2);
   // After the hold the recognizer starts from scratch: the same intentions as a fresh node.
@@ -540,18 +545,18 @@ TEST_CASE("node: status at 1 Hz and on every state change, with the counters and
   r.run_until(end + 2500 * kMs);
   const auto& st = r.tr.statuses;
   REQUIRE(st.size() >= 5);
-  CHECK(st.front().s.state == State::kWaiting);
+  CHECK(st.front().s.state == NodeState::waiting);
   for (std::size_t i = 1; i < st.size(); ++i) CHECK(st[i].mono - st[i - 1].mono <= 1000 * kMs + 25 * kMs);
-  State prev = State::kBooting;
-  std::vector<State> changes;
+  NodeState prev = NodeState::booting;
+  std::vector<NodeState> changes;
   for (const RecStatus& s : st) {
     if (s.s.state != prev) changes.push_back(s.s.state);
     prev = s.s.state;
   }
   REQUIRE(changes.size() == 3);
-  CHECK(changes[0] == State::kWaiting);
-  CHECK(changes[1] == State::kRunning);
-  CHECK(changes[2] == State::kHolding);
+  CHECK(changes[0] == NodeState::waiting);
+  CHECK(changes[1] == NodeState::running);
+  CHECK(changes[2] == NodeState::holding);
   r.node->publish_status("test note");
   const RecStatus& last = st.back();
   const Counters& c = r.node->counters();
@@ -616,8 +621,8 @@ TEST_CASE("node: summary table", "[node]") {
 }
 
 TEST_CASE("node: state names and reasons", "[node]") {
-  CHECK(std::string(state_name(State::kHolding)) == "HOLDING");
-  CHECK(static_cast<int>(State::kRunning) == 2);
+  CHECK(std::string(mf::dds::to_string(NodeState::holding)) == "HOLDING");
+  CHECK(static_cast<int>(NodeState::running) == 2);
   CHECK(std::string(reject_name(Reject::kStale)) == "stale");
   CHECK(std::string(reject_name(Reject::kCount)) == "?");
 }

@@ -1,5 +1,5 @@
-// The node's Transport over Cyclone DDS (motionflow::dds): hand samples from a PointStamped
-// reader, intentions / plans / status to their writers. Used by motionflow-node only.
+// The controller's Transport over Cyclone DDS (motionflow::dds): hand samples from a
+// PointStamped reader, intentions / plans / status to their writers. Used by motionflow-node.
 //
 // The hand reader is best effort (sensor data QoS) with history depth 4 x the node's queue
 // capacity, and takes up to queue-capacity samples per take(); poll() takes until the reader is
@@ -13,9 +13,9 @@
 #include <string>
 
 #include "motionflow/dds/dds.hpp"
-#include "node/node_logic.hpp"
+#include "motionflow/controller/transport.hpp"
 
-namespace mf::node {
+namespace mf::controller {
 
 struct DdsTransportConfig {
   int domain = 0;
@@ -27,14 +27,14 @@ struct DdsTransportConfig {
 class DdsTransport final : public Transport {
  public:
   explicit DdsTransport(const DdsTransportConfig& cfg);
-  /// Empty when every entity was created; else what failed.
+    /// Empty when every entity was created; else what failed.
   const std::string& error() const { return error_; }
   std::int32_t hand_history_depth() const { return depth_; }
 
   PollResult poll(std::int64_t timeout_ns, SampleQueue& queue) noexcept override;
-  bool publish_intention(const IntentionOut& m) noexcept override;
-  bool publish_plan(const PlanOut& m) noexcept override;
-  bool publish_status(const StatusOut& m) noexcept override;
+  bool publish_intention(const mf::dds::IntentionView& m) noexcept override;
+  bool publish_plan(double stamp_s, const char* frame_id, const mf::dds::PlanView& m) noexcept override;
+  bool publish_status(const mf::dds::NodeStatusView& m) noexcept override;
   int publishers() noexcept override;
   void wake() noexcept override { waitset_.interrupt(); }
 
@@ -56,4 +56,4 @@ class DdsTransport final : public Transport {
   std::string error_;
 };
 
-}  // namespace mf::node
+}  // namespace mf::controller

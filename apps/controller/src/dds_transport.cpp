@@ -1,11 +1,8 @@
-#include "node/dds_transport.hpp"
-
-#include <cmath>
-#include <cstring>
+#include "motionflow/controller/dds_transport.hpp"
 
 namespace mfd = mf::dds;
 
-namespace mf::node {
+namespace mf::controller {
 
 namespace {
 std::int32_t history_depth(std::size_t queue_capacity) {
@@ -52,20 +49,8 @@ PollResult DdsTransport::poll(std::int64_t timeout_ns, SampleQueue& queue) noexc
     }
     const std::size_t c = hand_.count();
     for (std::size_t i = 0; i < c; ++i) {
-      const mfd::msg::PointStamped& m = hand_[i];
-      HandSample& s = queue.push_slot();
-      s.t = static_cast<double>(m.header.stamp.sec) + 1e-9 * static_cast<double>(m.header.stamp.nanosec);
-      s.p[0] = m.point.x;
-      s.p[1] = m.point.y;
-      s.p[2] = m.point.z;
-      s.wire_ok = mfd::validate(m).ok();  // bounds, nanosec; non-finite numbers are classified by the node
-      const char* f = m.header.frame_id ? m.header.frame_id : "";
-      std::size_t len = 0;
-      while (len < static_cast<std::size_t>(kFrameIdCapacity) && f[len] != '\0') {
-        s.frame_id[len] = f[len];
-        ++len;
-      }
-      s.frame_id[len] = '\0';
+      // Numbers, frame id and validity (bounds, nanosec); non-finite numbers are classified by the node.
+      (void)mfd::to_hand_sample(hand_[i], queue.push_slot());
       ++out.taken;
     }
     if (c < hand_.capacity()) break;  // the reader is empty
@@ -78,54 +63,18 @@ PollResult DdsTransport::poll(std::int64_t timeout_ns, SampleQueue& queue) noexc
   return out;
 }
 
-bool DdsTransport::publish_intention(const IntentionOut& m) noexcept {
-  mfd::IntentionView v;
-  v.stamp_s = m.stamp_s;
-  v.frame_id = m.frame_id;
-  v.model_id = m.model_id;
-  v.sequence_number = m.sequence_number;
-  v.sample_count = m.sample_count;
-  v.probabilities = m.probabilities;
-  v.clusters = m.clusters;
-  v.most_likely = m.most_likely;
-  v.confidence = m.confidence;
-  v.goal_valid = m.goal_valid;
-  for (int c = 0; c < 3; ++c) v.goal[c] = m.goal[c];
-  if (!intention_buf_.fill(v).ok()) return false;
+bool DdsTransport::publish_intention(const mfd::IntentionView& m) noexcept {
+  if (!intention_buf_.fill(m).ok()) return false;
   return intention_.write(intention_buf_.msg()).ok();
 }
 
-bool DdsTransport::publish_plan(const PlanOut& m) noexcept {
-  mfd::PlanView v;
-  v.joints = m.joints;
-  v.points = m.points;
-  v.joint_names = m.joint_names;
-  v.positions = m.positions;
-  v.point_stride = m.point_stride;
-  v.joint_stride = 1;
-  v.t0_s = 0;
-  v.dt_s = m.dt_s;
-  if (!plan_buf_->fill(m.stamp_s, m.frame_id, v).ok()) return false;
+bool DdsTransport::publish_plan(double stamp_s, const char* frame_id, const mfd::PlanView& m) noexcept {
+  if (!plan_buf_->fill(stamp_s, frame_id, m).ok()) return false;
   return plan_.write(plan_buf_->msg()).ok();
 }
 
-bool DdsTransport::publish_status(const StatusOut& m) noexcept {
-  mfd::NodeStatusView v;
-  v.stamp_s = m.stamp_s;
-  v.frame_id = "";
-  v.state = static_cast<mfd::NodeState>(static_cast<std::uint8_t>(m.state));
-  v.model_id = m.model_id;
-  v.samples_received = m.samples_received;
-  v.rejected_samples = m.rejected_samples;
-  v.dropped_samples = m.dropped_samples;
-  v.deadline_misses = m.deadline_misses;
-  v.intentions_published = m.intentions_published;
-  v.plans_published = m.plans_published;
-  v.stats_window = m.stats_window;
-  v.recognise = {m.recognise.last_us, m.recognise.median_us, m.recognise.p99_us, m.recognise.max_us};
-  v.plan = {m.plan.last_us, m.plan.median_us, m.plan.p99_us, m.plan.max_us};
-  v.message = m.message;
-  if (!status_buf_.fill(v).ok()) return false;
+bool DdsTransport::publish_status(const mfd::NodeStatusView& m) noexcept {
+  if (!status_buf_.fill(m).ok()) return false;
   return status_.write(status_buf_.msg()).ok();
 }
 
@@ -137,4 +86,4 @@ void DdsTransport::flush(std::int64_t timeout_ns) noexcept {
   (void)status_.wait_for_acks(timeout_ns);
 }
 
-}  // namespace mf::node
+}  // namespace mf::controller

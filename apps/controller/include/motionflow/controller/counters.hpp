@@ -1,0 +1,50 @@
+// What the controller counts: every hand sample it takes is accepted, rejected under one
+// reason, or dropped; plans and publications are counted by outcome. Plain data, no
+// allocation; read by the status message, the summary and the tests.
+#pragma once
+
+#include <cstdint>
+
+namespace mf::controller {
+
+/// Why a hand sample was rejected (each counted on its own).
+enum class Reject : int {
+  kMalformed = 0,  ///< failed the transport's validation (bounds, nanosec >= 1e9) with finite numbers
+  kNonFinite,      ///< NaN/Inf stamp or coordinate
+  kStale,          ///< stamp older than receipt time - stale threshold
+  kFuture,         ///< stamp newer than receipt time + future threshold
+  kBackwards,      ///< stamp not after the previous accepted sample's (equal included)
+  kCount
+};
+constexpr int kRejectReasons = static_cast<int>(Reject::kCount);
+const char* reject_name(Reject r) noexcept;  ///< "malformed", ...
+
+struct Counters {
+  std::uint64_t received = 0;   ///< samples taken from the transport
+  std::uint64_t accepted = 0;
+  std::uint64_t rejected[kRejectReasons] = {};
+  std::uint64_t dropped_queue = 0;       ///< overwritten in the full queue
+  std::uint64_t lost_transport = 0;      ///< reported lost by the transport
+  std::uint64_t deadline_sample = 0;
+  std::uint64_t deadline_plan = 0;
+  std::uint64_t intentions = 0;
+  std::uint64_t plans = 0;
+  std::uint64_t plan_failures = 0;
+  std::uint64_t plans_superseded = 0;    ///< finished after a new motion started: not published
+  std::uint64_t replans_on_change = 0;   ///< plan requests triggered by a committed cluster change
+  std::uint64_t motions = 0;             ///< motions started (first sample, after a hold, restart)
+  std::uint64_t holds = 0;
+  std::uint64_t restarts = 0;            ///< publisher restarts (consecutive backwards stamps)
+  std::uint64_t publish_errors = 0;
+  std::uint64_t transport_errors = 0;
+
+  std::uint64_t rejected_total() const noexcept {
+    std::uint64_t n = 0;
+    for (std::uint64_t r : rejected) n += r;
+    return n;
+  }
+  std::uint64_t dropped_total() const noexcept { return dropped_queue + lost_transport; }
+  std::uint64_t deadline_total() const noexcept { return deadline_sample + deadline_plan; }
+};
+
+}  // namespace mf::controller

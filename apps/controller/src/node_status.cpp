@@ -1,0 +1,111 @@
+// What the controller node reports (node.hpp): the status message, its publication, the summary.
+#include <cmath>
+#include <cstdio>
+
+#include "motionflow/controller/node.hpp"
+
+namespace mf::controller {
+
+namespace {
+constexpr double kNsPerS = 1e9;
+std::int64_t to_ns(double s) noexcept { return static_cast<std::int64_t>(std::llround(s * kNsPerS)); }
+}  // namespace
+
+template <class Cfg>
+const char* Node<Cfg>::status_message(const char* note) noexcept {
+  char* m = message_;
+  std::size_t left = sizeof message_;
+  auto put = [&](int n) {
+    if (n < 0) return;
+    const std::size_t u = static_cast<std::size_t>(n);
+    const std::size_t adv = u < left ? u : (left > 0 ? left - 1 : 0);
+    m += adv;
+    left -= adv;
+  };
+  *m = '\0';
+  if (state_ == NodeState::holding) {
+    const double idle = static_cast<double>(clock_.mono_ns() - last_accept_ns_) / kNsPerS;
+    put(std::snprintf(m, left, "no hand sample for %.1f s; ", idle));
+  } else if (state_ == NodeState::waiting) {
+    put(std::snprintf(m, left, "waiting for hand samples; "));
+  }
+  const std::uint64_t* r = c_.rejected;
+  put(std::snprintf(m, left, "rejected malformed=%llu non_finite=%llu stale=%llu future=%llu backwards=%llu; ",
+                    static_cast<unsigned long long>(r[0]), static_cast<unsigned long long>(r[1]),
+                    static_cast<unsigned long long>(r[2]), static_cast<unsigned long long>(r[3]),
+                    static_cast<unsigned long long>(r[4])));
+  put(std::snprintf(m, left, "dropped queue=%llu transport=%llu; motions=%llu restarts=%llu",
+                    static_cast<unsigned long long>(c_.dropped_queue),
+                    static_cast<unsigned long long>(c_.lost_transport), static_cast<unsigned long long>(c_.motions),
+                    static_cast<unsigned long long>(c_.restarts)));
+  if (c_.plan_failures)
+    put(std::snprintf(m, left, "; plan_failures=%llu (last %s)", static_cast<unsigned long long>(c_.plan_failures),
+                      mf::status_name(last_plan_status_)));
+  if (c_.plans_superseded)
+    put(std::snprintf(m, left, "; plans_superseded=%llu", static_cast<unsigned long long>(c_.plans_superseded)));
+  if (c_.publish_errors || c_.transport_errors)
+    put(std::snprintf(m, left, "; errors publish=%llu transport=%llu",
+                      static_cast<unsigned long long>(c_.publish_errors),
+                      static_cast<unsigned long long>(c_.transport_errors)));
+  const int pubs = tr_.publishers();
+  if (pubs >= 0) put(std::snprintf(m, left, "; publishers=%d", pubs));
+  if (note && *note) put(std::snprintf(m, left, "; %s", note));
+  return message_;
+}
+
+template <class Cfg>
+void Node<Cfg>::publish_status(const char* note) noexcept {
+  mf::dds::NodeStatusView s;
+  s.stamp_s = clock_.wall_s();
+  s.state = state_;
+  s.frame_id = "";
+  s.model_id = model_id_;
+  s.samples_received = c_.received;
+  s.rejected_samples = c_.rejected_total();
+  s.dropped_samples = c_.dropped_total();
+  s.deadline_misses = c_.deadline_total();
+  s.intentions_published = c_.intentions;
+  s.plans_published = c_.plans;
+  s.stats_window = rec_stats_.window();
+  s.recognise = {rec_stats_.last(), rec_stats_.window_quantile(0.5), rec_stats_.window_quantile(0.99),
+                 rec_stats_.max()};
+  s.plan = {plan_stats_.last(), plan_stats_.window_quantile(0.5), plan_stats_.window_quantile(0.99),
+            plan_stats_.max()};
+  s.message = status_message(note);
+  if (!tr_.publish_status(s)) ++c_.publish_errors;
+  next_status_ns_ = clock_.mono_ns() + to_ns(opt_.status_period_s);
+}
+
+template <class Cfg>
+void Node<Cfg>::print_summary(std::FILE* f) noexcept {
+  const Counters& c = c_;
+  const auto u = [](std::uint64_t v) { return static_cast<unsigned long long>(v); };
+  std::fprintf(f, "motionflow-node: summary (model %s, final state %s)\n", model_id_, mf::dds::to_string(state_));
+  std::fprintf(f,
+               "  samples: received %llu, accepted %llu, rejected %llu (malformed %llu, non_finite %llu, stale %llu, "
+               "future %llu, backwards %llu), dropped %llu (queue %llu, transport %llu)\n",
+               u(c.received), u(c.accepted), u(c.rejected_total()), u(c.rejected[0]), u(c.rejected[1]),
+               u(c.rejected[2]), u(c.rejected[3]), u(c.rejected[4]), u(c.dropped_total()), u(c.dropped_queue),
+               u(c.lost_transport));
+  std::fprintf(f,
+               "  published: intentions %llu, plans %llu (plan failures %llu, superseded %llu); motions %llu, holds %llu, "
+               "publisher restarts %llu; errors: publish %llu, transport %llu\n",
+               u(c.intentions), u(c.plans), u(c.plan_failures), u(c.plans_superseded), u(c.motions), u(c.holds), u(c.restarts),
+               u(c.publish_errors), u(c.transport_errors));
+  std::fprintf(f, "  cycle times over the run (us):\n");
+  std::fprintf(f, "    %-10s %8s %10s %10s %10s %10s %10s %8s\n", "cycle", "count", "median", "p99", "max", "mean",
+               "deadline", "misses");
+  TimingStats* st[2] = {&rec_stats_, &plan_stats_};
+  const char* names[2] = {"recognise", "plan"};
+  const double dl[2] = {opt_.deadline_sample_ms * 1e3, opt_.deadline_plan_ms * 1e3};
+  const std::uint64_t miss[2] = {c.deadline_sample, c.deadline_plan};
+  for (int i = 0; i < 2; ++i)
+    std::fprintf(f, "    %-10s %8llu %10.1f %10.1f %10.1f %10.1f %10.0f %8llu\n", names[i], u(st[i]->count()),
+                 st[i]->run_quantile(0.5), st[i]->run_quantile(0.99), st[i]->max(), st[i]->mean(), dl[i], u(miss[i]));
+  std::fflush(f);
+}
+
+template class Node<SbcDouble>;
+template class Node<SbcFloat>;
+
+}  // namespace mf::controller
