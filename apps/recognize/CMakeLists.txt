@@ -3,6 +3,6 @@
 # header-only and also used by tests/regression (on every target, without the CLI).
 if(MF_BUILD_APPS)
   add_library(mf_cmd_recognize STATIC recognize_cmd.cpp)
-  target_link_libraries(mf_cmd_recognize PUBLIC motionflow_train motionflow_port motionflow_apps_common CLI11::CLI11)
+  target_link_libraries(mf_cmd_recognize PUBLIC motionflow_port motionflow_apps_common CLI11::CLI11)
   target_link_libraries(mf_cmd_recognize PRIVATE motionflow_build_options)
 endif()

@@ -14,13 +14,12 @@
 
 #include "common/command.hpp"
 #include "common/demos_csv.hpp"
+#include "common/model_io.hpp"
 #include "motionflow/config.hpp"
 #include "motionflow/model_format.hpp"
 #include "motionflow/port/model_file.hpp"
 #include "motionflow/recognizer.hpp"
 #include "recognize/replay.hpp"
-#include "train/model_dispatch.hpp"
-#include "train/model_writer.hpp"
 
 namespace mf::apps {
 namespace {

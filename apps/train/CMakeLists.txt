@@ -1,5 +1,5 @@
 # The offline trainer (desktop): preprocessing, GP fitting, clustering, model file writing.
-add_library(motionflow_train STATIC model_writer.cpp model_dispatch.cpp preprocess.cpp clustering.cpp trainer.cpp planning_train.cpp prediction_train.cpp)
+add_library(motionflow_train STATIC model_writer.cpp preprocess.cpp clustering.cpp trainer.cpp planning_train.cpp prediction_train.cpp)
 target_include_directories(motionflow_train PUBLIC ${PROJECT_SOURCE_DIR}/apps)
 target_link_libraries(motionflow_train PUBLIC motionflow_apps_common motionflow::core Eigen3::Eigen)
 target_link_libraries(motionflow_train PRIVATE motionflow_build_options)

@@ -4,19 +4,10 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <fstream>
-#include <sstream>
 
-#include "common/atomic_file.hpp"
 #include "motionflow/math.hpp"
 
 namespace mf::apps {
-
-Capacities preset_capacities(const std::string& name) {
-  if (name == "sbc") return Capacities::of<SbcDouble>("sbc");
-  if (name == "mcu") return Capacities::of<McuFloat>("mcu");
-  throw ModelError("unknown preset '" + name + "' (expected sbc or mcu)");
-}
 
 void pack_chain_frame(const ChainFrame& f, double* v) {
   using namespace format;
@@ -386,20 +377,6 @@ std::vector<unsigned char> serialize_model(const TrainedModel& m, const Capaciti
     wr.end();
   }
   return wr.finish(caps);
-}
-
-void write_file(const std::string& path, const std::vector<unsigned char>& bytes) {
-  const std::string err = write_file_atomic(path, reinterpret_cast<const char*>(bytes.data()), bytes.size());
-  if (!err.empty()) throw ModelError(err);
-}
-
-std::vector<unsigned char> read_file(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw ModelError(path + ": cannot open file");
-  std::ostringstream ss;
-  ss << f.rdbuf();
-  const std::string s = ss.str();
-  return std::vector<unsigned char>(s.begin(), s.end());
 }
 
 }  // namespace mf::apps

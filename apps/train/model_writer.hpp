@@ -10,46 +10,12 @@
 #include <string>
 #include <vector>
 
+#include "common/model_io.hpp"
 #include "motionflow/config.hpp"
 #include "motionflow/model_format.hpp"
 
 namespace mf::apps {
 
-struct ModelError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-
-/// Compile-time capacities of a preset, as runtime values (Config::capacity order).
-struct Capacities {
-  std::array<std::uint32_t, kCapacityFieldCount> v{};
-  std::string name;
-  std::uint32_t operator[](int i) const { return v[static_cast<std::size_t>(i)]; }
-  int dim() const { return static_cast<int>(v[0]); }
-  int window() const { return static_cast<int>(v[1]); }
-  int clusters() const { return static_cast<int>(v[2]); }
-  int cluster_points() const { return static_cast<int>(v[3]); }
-  int demos() const { return static_cast<int>(v[4]); }
-  int demo_points() const { return static_cast<int>(v[5]); }
-  int vel_window() const { return static_cast<int>(v[6]); }
-  int steps() const { return static_cast<int>(v[7]); }
-  int samples() const { return static_cast<int>(v[8]); }
-  int joints() const { return static_cast<int>(v[9]); }
-  int frames() const { return static_cast<int>(v[10]); }
-  int inducing() const { return static_cast<int>(v[11]); }
-  int obstacles() const { return static_cast<int>(v[12]); }
-  int features() const { return clusters() + 3; }
-
-  template <class Cfg>
-  static Capacities of(const std::string& name) {
-    Capacities c;
-    for (int i = 0; i < kCapacityFieldCount; ++i) c.v[static_cast<std::size_t>(i)] = Cfg::capacity(i);
-    c.name = name;
-    return c;
-  }
-};
-
-/// Presets known to the desktop tools by name: "sbc" (default) and "mcu".
-Capacities preset_capacities(const std::string& name);
 
 struct GpData {
   Eigen::MatrixXd X;      ///< n x 3 inputs
@@ -129,8 +95,5 @@ std::vector<unsigned char> serialize_model(const TrainedModel& m, const Capaciti
 /// matrix is not positive definite.
 GpData fit_gp(const Eigen::MatrixXd& X, const Eigen::MatrixXd& Y, double lengthscale, double signal_var, double noise_var);
 
-/// Writes bytes to a file (atomically: temp file + rename). Throws ModelError.
-void write_file(const std::string& path, const std::vector<unsigned char>& bytes);
-std::vector<unsigned char> read_file(const std::string& path);
 
 }  // namespace mf::apps

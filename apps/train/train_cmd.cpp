@@ -9,7 +9,7 @@
 #include "common/demos_csv.hpp"
 #include "motionflow/model.hpp"
 #include "robots/robots.hpp"
-#include "train/model_dispatch.hpp"
+#include "common/model_io.hpp"
 #include "train/trainer.hpp"
 
 namespace mf::apps {
