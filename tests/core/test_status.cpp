@@ -26,11 +26,11 @@ TEST_CASE("every status code has a distinct static name and message, unknown val
     CHECK(names.insert(n).second);
     CHECK(messages.insert(m).second);
   }
-  // The enum has 1 + 4 + 21 + 7 codes; a new code without a table entry fails here.
-  CHECK(known == 33);
+  // The enum has 1 + 4 + 21 + 6 codes; a new code without a table entry fails here.
+  CHECK(known == 32);
   CHECK(std::strcmp(mf::status_name(Status::kObstacleNotCleared), "kObstacleNotCleared") == 0);
   CHECK(std::strcmp(mf::status_name(Status::kModelUnaligned), "kModelUnaligned") == 0);
-  CHECK(std::strcmp(mf::status_name(Status::kOutOfJointLimits), "kOutOfJointLimits") == 0);
+  CHECK(static_cast<int>(Status::kObstacleNotCleared) == 66);  // codes keep their values
   CHECK(mf::ok(Status::kOk));
   CHECK_FALSE(mf::ok(Status::kModelBadCrc));
   CHECK_FALSE(mf::ok(Status::kObstacleNotCleared));

@@ -105,7 +105,6 @@ using SbcDouble = Config<double, SbcCapacity>;  ///< default preset
 using SbcFloat = Config<float, SbcCapacity>;
 using McuFloat = Config<float, McuCapacity>;
 using McuDouble = Config<double, McuCapacity>;
-using DefaultConfig = SbcDouble;
 
 /// Names of the capacity fields, for messages (index as in Config::capacity).
 inline const char* capacity_name(int i) {

@@ -84,11 +84,6 @@ class Chain {
   void clamp_to_limits(JointVec& q) const noexcept {
     for (int j = 0; j < J; ++j) q[j] = j < nj_ ? clamp(q[j], lower(j), upper(j)) : T(0);
   }
-  bool within_limits(const JointVec& q) const noexcept {
-    for (int j = 0; j < nj_; ++j)
-      if (!(q[j] >= lower(j) && q[j] <= upper(j))) return false;
-    return true;
-  }
   JointVec rest_posture() const noexcept {
     JointVec q = JointVec::Zero();
     for (int j = 0; j < nj_; ++j) q[j] = rest(j);
@@ -119,12 +114,6 @@ class Chain {
       frames[f].R = R;
       frames[f].p = p;
     }
-  }
-
-  /// Position of one frame at q (cheaper call site for the hot loops: same cost as forward()).
-  Vec3 position(const JointVec& q, int frame, FramePose<T>* scratch) const noexcept {
-    forward(q, scratch);
-    return scratch[frame].p;
   }
 
   /// Position Jacobian of frame `e`'s origin, from poses computed by forward(). Columns of

@@ -13,11 +13,6 @@ constexpr T sqr(T v) noexcept {
 }
 
 template <typename T>
-inline bool is_finite(T v) noexcept {
-  return std::isfinite(v);
-}
-
-template <typename T>
 inline bool all_finite(const T* v, int n) noexcept {
   for (int i = 0; i < n; ++i)
     if (!std::isfinite(v[i])) return false;

@@ -140,7 +140,7 @@ Status load_model(const void* bytes, std::size_t size, Model<Cfg>* out, LoadDiag
   using T = typename Cfg::Scalar;
   using namespace format;
   constexpr int D = Cfg::kDim, K = Cfg::kClusters, N = Cfg::kClusterPoints, M = Cfg::kDemos, ND = Cfg::kDemoPoints,
-                W = Cfg::kVelWindow, S = Cfg::kSteps, F = Cfg::kFeatures, NU = Cfg::kInducing, NF = Cfg::kFrames;
+                W = Cfg::kVelWindow, NT = Cfg::kSteps, F = Cfg::kFeatures, NU = Cfg::kInducing, NF = Cfg::kFrames;
   if (diag) *diag = LoadDiagnostics{};
   if (out == nullptr || bytes == nullptr) return Status::kInvalidArgument;
   if (reinterpret_cast<std::uintptr_t>(bytes) % 8 != 0) return Status::kModelUnaligned;
@@ -168,19 +168,19 @@ Status load_model(const void* bytes, std::size_t size, Model<Cfg>* out, LoadDiag
       {SectionId::kClusterGp, sb, K * gp_block(N, D), false},
       {SectionId::kDemoSizes, 4, M, false},
       {SectionId::kDemoGp, sb, M * gp_block(ND, D), false},
-      {SectionId::kDemoRobot, sb, static_cast<std::uint64_t>(M) * (3 * S + 6), false},
+      {SectionId::kDemoRobot, sb, static_cast<std::uint64_t>(M) * (3 * NT + 6), false},
       {SectionId::kDemoCluster, 4, M, false},
       {SectionId::kClusterLabels, 1, static_cast<std::uint64_t>(K) * kLabelBytes, false},
       {SectionId::kRewardScale, sb, 2 * F, true},
       {SectionId::kRewardInducing, sb, static_cast<std::uint64_t>(NU) * F, true},
       {SectionId::kRewardAlpha, sb, NU, true},
-      {SectionId::kGrpMeanWeights, sb, static_cast<std::uint64_t>(S) * 3, true},
-      {SectionId::kGrpCovFactor, sb, static_cast<std::uint64_t>(S) * (S + 1) / 2, true},
+      {SectionId::kGrpMeanWeights, sb, static_cast<std::uint64_t>(NT) * 3, true},
+      {SectionId::kGrpCovFactor, sb, static_cast<std::uint64_t>(NT) * (NT + 1) / 2, true},
       {SectionId::kChainTypes, 4, NF, true},
       {SectionId::kChainData, sb, static_cast<std::uint64_t>(NF) * kChainStride, true},
       {SectionId::kJointNames, 1, static_cast<std::uint64_t>(Cfg::kJoints) * kLabelBytes, true},
-      {SectionId::kDemoHumanMotion, sb, static_cast<std::uint64_t>(M) * 3 * S, true},
-      {SectionId::kDemoRobotMotion, sb, static_cast<std::uint64_t>(M) * 3 * S, true},
+      {SectionId::kDemoHumanMotion, sb, static_cast<std::uint64_t>(M) * 3 * NT, true},
+      {SectionId::kDemoRobotMotion, sb, static_cast<std::uint64_t>(M) * 3 * NT, true},
       {SectionId::kDemoTiming, sb, static_cast<std::uint64_t>(M) * Model<Cfg>::kDemoTimingStride, true},
   };
   auto ref = [&](SectionId id) -> const detail::SectionRef& { return sec[static_cast<int>(id)]; };
@@ -357,7 +357,7 @@ Status load_model(const void* bytes, std::size_t size, Model<Cfg>* out, LoadDiag
       if (!(timing[3 * i] >= T(0)) || !(timing[3 * i + 1] > T(0)) || !(timing[3 * i + 2] >= timing[3 * i]))
         return detail::fail(diag, Status::kModelBadParameter, static_cast<std::uint32_t>(SectionId::kDemoTiming), i);
     const T* covl = sptr(SectionId::kGrpCovFactor);
-    for (int i = 0; i < S; ++i)
+    for (int i = 0; i < NT; ++i)
       if (!(covl[packed_index(i, i)] > T(0)))
         return detail::fail(diag, Status::kModelBadCholesky, static_cast<std::uint32_t>(SectionId::kGrpCovFactor), i);
   }

@@ -30,9 +30,7 @@ class GridResampler {
     next_ = 0;
   }
   bool started() const noexcept { return have_; }
-  double origin() const noexcept { return t0_; }
   double last_time() const noexcept { return t_prev_; }
-  std::uint64_t emitted() const noexcept { return next_; }
 
   /// Number of grid samples that push(t, .) would emit, without changing state.
   std::uint64_t pending(double t) const noexcept {

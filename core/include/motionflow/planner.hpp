@@ -62,7 +62,7 @@ template <class Cfg>
 struct PlanRequest {
   using T = typename Cfg::Scalar;
   T q_now[Cfg::kJoints] = {};          ///< current joint configuration (robot's joints used)
-  const T* descriptor = nullptr;       ///< phi(xi_O), num_clusters values (recognizer)
+  const T* descriptor = nullptr;       ///< descriptor p = phi(xi_O), num_clusters values (recognizer)
   const T* demo_weights = nullptr;     ///< final-pose weights, num_demos values (recognizer; kDemo, kPaper)
   const T (*prior_path)[3] = nullptr;  ///< kPredicted: T points, robot frame (Prediction::path)
   const T* prior_velocity_end = nullptr;  ///< kPredicted: its end velocity (Prediction::velocity_end); null: from the path
@@ -112,14 +112,14 @@ Status final_pose(const Model<Cfg>& m, const typename Cfg::Scalar* w, typename C
 template <class Cfg>
 struct Plan {
   using T = typename Cfg::Scalar;
-  static constexpr int S = Cfg::kSteps;
+  static constexpr int NT = Cfg::kSteps;
   static constexpr int J = Cfg::kJoints;
   Status status = Status::kNotReady;
   int joints = 0;
-  T q[S][J] = {};          ///< planned joint trajectory over normalised time s_t = t / (T - 1)
-  T ee[S][3] = {};         ///< end-effector (hand frame) path of the plan
-  T points[4][S][3] = {};  ///< hand, wrist, elbow, shoulder paths of the plan
-  T prior_ee[S][3] = {};   ///< end-effector path of the prior mean (before sampling)
+  T q[NT][J] = {};          ///< planned joint trajectory over normalised time s_t = t / (T - 1)
+  T ee[NT][3] = {};         ///< end-effector (hand frame) path of the plan
+  T points[4][NT][3] = {};  ///< hand, wrist, elbow, shoulder paths of the plan
+  T prior_ee[NT][3] = {};   ///< end-effector path of the prior mean (before sampling)
   T target[3] = {};        ///< x_hat
   T target_velocity[3] = {};
   T q_target[J] = {};      ///< q_hat
@@ -280,13 +280,13 @@ class Planner {
     // Reward: the descriptor part of the product kernel is constant during a plan.
     const int nk = m.num_clusters;
     const int nu = m.num_inducing;
-    T phi_s[F];
-    for (int k = 0; k < K; ++k) phi_s[k] = k < nk ? scale_feature(rq.descriptor[k], k) : T(0);
+    T p_scaled[F];
+    for (int k = 0; k < K; ++k) p_scaled[k] = k < nk ? scale_feature(rq.descriptor[k], k) : T(0);
     T coef_sum = T(0);
     for (int u = 0; u < nu; ++u) {
       const T* xu = m.reward_u + u * F;
       T d2 = T(0);
-      for (int k = 0; k < K; ++k) d2 += sqr(phi_s[k] - xu[k]);
+      for (int k = 0; k < K; ++k) d2 += sqr(p_scaled[k] - xu[k]);
       coef_[u] = m.reward_alpha[u] * std::exp(-d2 * m.reward_inv2l2_phi);
       coef_sum += std::fabs(coef_[u]);
     }
@@ -347,7 +347,7 @@ class Planner {
     return finish(P, Status::kOk);
   }
 
-  /// Reward r(phi, x) of one end-effector position for a descriptor (for tests and tools).
+  /// Reward r(p, x) of one end-effector position for a descriptor (for tests and tools).
   T reward_at(const T* descriptor, const T* x) const noexcept {
     const Model<Cfg>& m = *m_;
     T feat[F];

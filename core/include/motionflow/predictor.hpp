@@ -77,10 +77,10 @@ struct PredictRequest {
 template <class Cfg>
 struct Prediction {
   using T = typename Cfg::Scalar;
-  static constexpr int S = Cfg::kSteps;
+  static constexpr int NT = Cfg::kSteps;
   static constexpr int K = Cfg::kClusters;
   Status status = Status::kNotReady;
-  T path[S][3] = {};       ///< partner path (robot frame) at times start_s + k span_s / (T - 1)
+  T path[NT][3] = {};       ///< partner path (robot frame) at times start_s + k span_s / (T - 1)
   T velocity_end[3] = {};  ///< d path / d (normalised time of the span) at its end (planner's run-up)
   double start_s = 0;      ///< time of path[0] after the recognizer's origin (s)
   double span_s = 0;       ///< time the path spans (s)
@@ -99,7 +99,7 @@ template <class Cfg>
 class Predictor {
  public:
   using T = typename Cfg::Scalar;
-  static constexpr int S = Cfg::kSteps;
+  static constexpr int NT = Cfg::kSteps;
   static constexpr int K = Cfg::kClusters;
   static constexpr int M = Cfg::kDemos;
   static constexpr int kDurations = 16;  ///< duration candidates per cluster
@@ -182,7 +182,7 @@ class Predictor {
     nobs_ = 0;
     if (P.onset_observed) {
       const int steps = static_cast<int>(mo.steps_since_onset());
-      nobs_ = steps + 1 < S ? steps + 1 : S;
+      nobs_ = steps + 1 < NT ? steps + 1 : NT;
       for (int j = 0; j < nobs_; ++j) {
         obs_t_[j] = nobs_ > 1 ? tau * static_cast<double>(j) / static_cast<double>(nobs_ - 1) : 0.0;
         mo.at(obs_t_[j] / dt, obs_y_[j]);
@@ -240,13 +240,13 @@ class Predictor {
     if (!(P.span_s > 0)) P.span_s = dt;
 
     // Output: sum_k pi_k R_k(phase of the output time in cluster k).
-    for (int t = 0; t < S; ++t)
+    for (int t = 0; t < NT; ++t)
       for (int c = 0; c < 3; ++c) P.path[t][c] = T(0);
     for (int k = 0; k < nk; ++k) {
       if (used_[k] == 0) continue;
       const T pk = P.responsibility[k] / psum;
-      for (int t = 0; t < S; ++t) {
-        const double time = P.start_s + P.span_s * static_cast<double>(t) / static_cast<double>(S - 1);
+      for (int t = 0; t < NT; ++t) {
+        const double time = P.start_s + P.span_s * static_cast<double>(t) / static_cast<double>(NT - 1);
         double phi = time <= P.onset_s ? 0.0 : (time - P.onset_s) / dur_[k];
         phi = phi > 1.0 ? 1.0 : phi;
         T r[3];
@@ -255,8 +255,8 @@ class Predictor {
       }
     }
     for (int c = 0; c < 3; ++c) {
-      P.velocity_end[c] = (P.path[S - 1][c] - P.path[S - 2][c]) * static_cast<T>(S - 1);
-      for (int t = 0; t < S; ++t)
+      P.velocity_end[c] = (P.path[NT - 1][c] - P.path[NT - 2][c]) * static_cast<T>(NT - 1);
+      for (int t = 0; t < NT; ++t)
         if (!std::isfinite(P.path[t][c])) return finish(P, Status::kNonFiniteInput);
     }
     return finish(P, Status::kOk);
@@ -279,9 +279,9 @@ class Predictor {
       used_[k] = members(k, exclude);
       if (used_[k] == 0) continue;
       n += used_[k];
-      for (int j = 0; j < S; ++j) {
+      for (int j = 0; j < NT; ++j) {
         T mu[3], vk;
-        moments(k, static_cast<double>(j) / (S - 1), mu, &vk);
+        moments(k, static_cast<double>(j) / (NT - 1), mu, &vk);
         v += static_cast<double>(vk) * used_[k];
       }
       T mu[3] = {T(0), T(0), T(0)};
@@ -290,7 +290,7 @@ class Predictor {
       for (int a = 0; a < used_[k]; ++a)
         for (int c = 0; c < 3; ++c) vr += static_cast<double>(sqr(start_of(list_[k][a])[c] - mu[c])) / 3.0;
     }
-    *var = n > 0 ? static_cast<T>(v / (static_cast<double>(S) * n)) : T(0);
+    *var = n > 0 ? static_cast<T>(v / (static_cast<double>(NT) * n)) : T(0);
     *start_var = n > 0 ? static_cast<T>(vr / n) : T(0);
   }
 
@@ -302,19 +302,19 @@ class Predictor {
     return n;
   }
 
-  // Value of a stored path (3 per phase, S phases) at phase phi in [0, 1] (linear).
+  // Value of a stored path (3 per phase, NT phases) at phase phi in [0, 1] (linear).
   static void path_at(const T* path, double phi, T* x) noexcept {
-    const double pos = phi * static_cast<double>(S - 1);
+    const double pos = phi * static_cast<double>(NT - 1);
     int lo = static_cast<int>(pos);
-    if (lo > S - 2) lo = S - 2;
+    if (lo > NT - 2) lo = NT - 2;
     if (lo < 0) lo = 0;
     const T f = static_cast<T>(pos - static_cast<double>(lo));
     const T* a = path + 3 * lo;
     for (int c = 0; c < 3; ++c) x[c] = a[c] + f * (a[3 + c] - a[c]);
   }
-  const T* human(int i) const noexcept { return m_->demo_human_motion + 3 * S * i; }
+  const T* human(int i) const noexcept { return m_->demo_human_motion + 3 * NT * i; }
   const T* start_of(int i) const noexcept { return m_->demo_robot + Model<Cfg>::kDemoRobotStride * i; }
-  const T* robot(int i) const noexcept { return m_->demo_robot_motion + 3 * S * i; }
+  const T* robot(int i) const noexcept { return m_->demo_robot_motion + 3 * NT * i; }
 
   // Log-normal prior of cluster k's motion duration: mean and sd of log M. Without the
   // recording's duration, the members' log M_i; with it (remaining = that duration minus the
@@ -484,8 +484,8 @@ class Predictor {
   T b_[M] = {};
   T best_coef_[M] = {};
   T z_[M][3] = {};
-  double obs_t_[S] = {};
-  T obs_y_[S][3] = {};
+  double obs_t_[NT] = {};
+  T obs_y_[NT][3] = {};
   int nobs_ = 0;
   T ridge_ = T(1);
   T pooled_var_ = T(0), pooled_start_var_ = T(0);  // of this call

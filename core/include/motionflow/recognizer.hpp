@@ -158,8 +158,6 @@ class Recognizer {
   int switch_window() const noexcept { return recent_; }
   /// The observed motion since its onset (positions for the partner prediction).
   const Motion& motion() const noexcept { return motion_; }
-  /// Time (s) of the motion's first grid sample; grid sample g is at origin_time() + g dt.
-  double origin_time() const noexcept { return resampler_.origin(); }
 
   /// Final-pose weights over training demos: softmax of -d(xi_O; xi_H_i)^2 / temperature, with
   /// the model's trained temperature (default) or an explicit one (the paper's is 1). O(M).

@@ -47,8 +47,7 @@ enum class Status : std::uint16_t {
   kNonFiniteInput,
   kUnreachable,
   kEmptyObservation,
-  kOutOfJointLimits,
-  kObstacleNotCleared,
+  kObstacleNotCleared = 66,  // 65 was kOutOfJointLimits (never returned; removed)
 };
 
 /// Static message for a code; never null, never allocates.
