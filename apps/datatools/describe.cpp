@@ -3,8 +3,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <map>
+
+#include "common/text.hpp"
 
 namespace mf::apps {
 namespace {
@@ -41,17 +42,9 @@ std::size_t farthest(const std::vector<Eigen::Vector3d>& p) {
   return best;
 }
 
-std::string g3(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3g", v);
-  return buf;
-}
+std::string g3(double v) { return fmt("%.3g", v); }
 std::string trio(const Spread& s) { return s.n ? g3(s.p10) + "/" + g3(s.p50) + "/" + g3(s.p90) : "n/a"; }
-std::string pct(double f) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.0f %%", 100.0 * f);
-  return buf;
-}
+std::string pct(double f) { return fmt("%.0f %%", 100.0 * f); }
 
 }  // namespace
 
@@ -202,11 +195,7 @@ std::string format_description(const Description& d, const std::string& title) {
 
 std::string format_description_csv(const Description& d) {
   std::string s = "figure,value\n";
-  auto row = [&s](const std::string& k, double v) {
-    char buf[48];
-    std::snprintf(buf, sizeof buf, "%.6g", v);
-    s += k + "," + buf + "\n";
-  };
+  auto row = [&s](const std::string& k, double v) { s += k + "," + fmt("%.6g", v) + "\n"; };
   auto trio_rows = [&](const std::string& k, const Spread& sp) {
     if (!sp.n) return;
     row(k + "_p10", sp.p10);
