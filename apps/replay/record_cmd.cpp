@@ -25,6 +25,24 @@ namespace mfd = mf::dds;
 namespace mf::apps {
 namespace {
 
+// Takes every sample the reader holds, skips (and counts) those that fail validate(), and hands
+// each valid one to write(message, receipt time).
+template <class Reader, class Write>
+void drain(Reader& r, std::size_t& invalid, Write&& write) {
+  for (;;) {
+    if (!r.take().ok() || r.count() == 0) return;
+    const double recv = mf::port::realtime_s();
+    for (std::size_t i = 0; i < r.count(); ++i) {
+      if (!mf::dds::validate(r[i]).ok()) {
+        ++invalid;
+        continue;
+      }
+      write(r[i], recv);
+    }
+    if (r.count() < r.capacity()) return;
+  }
+}
+
 struct RecordArgs {
   std::string out;
   double duration_s = 0;
@@ -148,100 +166,70 @@ void run(const RecordArgs& a) {
     std::size_t n = 0;
     (void)ws.wait(50'000'000, tok, 4, n);
     // Intentions.
-    for (;;) {
-      if (!ri.take().ok() || ri.count() == 0) break;
-      const double recv = mf::port::realtime_s();
-      for (std::size_t i = 0; i < ri.count(); ++i) {
-        const mfd::msg::Intention& m = ri[i];
-        if (!mfd::validate(m).ok()) {
-          ++n_invalid;
-          continue;
-        }
-        const std::uint32_t K = m.probabilities_._length;
-        if (!intention_header) {
-          std::fprintf(fi,
-                       "recv_time,stamp,sequence,sample_count,most_likely,label,confidence,goal_valid,goal_x,goal_y,"
-                       "goal_z,model_id");
-          for (std::uint32_t k = 0; k < K; ++k) std::fprintf(fi, ",p%u", k);  // as many as each row has
-          std::fputc('\n', fi);
-          intention_header = true;
-        }
-        if (!warned_id && !info.id.empty() && info.id != m.model_id_) {
-          std::fprintf(stderr, "motionflow record: warning: intentions come from model %s, --model is %s\n",
-                       m.model_id_, info.id.c_str());
-          warned_id = true;
-        }
-        const char* label = "";
-        if (m.most_likely_ >= 0 && static_cast<std::size_t>(m.most_likely_) < info.labels.size())
-          label = info.labels[static_cast<std::size_t>(m.most_likely_)].c_str();
-        mfd::format_time(m.header_.stamp_, st, sizeof st);
-        std::fprintf(fi, "%.6f,%s,%u,%u,%d,%s,%.6f,%d,%.6f,%.6f,%.6f,%s", recv, st, m.sequence_number_,
-                     m.sample_count_, m.most_likely_, label, m.confidence_, m.goal_valid_ ? 1 : 0, m.goal_.x_, m.goal_.y_,
-                     m.goal_.z_, m.model_id_);
-        for (std::uint32_t k = 0; k < K; ++k) std::fprintf(fi, ",%.6g", m.probabilities_._buffer[k]);
+    drain(ri, n_invalid, [&](const mfd::msg::Intention& m, double recv) {
+      const std::uint32_t K = m.probabilities_._length;
+      if (!intention_header) {
+        std::fprintf(fi,
+                     "recv_time,stamp,sequence,sample_count,most_likely,label,confidence,goal_valid,goal_x,goal_y,"
+                     "goal_z,model_id");
+        for (std::uint32_t k = 0; k < K; ++k) std::fprintf(fi, ",p%u", k);  // as many as each row has
         std::fputc('\n', fi);
-        ++n_int;
+        intention_header = true;
       }
-      if (ri.count() < ri.capacity()) break;
-    }
+      if (!warned_id && !info.id.empty() && info.id != m.model_id_) {
+        std::fprintf(stderr, "motionflow record: warning: intentions come from model %s, --model is %s\n",
+                     m.model_id_, info.id.c_str());
+        warned_id = true;
+      }
+      const char* label = "";
+      if (m.most_likely_ >= 0 && static_cast<std::size_t>(m.most_likely_) < info.labels.size())
+        label = info.labels[static_cast<std::size_t>(m.most_likely_)].c_str();
+      mfd::format_time(m.header_.stamp_, st, sizeof st);
+      std::fprintf(fi, "%.6f,%s,%u,%u,%d,%s,%.6f,%d,%.6f,%.6f,%.6f,%s", recv, st, m.sequence_number_,
+                   m.sample_count_, m.most_likely_, label, m.confidence_, m.goal_valid_ ? 1 : 0, m.goal_.x_, m.goal_.y_,
+                   m.goal_.z_, m.model_id_);
+      for (std::uint32_t k = 0; k < K; ++k) std::fprintf(fi, ",%.6g", m.probabilities_._buffer[k]);
+      std::fputc('\n', fi);
+      ++n_int;
+    });
     // Plans: one row per point.
-    for (;;) {
-      if (!rp.take().ok() || rp.count() == 0) break;
-      const double recv = mf::port::realtime_s();
-      for (std::size_t i = 0; i < rp.count(); ++i) {
-        const mfd::msg::JointTrajectory& m = rp[i];
-        if (!mfd::validate(m).ok()) {
-          ++n_invalid;
-          continue;
-        }
-        const std::uint32_t J = m.joint_names_._length;
-        if (!plan_header) {
-          std::fprintf(fp, "recv_time,stamp,plan,point,time_from_start");
-          for (std::uint32_t j = 0; j < J; ++j) std::fprintf(fp, ",q%u", j);
-          std::fputc('\n', fp);
-          std::fprintf(fp, "# joints:");
-          for (std::uint32_t j = 0; j < J; ++j) std::fprintf(fp, " %s", m.joint_names_._buffer[j]);
-          std::fprintf(fp, "; frame_id: %s\n", m.header_.frame_id_);
-          plan_header = true;
-        }
-        mfd::format_time(m.header_.stamp_, st, sizeof st);
-        for (std::uint32_t k = 0; k < m.points_._length; ++k) {
-          const mfd::msg::JointTrajectoryPoint& pt = m.points_._buffer[k];
-          std::fprintf(fp, "%.6f,%s,%zu,%u,%.6f", recv, st, n_plan, k, mfd::to_seconds(pt.time_from_start_));
-          for (std::uint32_t j = 0; j < pt.positions_._length; ++j) std::fprintf(fp, ",%.9g", pt.positions_._buffer[j]);
-          std::fputc('\n', fp);
-        }
-        ++n_plan;
+    drain(rp, n_invalid, [&](const mfd::msg::JointTrajectory& m, double recv) {
+      const std::uint32_t J = m.joint_names_._length;
+      if (!plan_header) {
+        std::fprintf(fp, "recv_time,stamp,plan,point,time_from_start");
+        for (std::uint32_t j = 0; j < J; ++j) std::fprintf(fp, ",q%u", j);
+        std::fputc('\n', fp);
+        std::fprintf(fp, "# joints:");
+        for (std::uint32_t j = 0; j < J; ++j) std::fprintf(fp, " %s", m.joint_names_._buffer[j]);
+        std::fprintf(fp, "; frame_id: %s\n", m.header_.frame_id_);
+        plan_header = true;
       }
-      if (rp.count() < rp.capacity()) break;
-    }
+      mfd::format_time(m.header_.stamp_, st, sizeof st);
+      for (std::uint32_t k = 0; k < m.points_._length; ++k) {
+        const mfd::msg::JointTrajectoryPoint& pt = m.points_._buffer[k];
+        std::fprintf(fp, "%.6f,%s,%zu,%u,%.6f", recv, st, n_plan, k, mfd::to_seconds(pt.time_from_start_));
+        for (std::uint32_t j = 0; j < pt.positions_._length; ++j) std::fprintf(fp, ",%.9g", pt.positions_._buffer[j]);
+        std::fputc('\n', fp);
+      }
+      ++n_plan;
+    });
     // Status.
-    for (;;) {
-      if (!rs.take().ok() || rs.count() == 0) break;
-      const double recv = mf::port::realtime_s();
-      for (std::size_t i = 0; i < rs.count(); ++i) {
-        const mfd::msg::NodeStatus& m = rs[i];
-        if (!mfd::validate(m).ok()) {
-          ++n_invalid;
-          continue;
-        }
-        mfd::format_time(m.header_.stamp_, st, sizeof st);
-        std::fprintf(fs, "%.6f,%s,%u,%s,%s,%llu,%llu,%llu,%llu,%llu,%llu,%u,%.1f,%.1f,%.1f,%.1f,%.1f,%.1f,%.1f,%.1f,",
-                     recv, st, static_cast<unsigned>(m.state_), mfd::to_string(static_cast<mfd::NodeState>(m.state_)),
-                     m.model_id_, static_cast<unsigned long long>(m.samples_received_),
-                     static_cast<unsigned long long>(m.rejected_samples_),
-                     static_cast<unsigned long long>(m.dropped_samples_),
-                     static_cast<unsigned long long>(m.deadline_misses_),
-                     static_cast<unsigned long long>(m.intentions_published_),
-                     static_cast<unsigned long long>(m.plans_published_), m.stats_window_, m.last_recognise_us_,
-                     m.median_recognise_us_, m.p99_recognise_us_, m.max_recognise_us_, m.last_plan_us_, m.median_plan_us_,
-                     m.p99_plan_us_, m.max_plan_us_);
-        csv_string(fs, m.message_);
-        std::fputc('\n', fs);
-        ++n_status;
-      }
-      if (rs.count() < rs.capacity()) break;
-    }
+    drain(rs, n_invalid, [&](const mfd::msg::NodeStatus& m, double recv) {
+      mfd::format_time(m.header_.stamp_, st, sizeof st);
+      std::fprintf(fs, "%.6f,%s,%u,%s,%s,%llu,%llu,%llu,%llu,%llu,%llu,%u,%.1f,%.1f,%.1f,%.1f,%.1f,%.1f,%.1f,%.1f,",
+                   recv, st, static_cast<unsigned>(m.state_), mfd::to_string(static_cast<mfd::NodeState>(m.state_)),
+                   m.model_id_, static_cast<unsigned long long>(m.samples_received_),
+                   static_cast<unsigned long long>(m.rejected_samples_),
+                   static_cast<unsigned long long>(m.dropped_samples_),
+                   static_cast<unsigned long long>(m.deadline_misses_),
+                   static_cast<unsigned long long>(m.intentions_published_),
+                   static_cast<unsigned long long>(m.plans_published_), m.stats_window_, m.last_recognise_us_,
+                   m.median_recognise_us_, m.p99_recognise_us_, m.max_recognise_us_, m.last_plan_us_, m.median_plan_us_,
+                   m.p99_plan_us_, m.max_plan_us_);
+      csv_string(fs, m.message_);
+      std::fputc('\n', fs);
+      ++n_status;
+    });
     const std::int64_t now = mf::port::monotonic_ns();
     if (now >= next_flush) {
       std::fflush(fi);
