@@ -412,7 +412,7 @@ Prediction predict_impl(const Model& m, const Observation& obs, const std::vecto
   Eigen::Index mk = 0;
   out.responsibilities.maxCoeff(&mk);
   out.map_component = static_cast<int>(mk);
-  if (m.opt.combine == Combine::MapComponent) {
+  if (m.opt.combine == Combine::kMapComponent) {
     out.robot_weights = wr[static_cast<std::size_t>(mk)];
   } else {
     out.robot_weights = VectorXd::Zero(3 * Bi);
@@ -800,7 +800,7 @@ std::string describe(const MipOptions& o) {
   s << "B=" << o.n_basis << " width=" << o.basis_width << " ridge=" << o.ridge << " K=" << o.n_components
     << " reg=" << o.gmm_reg << " shrink=" << o.gmm_shrink << " obs_noise=" << o.obs_noise
     << " robot_start_noise=" << o.robot_start_noise << " speeds=" << o.n_speed_candidates
-    << " combine=" << (o.combine == Combine::WeightedMean ? "weighted-mean" : "map-component")
+    << " combine=" << (o.combine == Combine::kWeightedMean ? "weighted-mean" : "map-component")
     << " robot_start=" << (o.condition_on_robot_start ? "on" : "off");
   return s.str();
 }

@@ -25,8 +25,8 @@ namespace mf::mip {
 
 /// How the conditioned components are combined into one robot trajectory.
 enum class Combine {
-  WeightedMean,  ///< responsibility-weighted mean of the conditioned robot weights (default)
-  MapComponent,  ///< conditioned robot weights of the most responsible component
+  kWeightedMean,  ///< responsibility-weighted mean of the conditioned robot weights (default)
+  kMapComponent,  ///< conditioned robot weights of the most responsible component
 };
 
 struct MipOptions {
@@ -49,7 +49,7 @@ struct MipOptions {
   int n_speed_candidates = 50;      ///< duration grid size (plus the observed span when feasible)
   double speed_range_widen = 0.1;   ///< grid covers [Tmin - f*span, Tmax + f*span]
   bool speed_prior = true;          ///< Gaussian prior over speed 1/T fitted to the training demos
-  Combine combine = Combine::WeightedMean;
+  Combine combine = Combine::kWeightedMean;
 };
 
 /// One Gaussian mixture (weights-space).

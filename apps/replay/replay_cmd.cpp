@@ -43,13 +43,13 @@ struct ReplayArgs {
   bool verbose = false;
 };
 
-enum class Kind { good, nan, backwards, malformed };
+enum class Kind { kGood, kNan, kBackwards, kMalformed };
 const char* kind_name(Kind k) {
   switch (k) {
-    case Kind::good: return "good";
-    case Kind::nan: return "nan";
-    case Kind::backwards: return "backwards";
-    case Kind::malformed: return "malformed";
+    case Kind::kGood: return "good";
+    case Kind::kNan: return "nan";
+    case Kind::kBackwards: return "backwards";
+    case Kind::kMalformed: return "malformed";
   }
   return "?";
 }
@@ -58,7 +58,7 @@ struct Item {
   int demo = 0;        // index into the selected demos
   int sample = 0;      // index into the demo
   double offset_s = 0; // wall time from the start of the pass
-  Kind kind = Kind::good;
+  Kind kind = Kind::kGood;
 };
 
 [[noreturn]] void fail(const std::string& msg, int code = 2) {
@@ -118,7 +118,7 @@ void run(const ReplayArgs& a) {
     const Demo& dm = *sel[d];
     if (d > 0) base += a.gap_s;
     for (std::size_t k = 0; k < dm.t.size(); ++k)
-      items.push_back({static_cast<int>(d), static_cast<int>(k), base + (dm.t[k] - dm.t.front()) / a.speed, Kind::good});
+      items.push_back({static_cast<int>(d), static_cast<int>(k), base + (dm.t[k] - dm.t.front()) / a.speed, Kind::kGood});
     base = items.back().offset_s;
   }
   // Bad samples, spread evenly: bad b goes right after good sample floor((b + 1) G / (N + 1)).
@@ -126,7 +126,7 @@ void run(const ReplayArgs& a) {
   if (a.inject_bad > 0) {
     std::vector<Item> mixed;
     mixed.reserve(items.size() + static_cast<std::size_t>(a.inject_bad));
-    const Kind kinds[3] = {Kind::nan, Kind::backwards, Kind::malformed};
+    const Kind kinds[3] = {Kind::kNan, Kind::kBackwards, Kind::kMalformed};
     int b = 0;
     for (std::size_t i = 0; i < items.size(); ++i) {
       mixed.push_back(items[i]);
@@ -187,7 +187,7 @@ void run(const ReplayArgs& a) {
     const std::int64_t t0 = mf::port::monotonic_ns();
     int demo_seen = -1;
     for (const Item& it : items) {
-      if (pass > 0 && it.kind != Kind::good) continue;  // bad samples in the first pass only
+      if (pass > 0 && it.kind != Kind::kGood) continue;  // bad samples in the first pass only
       if (!sleep_until(t0 + static_cast<std::int64_t>(it.offset_s * 1e9))) break;
       const Demo& dm = *sel[static_cast<std::size_t>(it.demo)];
       const Eigen::Vector3d& h = dm.h[static_cast<std::size_t>(it.sample)];
@@ -198,14 +198,14 @@ void run(const ReplayArgs& a) {
       demo_seen = it.demo;
       const double now = mf::port::realtime_s();
       double stamp = now;
-      if (it.kind == Kind::backwards) stamp = (std::isfinite(last_good) ? last_good : now) - 0.05;
+      if (it.kind == Kind::kBackwards) stamp = (std::isfinite(last_good) ? last_good : now) - 0.05;
       if (const mfd::Result r = buf.fill(stamp, h.x(), h.y(), h.z(), a.frame_id.c_str()); !r.ok())
         fail(std::string("sample: ") + r.message());
       mfd::msg::PointStamped m = buf.msg();
-      if (it.kind == Kind::nan) m.point_.y_ = std::numeric_limits<double>::quiet_NaN();
-      if (it.kind == Kind::malformed) m.header_.stamp_.nanosec_ = 1500000000u;  // not a valid ROS 2 time
+      if (it.kind == Kind::kNan) m.point_.y_ = std::numeric_limits<double>::quiet_NaN();
+      if (it.kind == Kind::kMalformed) m.header_.stamp_.nanosec_ = 1500000000u;  // not a valid ROS 2 time
       if (!w.write(m).ok()) ++write_errors;
-      if (it.kind == Kind::good) last_good = stamp;
+      if (it.kind == Kind::kGood) last_good = stamp;
       ++sent[static_cast<int>(it.kind)];
       if (log) {
         char st[48];

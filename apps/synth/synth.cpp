@@ -30,13 +30,13 @@ struct ModeParams {
 };
 
 const ModeParams kParams[kNumModes] = {
-    {Mode::CenterHandover, "center_handover", 1.1, {0.82, -0.22, 0.10}, {0.0, 0.0, 1.0}, 0.03, 0.09, true,
+    {Mode::kCenterHandover, "center_handover", 1.1, {0.82, -0.22, 0.10}, {0.0, 0.0, 1.0}, 0.03, 0.09, true,
      {-0.08, 0.0, 0.02}, 0.01, {0.0, 0.0, 1.0}, 0.12, 0.22},
-    {Mode::RightHandover, "right_handover", 1.2, {0.85, -0.52, 0.10}, {0.0, 0.0, 1.0}, 0.03, 0.09, true,
+    {Mode::kRightHandover, "right_handover", 1.2, {0.85, -0.52, 0.10}, {0.0, 0.0, 1.0}, 0.03, 0.09, true,
      {-0.08, 0.0, 0.02}, 0.01, {0.0, 0.0, 1.0}, 0.12, 0.22},
-    {Mode::RightSwipe, "right_swipe", 1.0, {1.02, -0.55, -0.06}, {-0.8, 0.0, 0.6}, 0.04, 0.12, false,
+    {Mode::kRightSwipe, "right_swipe", 1.0, {1.02, -0.55, -0.06}, {-0.8, 0.0, 0.6}, 0.04, 0.12, false,
      {0.50, -0.80, 0.60}, 0.03, {-0.8, -0.6, 0.0}, 0.12, 0.22},
-    {Mode::LeftSwipe, "left_swipe", 1.0, {1.02, 0.30, -0.06}, {-0.8, 0.0, 0.6}, 0.04, 0.12, false,
+    {Mode::kLeftSwipe, "left_swipe", 1.0, {1.02, 0.30, -0.06}, {-0.8, 0.0, 0.6}, 0.04, 0.12, false,
      {0.55, 0.05, 0.55}, 0.03, {0.6, 0.0, 0.8}, 0.12, 0.22},
 };
 

@@ -19,10 +19,10 @@
 
 namespace mf::synth {
 
-enum class Mode : int { CenterHandover = 0, RightHandover = 1, RightSwipe = 2, LeftSwipe = 3 };
+enum class Mode : int { kCenterHandover = 0, kRightHandover = 1, kRightSwipe = 2, kLeftSwipe = 3 };
 constexpr int kNumModes = 4;
-constexpr std::array<Mode, kNumModes> kModes = {Mode::CenterHandover, Mode::RightHandover, Mode::RightSwipe,
-                                                Mode::LeftSwipe};
+constexpr std::array<Mode, kNumModes> kModes = {Mode::kCenterHandover, Mode::kRightHandover, Mode::kRightSwipe,
+                                                Mode::kLeftSwipe};
 /// "center_handover", "right_handover", "right_swipe", "left_swipe".
 const char* mode_label(Mode m);
 
@@ -50,7 +50,7 @@ struct Geometry {
 
 /// Ground truth of one generated demo (what the CSV does not say).
 struct DemoTruth {
-  Mode mode = Mode::CenterHandover;
+  Mode mode = Mode::kCenterHandover;
   int index = 0;                ///< 0-based index within its mode
   double duration_factor = 1;   ///< human movement duration / the mode's base duration, in [1, 2)
   double human_start = 0;       ///< s, human starts moving

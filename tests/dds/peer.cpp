@@ -117,7 +117,7 @@ int publish_status(const mfd::Participant& p, const char* topic, int linger_ms) 
   mfd::Writer<mfd::msg::NodeStatus> w(p, topic, mfd::status_qos());
   if (!w) return fail("publish-status writer", w.status());
   mfd::NodeStatusBuffer b;
-  const mfd::NodeState states[3] = {mfd::NodeState::booting, mfd::NodeState::waiting, mfd::NodeState::running};
+  const mfd::NodeState states[3] = {mfd::NodeState::kBooting, mfd::NodeState::kWaiting, mfd::NodeState::kRunning};
   for (int i = 0; i < 3; ++i) {
     mfd::NodeStatusView v;
     v.stamp_s = 100 + i;

@@ -61,7 +61,7 @@ TEST_CASE("converters and validation allocate nothing", "[dds][alloc]") {
   mfd::PlanView bad = v;
   bad.joints = 17;
   bad.positions = too_many.data();
-  const bool plan_refused = jb->fill(1.0, "base", bad).code() == mfd::Errc::capacity_exceeded;
+  const bool plan_refused = jb->fill(1.0, "base", bad).code() == mfd::Errc::kCapacityExceeded;
   const bool point_ok = pb.fill(1.5, 1, 2, 3, "world").ok();
   mfd::HandSample hs;
   const bool hand_ok = mfd::to_hand_sample(pb.msg(), hs).ok();

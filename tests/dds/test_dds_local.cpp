@@ -56,8 +56,8 @@ TEST_CASE("loopback configuration", "[dds][config]") {
   CHECK_FALSE(mfd::loopback_config(mfd::kMaxDomainId).empty());
 
   char small[32];
-  CHECK(mfd::loopback_config(7, small, sizeof small).code() == Errc::capacity_exceeded);
-  CHECK(mfd::loopback_config(300, small, sizeof small).code() == Errc::bad_parameter);
+  CHECK(mfd::loopback_config(7, small, sizeof small).code() == Errc::kCapacityExceeded);
+  CHECK(mfd::loopback_config(300, small, sizeof small).code() == Errc::kBadParameter);
 
   const std::string path = std::string(MF_TEST_TMP_DIR) + "/loopback-7.xml";
   REQUIRE(mfd::write_loopback_config_file(7, path.c_str()));
@@ -65,7 +65,7 @@ TEST_CASE("loopback configuration", "[dds][config]") {
   std::stringstream ss;
   ss << in.rdbuf();
   CHECK(ss.str() == cfg + "\n");
-  CHECK(mfd::write_loopback_config_file(7, "/nonexistent-dir/x.xml").code() == Errc::bad_parameter);
+  CHECK(mfd::write_loopback_config_file(7, "/nonexistent-dir/x.xml").code() == Errc::kBadParameter);
 
   REQUIRE(mfd::set_loopback_env(7));
   REQUIRE(std::getenv("CYCLONEDDS_URI") != nullptr);
@@ -80,9 +80,9 @@ TEST_CASE("topic names follow the ROS 2 rt/ convention", "[dds][topics]") {
   CHECK(std::string(buf) == "rt/chatter");
   for (const char* bad : {"", "/", "a//b", "a/b/", "a b", "1abc", "a/2b", "a-b"}) {
     INFO(bad);
-    CHECK(mfd::ros_topic_to_dds(bad, buf, sizeof buf).code() == Errc::bad_parameter);
+    CHECK(mfd::ros_topic_to_dds(bad, buf, sizeof buf).code() == Errc::kBadParameter);
   }
-  CHECK(mfd::ros_topic_to_dds("/abcdef", buf, 6).code() == Errc::capacity_exceeded);
+  CHECK(mfd::ros_topic_to_dds("/abcdef", buf, 6).code() == Errc::kCapacityExceeded);
   // As users give them: a DDS name is kept, a ROS 2 name mapped; both checked.
   std::string t = "unchanged";
   REQUIRE(mfd::dds_topic_name("rt/robot1/hand", &t));
@@ -93,7 +93,7 @@ TEST_CASE("topic names follow the ROS 2 rt/ convention", "[dds][topics]") {
   CHECK(t == "rt/robot1/hand");
   for (const char* bad : {"rt/", "rt//a", "rt/a b", "a/", ""}) {
     INFO(bad);
-    CHECK(mfd::dds_topic_name(bad, &t).code() == Errc::bad_parameter);
+    CHECK(mfd::dds_topic_name(bad, &t).code() == Errc::kBadParameter);
     CHECK(t == "rt/robot1/hand");
   }
 
@@ -109,7 +109,7 @@ TEST_CASE("topic names follow the ROS 2 rt/ convention", "[dds][topics]") {
   CHECK(ns.status == "rt/robot1/motionflow/status");
   CHECK(mfd::TopicNames::in_namespace("").plan == "rt/motionflow/plan");
   const mfd::TopicNames bad = mfd::TopicNames::in_namespace("9lives", &r);
-  CHECK(r.code() == Errc::bad_parameter);
+  CHECK(r.code() == Errc::kBadParameter);
   CHECK(bad.hand == "rt/motionflow/hand");
 }
 
@@ -125,9 +125,9 @@ TEST_CASE("ROS 2 time conversion", "[dds][convert]") {
   CHECK(t.sec_ == 1);
   CHECK(t.nanosec_ == 0u);
   CHECK(mfd::to_seconds(t) == 1.0);
-  CHECK(mfd::to_ros_time(std::nan(""), t).code() == Errc::bad_parameter);
-  CHECK(mfd::to_ros_time(3e9, t).code() == Errc::bad_parameter);
-  CHECK(mfd::to_ros_time(std::numeric_limits<double>::infinity(), t).code() == Errc::bad_parameter);
+  CHECK(mfd::to_ros_time(std::nan(""), t).code() == Errc::kBadParameter);
+  CHECK(mfd::to_ros_time(3e9, t).code() == Errc::kBadParameter);
+  CHECK(mfd::to_ros_time(std::numeric_limits<double>::infinity(), t).code() == Errc::kBadParameter);
   mfd::msg::Duration d{};
   REQUIRE(mfd::to_ros_duration(2.000000001, d));
   CHECK(d.sec_ == 2);
@@ -146,10 +146,10 @@ TEST_CASE("PointStamped converter", "[dds][convert]") {
   const std::string f64(64, 'f'), f65(65, 'f');
   REQUIRE(b.fill(1, 0, 0, 0, f64.c_str()));
   const mfd::Result r = b.fill(2, 0, 0, 0, f65.c_str());
-  CHECK(r.code() == Errc::capacity_exceeded);
+  CHECK(r.code() == Errc::kCapacityExceeded);
   CHECK(contains(r.message(), "frame_id"));
   CHECK(b.msg().header_.stamp_.sec_ == 1);  // unchanged by the refused fill
-  CHECK(b.fill(1, std::nan(""), 0, 0, "w").code() == Errc::bad_parameter);
+  CHECK(b.fill(1, std::nan(""), 0, 0, "w").code() == Errc::kBadParameter);
 
   mfd::HandSample s;
   REQUIRE(mfd::to_hand_sample(b.msg(), s));
@@ -204,14 +204,14 @@ TEST_CASE("JointTrajectory converter: layout, strides, and capacity errors", "[d
   too.joints = 17;
   too.points = 10;
   mfd::Result r = b->fill(8.0, "base", too);
-  CHECK(r.code() == Errc::capacity_exceeded);
+  CHECK(r.code() == Errc::kCapacityExceeded);
   CHECK(contains(r.message(), "17 joints"));
   CHECK(contains(r.message(), "kMaxJoints"));
 
   too.joints = 7;
   too.points = 257;
   r = b->fill(8.0, "base", too);
-  CHECK(r.code() == Errc::capacity_exceeded);
+  CHECK(r.code() == Errc::kCapacityExceeded);
   CHECK(contains(r.message(), "257 points"));
   CHECK(contains(r.message(), "kMaxPoints"));
 
@@ -221,22 +221,22 @@ TEST_CASE("JointTrajectory converter: layout, strides, and capacity errors", "[d
   too.points = 2;
   too.joint_names = bad_names;
   r = b->fill(8.0, "base", too);
-  CHECK(r.code() == Errc::capacity_exceeded);
+  CHECK(r.code() == Errc::kCapacityExceeded);
   CHECK(contains(r.message(), "kMaxNameLength"));
 
   too.joint_names = names.data();
   r = b->fill(8.0, std::string(65, 'x').c_str(), too);
-  CHECK(r.code() == Errc::capacity_exceeded);
+  CHECK(r.code() == Errc::kCapacityExceeded);
 
   big[5] = std::nan("");
   too.joints = 3;
   r = b->fill(8.0, "base", too);
-  CHECK(r.code() == Errc::bad_parameter);
+  CHECK(r.code() == Errc::kBadParameter);
   CHECK(contains(r.message(), "not finite"));
   too.positions = nullptr;
-  CHECK(b->fill(8.0, "base", too).code() == Errc::bad_parameter);
+  CHECK(b->fill(8.0, "base", too).code() == Errc::kBadParameter);
   too.joints = -1;
-  CHECK(b->fill(8.0, "base", too).code() == Errc::bad_parameter);
+  CHECK(b->fill(8.0, "base", too).code() == Errc::kBadParameter);
 
   // Nothing above changed the message.
   CHECK(b->msg().header_.stamp_.sec_ == 7);
@@ -265,15 +265,15 @@ TEST_CASE("Intention and NodeStatus converters: bounds and truncation", "[dds][c
   iv.probabilities = probs;
   iv.clusters = 65;
   mfd::Result r = ib.fill(iv);
-  CHECK(r.code() == Errc::capacity_exceeded);
+  CHECK(r.code() == Errc::kCapacityExceeded);
   CHECK(contains(r.message(), "kMaxClusters"));
   iv.clusters = 5;
   iv.most_likely = 5;
-  CHECK(ib.fill(iv).code() == Errc::bad_parameter);
+  CHECK(ib.fill(iv).code() == Errc::kBadParameter);
   iv.most_likely = 4;
   const std::string long_id(65, 'm');
   iv.model_id = long_id.c_str();
-  CHECK(ib.fill(iv).code() == Errc::capacity_exceeded);
+  CHECK(ib.fill(iv).code() == Errc::kCapacityExceeded);
   iv.model_id = "m1";
   iv.confidence = probs[4];
   REQUIRE(ib.fill(iv));
@@ -284,7 +284,7 @@ TEST_CASE("Intention and NodeStatus converters: bounds and truncation", "[dds][c
 
   mfd::NodeStatusBuffer sb;
   mfd::NodeStatusView sv;
-  sv.state = mfd::NodeState::fault;
+  sv.state = mfd::NodeState::kFault;
   const std::string longmsg(300, 'e');
   sv.message = longmsg.c_str();
   REQUIRE(sb.fill(sv));
@@ -292,12 +292,12 @@ TEST_CASE("Intention and NodeStatus converters: bounds and truncation", "[dds][c
   CHECK(got.size() == static_cast<std::size_t>(mfd::kMaxMessageLength));
   CHECK(got.substr(got.size() - 3) == "...");
   sv.state = static_cast<mfd::NodeState>(9);
-  CHECK(sb.fill(sv).code() == Errc::bad_parameter);
-  sv.state = mfd::NodeState::running;
+  CHECK(sb.fill(sv).code() == Errc::kBadParameter);
+  sv.state = mfd::NodeState::kRunning;
   sv.model_id = long_id.c_str();
-  CHECK(sb.fill(sv).code() == Errc::capacity_exceeded);
-  CHECK(std::string(mfd::to_string(mfd::NodeState::holding)) == "HOLDING");
-  CHECK(static_cast<int>(mfd::NodeState::fault) == 4);
+  CHECK(sb.fill(sv).code() == Errc::kCapacityExceeded);
+  CHECK(std::string(mfd::to_string(mfd::NodeState::kHolding)) == "HOLDING");
+  CHECK(static_cast<int>(mfd::NodeState::kFault) == 4);
 }
 
 TEST_CASE("validate() rejects bad received messages without crashing", "[dds][validate]") {
@@ -305,13 +305,13 @@ TEST_CASE("validate() rejects bad received messages without crashing", "[dds][va
   PointStamped ps{};
   ps.header_.frame_id_ = frame;
   ps.point_.x_ = std::nan("");
-  CHECK(mfd::validate(ps).code() == Errc::bad_sample);
+  CHECK(mfd::validate(ps).code() == Errc::kBadSample);
   ps.point_.x_ = 0;
   ps.header_.stamp_.nanosec_ = 1000000000u;
-  CHECK(mfd::validate(ps).code() == Errc::bad_sample);
+  CHECK(mfd::validate(ps).code() == Errc::kBadSample);
   ps.header_.stamp_.nanosec_ = 0;
   ps.header_.frame_id_ = nullptr;
-  CHECK(mfd::validate(ps).code() == Errc::bad_sample);
+  CHECK(mfd::validate(ps).code() == Errc::kBadSample);
   ps.header_.frame_id_ = frame;
   CHECK(mfd::validate(ps));
 
@@ -325,18 +325,18 @@ TEST_CASE("validate() rejects bad received messages without crashing", "[dds][va
   pt.positions_ = {3, 3, pos, false};  // 3 positions for 2 joints
   jt.points_ = {1, 1, &pt, false};
   mfd::Result r = mfd::validate(jt);
-  CHECK(r.code() == Errc::bad_sample);
+  CHECK(r.code() == Errc::kBadSample);
   CHECK(contains(r.message(), "3 positions for 2 joints"));
   pt.positions_._length = 2;
   CHECK(mfd::validate(jt));
   pt.velocities_ = {1, 1, pos, false};
-  CHECK(mfd::validate(jt).code() == Errc::bad_sample);
+  CHECK(mfd::validate(jt).code() == Errc::kBadSample);
   pt.velocities_ = {0, 0, nullptr, false};
   jt.joint_names_._length = 17;  // claims more names than the bound
-  CHECK(mfd::validate(jt).code() == Errc::bad_sample);
+  CHECK(mfd::validate(jt).code() == Errc::kBadSample);
   jt.joint_names_._length = 2;
   jt.points_._buffer = nullptr;
-  CHECK(mfd::validate(jt).code() == Errc::bad_sample);
+  CHECK(mfd::validate(jt).code() == Errc::kBadSample);
 
   mfd::msg::Intention in{};
   char model[] = "m";
@@ -345,7 +345,7 @@ TEST_CASE("validate() rejects bad received messages without crashing", "[dds][va
   double p2[2] = {0.5, 0.5};
   in.probabilities_ = {2, 2, p2, false};
   in.most_likely_ = 2;
-  CHECK(mfd::validate(in).code() == Errc::bad_sample);
+  CHECK(mfd::validate(in).code() == Errc::kBadSample);
   in.most_likely_ = 1;
   CHECK(mfd::validate(in));
 
@@ -355,7 +355,7 @@ TEST_CASE("validate() rejects bad received messages without crashing", "[dds][va
   st.model_id_ = model;
   st.message_ = text;
   st.state_ = 7;
-  CHECK(mfd::validate(st).code() == Errc::bad_sample);
+  CHECK(mfd::validate(st).code() == Errc::kBadSample);
   st.state_ = 2;
   CHECK(mfd::validate(st));
 }
@@ -363,41 +363,38 @@ TEST_CASE("validate() rejects bad received messages without crashing", "[dds][va
 TEST_CASE("entities that failed to be created report it and refuse work", "[dds][entities]") {
   mfd::Participant bad(-1);
   CHECK_FALSE(bad.valid());
-  CHECK(bad.status().code() == Errc::bad_parameter);
+  CHECK(bad.status().code() == Errc::kBadParameter);
   CHECK(contains(bad.status().message(), "domain id -1"));
   mfd::Participant bad2(mfd::kMaxDomainId + 1);
   CHECK_FALSE(bad2);
 
   mfd::Writer<PointStamped> w(bad, "rt/x", mfd::hand_qos());
   CHECK_FALSE(w.valid());
-  CHECK(w.status().code() == Errc::not_valid);
+  CHECK(w.status().code() == Errc::kNotValid);
   mfd::PointStampedBuffer b;
   REQUIRE(b.fill(1, 2, 3, 4, "w"));
-  CHECK(w.write(b.msg()).code() == Errc::not_valid);
+  CHECK(w.write(b.msg()).code() == Errc::kNotValid);
   CHECK(w.matched_readers() == 0);
 
   mfd::Reader<PointStamped> r;
   CHECK_FALSE(r.valid());
-  CHECK(r.take().code() == Errc::not_valid);
-  CHECK(r.wait(0).code() == Errc::not_valid);
+  CHECK(r.take().code() == Errc::kNotValid);
+  CHECK(r.wait(0).code() == Errc::kNotValid);
   CHECK(r.count() == 0);
-
-  CHECK_THROWS_AS(mfd::throw_if_error(w.status()), mfd::Error);
-  CHECK_NOTHROW(mfd::throw_if_error(mfd::Result()));
 
   // A broken configuration is an error, not a crash.
   constexpr int kDomain = 104;
   REQUIRE(mfd::set_loopback_env(kDomain));
   mfd::Participant broken(kDomain, "<CycloneDDS><Domain><General><NoSuchElement>1</NoSuchElement>");
   CHECK_FALSE(broken.valid());
-  CHECK(broken.status().code() == Errc::dds_error);
+  CHECK(broken.status().code() == Errc::kDdsError);
 
   // A bad QoS and a bad capacity are refused.
   mfd::Participant p = loopback_participant(kDomain);
   mfd::QosProfile q = mfd::QosProfile::reliable_latest(0);
-  CHECK(mfd::Writer<PointStamped>(p, "rt/x", q).status().code() == Errc::bad_parameter);
-  CHECK(mfd::Reader<PointStamped>(p, "rt/x", mfd::hand_qos(), 0).status().code() == Errc::bad_parameter);
-  CHECK(mfd::Writer<PointStamped>(p, "", mfd::hand_qos()).status().code() == Errc::not_valid);
+  CHECK(mfd::Writer<PointStamped>(p, "rt/x", q).status().code() == Errc::kBadParameter);
+  CHECK(mfd::Reader<PointStamped>(p, "rt/x", mfd::hand_qos(), 0).status().code() == Errc::kBadParameter);
+  CHECK(mfd::Writer<PointStamped>(p, "", mfd::hand_qos()).status().code() == Errc::kNotValid);
 }
 
 TEST_CASE("in-process write/take: order, capacity, compaction, moves", "[dds][entities]") {
@@ -428,7 +425,7 @@ TEST_CASE("in-process write/take: order, capacity, compaction, moves", "[dds][en
   for (int i = 0; i < 10; ++i) CHECK(seqs[static_cast<std::size_t>(i)] == i);
   REQUIRE(r.take());
   CHECK(r.count() == 0);
-  CHECK(r.wait(10'000'000).code() == Errc::timeout);
+  CHECK(r.wait(10'000'000).code() == Errc::kTimeout);
 
   // Moved-to endpoints keep working; moved-from ones are not valid.
   mfd::Writer<PointStamped> w2 = std::move(w);
@@ -491,12 +488,12 @@ TEST_CASE("WaitSet: tokens, timeout, interrupt", "[dds][waitset]") {
   REQUIRE(ws.valid());
   REQUIRE(ws.attach(ra, 1));
   REQUIRE(ws.attach(rb, 2));
-  CHECK(ws.attach(ra, mfd::WaitSet::kInterrupted).code() == Errc::bad_parameter);
+  CHECK(ws.attach(ra, mfd::WaitSet::kInterrupted).code() == Errc::kBadParameter);
 
   std::intptr_t tokens[4];
   std::size_t n = 0;
   const auto t0 = std::chrono::steady_clock::now();
-  CHECK(ws.wait(50'000'000, tokens, 4, n).code() == Errc::timeout);
+  CHECK(ws.wait(50'000'000, tokens, 4, n).code() == Errc::kTimeout);
   CHECK(std::chrono::steady_clock::now() - t0 >= std::chrono::milliseconds(45));
   CHECK(n == 0);
 
@@ -517,11 +514,11 @@ TEST_CASE("WaitSet: tokens, timeout, interrupt", "[dds][waitset]") {
   t.join();
   REQUIRE(n == 1);
   CHECK(tokens[0] == mfd::WaitSet::kInterrupted);
-  CHECK(ws.wait(10'000'000, tokens, 4, n).code() == Errc::timeout);  // the interrupt was cleared
+  CHECK(ws.wait(10'000'000, tokens, 4, n).code() == Errc::kTimeout);  // the interrupt was cleared
 
   REQUIRE(ws.detach(rb));
   REQUIRE(wb.write(b.msg()));
-  CHECK(ws.wait(50'000'000, tokens, 4, n).code() == Errc::timeout);
+  CHECK(ws.wait(50'000'000, tokens, 4, n).code() == Errc::kTimeout);
 }
 
 TEST_CASE("participants of one domain in one process share it, the domain lives while any does", "[dds][entities]") {

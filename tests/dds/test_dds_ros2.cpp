@@ -45,7 +45,7 @@ mfd::Participant loopback_participant(int domain) {
 }
 
 // Reliable, keep all: every sample is delivered, so the counts below are exact.
-constexpr mfd::QosProfile kAll{mfd::Reliability::reliable, mfd::Durability::volatile_, mfd::History::keep_all, 0,
+constexpr mfd::QosProfile kAll{mfd::Reliability::kReliable, mfd::Durability::kVolatile, mfd::History::kKeepAll, 0,
                                1'000'000'000};
 
 void ros2_hand_to_our_reader(int domain, const PeerKind& kind) {

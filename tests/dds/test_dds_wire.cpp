@@ -90,7 +90,7 @@ class Echo {
     for (;;) {
       REQUIRE(std::chrono::steady_clock::now() < deadline);
       mfd::Result r = r_.wait(kSecond);
-      if (r.code() == mfd::Errc::timeout) continue;
+      if (r.code() == mfd::Errc::kTimeout) continue;
       INFO(r.message());
       REQUIRE(r);
       REQUIRE(r_.take());
@@ -366,8 +366,8 @@ TEST_CASE("wire: NodeStatus round trip - every state, extreme counters, long mes
   mfd::Participant p = loopback_participant(kDomain);
   Echo<NodeStatus> echo(p, kDomain, "status");
   mfd::NodeStatusBuffer b;
-  const mfd::NodeState states[] = {mfd::NodeState::booting, mfd::NodeState::waiting, mfd::NodeState::running,
-                                   mfd::NodeState::holding, mfd::NodeState::fault};
+  const mfd::NodeState states[] = {mfd::NodeState::kBooting, mfd::NodeState::kWaiting, mfd::NodeState::kRunning,
+                                   mfd::NodeState::kHolding, mfd::NodeState::kFault};
   const std::string long_msg = repeat_char('x', mfd::kMaxMessageLength);
   int i = 0;
   for (mfd::NodeState s : states) {
@@ -385,7 +385,7 @@ TEST_CASE("wire: NodeStatus round trip - every state, extreme counters, long mes
     v.stats_window = 1000;
     v.recognise = {12.5, 10.25, 40.0, 95.5};
     v.plan = {1500.0, 1400.0, 2100.5, 3000.0};
-    v.message = s == mfd::NodeState::fault ? long_msg.c_str() : "";
+    v.message = s == mfd::NodeState::kFault ? long_msg.c_str() : "";
     REQUIRE(b.fill(v));
     const NodeStatus& got = echo.roundtrip(b.msg());
     check_equal(got, b.msg());
@@ -457,7 +457,7 @@ TEST_CASE("wire: latched status reaches a reader that joins after it was written
     got = r.count();
   }
   REQUIRE(got == 1);  // keep last 1: only the newest of the three
-  CHECK(r[0].state_ == static_cast<std::uint8_t>(mfd::NodeState::running));
+  CHECK(r[0].state_ == static_cast<std::uint8_t>(mfd::NodeState::kRunning));
   CHECK(r[0].samples_received_ == 2000u);
   CHECK(std::string(r[0].message_) == "running since 102 s");
   CHECK(std::string(r[0].model_id_) == "peer-model");
@@ -517,7 +517,7 @@ TEST_CASE("wire: messages that break motionflow's bounds arrive, are flagged by 
   for (std::size_t i = 0; i < 4; ++i) {
     const mfd::Result v = mfd::validate(r[i]);
     INFO("sample " << i << ": " << v.message());
-    CHECK(v.code() == mfd::Errc::bad_sample);
+    CHECK(v.code() == mfd::Errc::kBadSample);
     CHECK(std::strstr(v.message(), expect[i]) != nullptr);
   }
   CHECK(r[0].joint_names_._length == 300);  // Cyclone grew the slot's buffers to fit

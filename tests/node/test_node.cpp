@@ -166,13 +166,13 @@ TEST_CASE("interpolate_path: linear between points, clamped to [0, 1]", "[node]"
 // ---- intentions ---------------------------------------------------------------------------------
 TEST_CASE("node: one intention per accepted sample, stamped with the sample", "[node]") {
   Rig r;
-  CHECK(r.node->state() == NodeState::waiting);
+  CHECK(r.node->state() == NodeState::kWaiting);
   REQUIRE(!r.tr.statuses.empty());
-  CHECK(r.tr.statuses.back().s.state == NodeState::waiting);
+  CHECK(r.tr.statuses.back().s.state == NodeState::kWaiting);
   const mf::apps::Demo& d = fixture().demos.demos.front();
   const std::int64_t end = r.tr.add_demo(d, 2 * kS);
   r.run_until(end + 10 * kMs);
-  CHECK(r.node->state() == NodeState::running);
+  CHECK(r.node->state() == NodeState::kRunning);
   REQUIRE(r.tr.intentions.size() == d.t.size());
   const int K = fixture().model.num_clusters;
   for (std::size_t i = 0; i < d.t.size(); ++i) {
@@ -214,7 +214,7 @@ TEST_CASE("node: same descriptor as the offline recognizer on every test demo - 
   const Counters& c = r.node->counters();
   CHECK(c.motions == demos.size());
   CHECK(c.holds == demos.size());
-  CHECK(r.node->state() == NodeState::holding);
+  CHECK(r.node->state() == NodeState::kHolding);
   std::size_t total = 0;
   for (const auto& d : demos) total += d.t.size();
   REQUIRE(r.tr.intentions.size() == total);
@@ -240,8 +240,8 @@ TEST_CASE("node: same descriptor as the offline recognizer on every test demo - 
   // Statuses: HOLDING after each demo, RUNNING at each start.
   std::size_t holding = 0, running = 0;
   for (const RecStatus& s : r.tr.statuses) {
-    if (s.s.state == NodeState::holding) ++holding;
-    if (s.s.state == NodeState::running) ++running;
+    if (s.s.state == NodeState::kHolding) ++holding;
+    if (s.s.state == NodeState::kRunning) ++running;
   }
   CHECK(holding >= demos.size());
   CHECK(running >= demos.size());
@@ -341,11 +341,11 @@ TEST_CASE("node: silence -> HOLDING - the next samples (a restarted publisher) s
   const std::int64_t end_b = r.tr.add_demo(b, start_b);
   fresh.tr.add_demo(b, start_b);
   r.run_until(end_a + 1500 * kMs);
-  CHECK(r.node->state() == NodeState::holding);
+  CHECK(r.node->state() == NodeState::kHolding);
   // HOLDING was published within a step of hold_after.
   bool holding_seen = false;
   for (const RecStatus& s : r.tr.statuses)
-    if (s.s.state == NodeState::holding) {
+    if (s.s.state == NodeState::kHolding) {
       holding_seen = true;
       CHECK(s.mono - end_a >= 1000 * kMs);
       CHECK(s.mono - end_a <= 1100 * kMs);
@@ -354,7 +354,7 @@ TEST_CASE("node: silence -> HOLDING - the next samples (a restarted publisher) s
   CHECK(holding_seen);
   r.run_until(end_b + 10 * kMs);
   fresh.run_until(end_b + 10 * kMs);
-  CHECK(r.node->state() == NodeState::running);
+  CHECK(r.node->state() == NodeState::kRunning);
   CHECK(r.node->counters().holds == 1);
   CHECK(r.node->counters().motions == 2);
   // After the hold the recognizer starts from scratch: the same intentions as a fresh node.
@@ -545,18 +545,18 @@ TEST_CASE("node: status at 1 Hz and on every state change, with the counters and
   r.run_until(end + 2500 * kMs);
   const auto& st = r.tr.statuses;
   REQUIRE(st.size() >= 5);
-  CHECK(st.front().s.state == NodeState::waiting);
+  CHECK(st.front().s.state == NodeState::kWaiting);
   for (std::size_t i = 1; i < st.size(); ++i) CHECK(st[i].mono - st[i - 1].mono <= 1000 * kMs + 25 * kMs);
-  NodeState prev = NodeState::booting;
+  NodeState prev = NodeState::kBooting;
   std::vector<NodeState> changes;
   for (const RecStatus& s : st) {
     if (s.s.state != prev) changes.push_back(s.s.state);
     prev = s.s.state;
   }
   REQUIRE(changes.size() == 3);
-  CHECK(changes[0] == NodeState::waiting);
-  CHECK(changes[1] == NodeState::running);
-  CHECK(changes[2] == NodeState::holding);
+  CHECK(changes[0] == NodeState::kWaiting);
+  CHECK(changes[1] == NodeState::kRunning);
+  CHECK(changes[2] == NodeState::kHolding);
   r.node->publish_status("test note");
   const RecStatus& last = st.back();
   const Counters& c = r.node->counters();
@@ -621,8 +621,8 @@ TEST_CASE("node: summary table", "[node]") {
 }
 
 TEST_CASE("node: state names and reasons", "[node]") {
-  CHECK(std::string(mf::dds::to_string(NodeState::holding)) == "HOLDING");
-  CHECK(static_cast<int>(NodeState::running) == 2);
+  CHECK(std::string(mf::dds::to_string(NodeState::kHolding)) == "HOLDING");
+  CHECK(static_cast<int>(NodeState::kRunning) == 2);
   CHECK(std::string(reject_name(Reject::kStale)) == "stale");
   CHECK(std::string(reject_name(Reject::kCount)) == "?");
 }

@@ -156,8 +156,8 @@ TEST_CASE("synth: labels, ids, counts and the train/test split", "[synth]") {
   const auto tt2 = mf::synth::split_train_test(mf::synth::synthesize_detailed(o2), o2);
   CHECK(tt2.test.size() == 8);
   CHECK(tt2.train.size() == 20);
-  CHECK(mf::synth::demo_id(mf::synth::Mode::LeftSwipe, 4, 150) == "left_swipe_005");
-  CHECK(mf::synth::demo_id(mf::synth::Mode::RightSwipe, 0, 5) == "right_swipe_01");
+  CHECK(mf::synth::demo_id(mf::synth::Mode::kLeftSwipe, 4, 150) == "left_swipe_005");
+  CHECK(mf::synth::demo_id(mf::synth::Mode::kRightSwipe, 0, 5) == "right_swipe_01");
 }
 
 TEST_CASE("synth: times are exactly k / rate", "[synth]") {

@@ -38,7 +38,7 @@ PollResult DdsTransport::poll(std::int64_t timeout_ns, SampleQueue& queue) noexc
   std::size_t n = 0;
   const mfd::Result w = waitset_.wait(timeout_ns, tokens, 2, n);
   if (!w.ok()) {
-    if (w.code() != mfd::Errc::timeout) out.error = true;
+    if (w.code() != mfd::Errc::kTimeout) out.error = true;
     return out;
   }
   for (;;) {

@@ -57,7 +57,7 @@ Status Node<Cfg>::bind(const Model<Cfg>& model) noexcept {
     const auto finished = [](void* n) { static_cast<Node*>(n)->tr_.wake(); };
     if (!worker_.start(run, finished, this, opt_.plan_async)) opt_.plan_async = false;  // no thread: plan inline
   }
-  set_state(NodeState::waiting);
+  set_state(NodeState::kWaiting);
   publish_status();
   return Status::kOk;
 }
@@ -96,7 +96,7 @@ bool Node<Cfg>::classify(const HandSample& s, double recv_wall, Reject* why, boo
     *why = Reject::kFuture;
     return false;
   }
-  if (have_last_ && state_ == NodeState::running && !(s.t > last_t_)) {
+  if (have_last_ && state_ == NodeState::kRunning && !(s.t > last_t_)) {
     if (++backwards_run_ >= opt_.restart_after_backwards) {
       *restart = true;  // the publisher restarted with an earlier clock: accept, new motion
       return true;
@@ -137,7 +137,7 @@ void Node<Cfg>::handle(const HandSample& s, double recv_wall) noexcept {
     return;
   }
   if (restart) ++c_.restarts;
-  if (state_ != NodeState::running || restart) start_motion(t0);
+  if (state_ != NodeState::kRunning || restart) start_motion(t0);
   Scalar x[3] = {static_cast<Scalar>(s.x), static_cast<Scalar>(s.y), static_cast<Scalar>(s.z)};
   const Status st = rec_.push(s.t, x);
   if (st != Status::kOk) {  // the core's own checks (state untouched); should not happen after classify
@@ -152,7 +152,7 @@ void Node<Cfg>::handle(const HandSample& s, double recv_wall) noexcept {
   last_accept_ns_ = t0;
   ++motion_samples_;
   ++c_.accepted;
-  if (state_ != NodeState::running) set_state(NodeState::running);
+  if (state_ != NodeState::kRunning) set_state(NodeState::kRunning);
 
   const int nk = rec_.clusters();
   const Scalar* p = rec_.descriptor();
@@ -199,12 +199,12 @@ template <class Cfg>
 void Node<Cfg>::tick() noexcept {
   collect_plan();
   const std::int64_t now = clock_.mono_ns();
-  if (state_ == NodeState::running && now - last_accept_ns_ > to_ns(opt_.hold_after_s)) {
+  if (state_ == NodeState::kRunning && now - last_accept_ns_ > to_ns(opt_.hold_after_s)) {
     ++c_.holds;
     replan_pending_ = false;
-    set_state(NodeState::holding);
+    set_state(NodeState::kHolding);
   }
-  if (planning_ && state_ == NodeState::running && rec_.window_count() > 0 &&
+  if (planning_ && state_ == NodeState::kRunning && rec_.window_count() > 0 &&
       (replan_pending_ || now >= next_plan_ns_) && !planning_busy())
     request_plan(now);
   if (clock_.mono_ns() >= next_status_ns_) publish_status();

@@ -23,10 +23,10 @@ const char* Node<Cfg>::status_message(const char* note) noexcept {
     left -= adv;
   };
   *m = '\0';
-  if (state_ == NodeState::holding) {
+  if (state_ == NodeState::kHolding) {
     const double idle = static_cast<double>(clock_.mono_ns() - last_accept_ns_) / kNsPerS;
     put(std::snprintf(m, left, "no hand sample for %.1f s; ", idle));
-  } else if (state_ == NodeState::waiting) {
+  } else if (state_ == NodeState::kWaiting) {
     put(std::snprintf(m, left, "waiting for hand samples; "));
   }
   const std::uint64_t* r = c_.rejected;

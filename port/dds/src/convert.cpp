@@ -22,16 +22,16 @@ Result copy_bounded(char* dst, std::size_t max, const char* s, const char* what)
   if (s == nullptr) s = "";
   const std::size_t n = bounded_len(s, max);
   if (n > max)
-    return Result::error(Errc::capacity_exceeded, "%s longer than %zu characters ('%.24s...')", what, max, s);
+    return Result::error(Errc::kCapacityExceeded, "%s longer than %zu characters ('%.24s...')", what, max, s);
   std::memcpy(dst, s, n);
   dst[n] = '\0';
   return Result();
 }
 
 Result check_bounded(const char* s, std::size_t max, const char* what) noexcept {
-  if (s == nullptr) return Result::error(Errc::bad_sample, "%s is null", what);
+  if (s == nullptr) return Result::error(Errc::kBadSample, "%s is null", what);
   if (bounded_len(s, max) > max)
-    return Result::error(Errc::bad_sample, "%s longer than %zu characters", what, max);
+    return Result::error(Errc::kBadSample, "%s longer than %zu characters", what, max);
   return Result();
 }
 
@@ -44,7 +44,7 @@ void point_seq(Seq& seq, Elem* buffer, std::uint32_t length, std::uint32_t maxim
 }
 
 Result to_stamp(double t_s, std::int32_t& sec, std::uint32_t& nanosec, const char* what) noexcept {
-  if (!std::isfinite(t_s)) return Result::error(Errc::bad_parameter, "%s: time is not finite", what);
+  if (!std::isfinite(t_s)) return Result::error(Errc::kBadParameter, "%s: time is not finite", what);
   double s = std::floor(t_s);
   double ns = std::round((t_s - s) * kNsPerS);
   if (ns >= kNsPerS) {
@@ -52,7 +52,7 @@ Result to_stamp(double t_s, std::int32_t& sec, std::uint32_t& nanosec, const cha
     ns -= kNsPerS;
   }
   if (s < -2147483648.0 || s > 2147483647.0)
-    return Result::error(Errc::bad_parameter, "%s: %.3f s does not fit int32 seconds", what, t_s);
+    return Result::error(Errc::kBadParameter, "%s: %.3f s does not fit int32 seconds", what, t_s);
   sec = static_cast<std::int32_t>(s);
   nanosec = static_cast<std::uint32_t>(ns);
   return Result();
@@ -62,9 +62,9 @@ bool finite3(double a, double b, double c) noexcept { return std::isfinite(a) &&
 
 Result validate_header(const msg::Header& h, const char* what) noexcept {
   if (h.stamp_.nanosec_ >= 1000000000u)
-    return Result::error(Errc::bad_sample, "%s: header.stamp.nanosec %u >= 1e9", what, h.stamp_.nanosec_);
+    return Result::error(Errc::kBadSample, "%s: header.stamp.nanosec %u >= 1e9", what, h.stamp_.nanosec_);
   if (Result r = check_bounded(h.frame_id_, kMaxFrameIdLength, "header.frame_id"); !r)
-    return Result::error(Errc::bad_sample, "%s: %s", what, r.message());
+    return Result::error(Errc::kBadSample, "%s: %s", what, r.message());
   return Result();
 }
 
@@ -113,7 +113,7 @@ PointStampedBuffer::PointStampedBuffer() noexcept : msg_{} {
 Result PointStampedBuffer::fill(double t_s, double x, double y, double z, const char* frame_id) noexcept {
   msg::Time stamp{};
   if (Result r = to_ros_time(t_s, stamp); !r) return r;
-  if (!finite3(x, y, z)) return Result::error(Errc::bad_parameter, "PointStamped: position is not finite");
+  if (!finite3(x, y, z)) return Result::error(Errc::kBadParameter, "PointStamped: position is not finite");
   if (Result r = copy_bounded(frame_id_, kMaxFrameIdLength, frame_id, "PointStamped: frame_id"); !r) return r;
   msg_.header_.stamp_ = stamp;
   msg_.header_.frame_id_ = frame_id_;
@@ -126,7 +126,7 @@ Result PointStampedBuffer::fill(double t_s, double x, double y, double z, const 
 Result validate(const msg::PointStamped& m) noexcept {
   if (Result r = validate_header(m.header_, "PointStamped"); !r) return r;
   if (!finite3(m.point_.x_, m.point_.y_, m.point_.z_))
-    return Result::error(Errc::bad_sample, "PointStamped: position is not finite");
+    return Result::error(Errc::kBadSample, "PointStamped: position is not finite");
   return Result();
 }
 
@@ -163,22 +163,22 @@ JointTrajectoryBuffer::JointTrajectoryBuffer() noexcept : msg_{} {
 Result JointTrajectoryBuffer::fill(double stamp_s, const char* frame_id, const PlanView& plan) noexcept {
   const int J = plan.joints;
   const int T = plan.points;
-  if (J < 0 || T < 0) return Result::error(Errc::bad_parameter, "JointTrajectory: negative joints (%d) or points (%d)", J, T);
+  if (J < 0 || T < 0) return Result::error(Errc::kBadParameter, "JointTrajectory: negative joints (%d) or points (%d)", J, T);
   if (J > kMaxJoints)
-    return Result::error(Errc::capacity_exceeded, "JointTrajectory: %d joints exceed the capacity of %d (kMaxJoints)", J,
+    return Result::error(Errc::kCapacityExceeded, "JointTrajectory: %d joints exceed the capacity of %d (kMaxJoints)", J,
                          kMaxJoints);
   if (T > kMaxPoints)
-    return Result::error(Errc::capacity_exceeded, "JointTrajectory: %d points exceed the capacity of %d (kMaxPoints)", T,
+    return Result::error(Errc::kCapacityExceeded, "JointTrajectory: %d points exceed the capacity of %d (kMaxPoints)", T,
                          kMaxPoints);
-  if (J > 0 && plan.joint_names == nullptr) return Result::error(Errc::bad_parameter, "JointTrajectory: no joint names");
-  if (J > 0 && T > 0 && plan.positions == nullptr) return Result::error(Errc::bad_parameter, "JointTrajectory: no positions");
+  if (J > 0 && plan.joint_names == nullptr) return Result::error(Errc::kBadParameter, "JointTrajectory: no joint names");
+  if (J > 0 && T > 0 && plan.positions == nullptr) return Result::error(Errc::kBadParameter, "JointTrajectory: no positions");
   if (T > 0 && plan.time_from_start_s == nullptr && !(std::isfinite(plan.t0_s) && std::isfinite(plan.dt_s)))
-    return Result::error(Errc::bad_parameter, "JointTrajectory: t0/dt not finite");
+    return Result::error(Errc::kBadParameter, "JointTrajectory: t0/dt not finite");
   for (int j = 0; j < J; ++j) {
     const char* name = plan.joint_names[j];
-    if (name == nullptr) return Result::error(Errc::bad_parameter, "JointTrajectory: joint name %d is null", j);
+    if (name == nullptr) return Result::error(Errc::kBadParameter, "JointTrajectory: joint name %d is null", j);
     if (bounded_len(name, kMaxNameLength) > kMaxNameLength)
-      return Result::error(Errc::capacity_exceeded,
+      return Result::error(Errc::kCapacityExceeded,
                            "JointTrajectory: joint name %d longer than %d characters (kMaxNameLength): '%.24s...'", j,
                            kMaxNameLength, name);
   }
@@ -192,13 +192,13 @@ Result JointTrajectoryBuffer::fill(double stamp_s, const char* frame_id, const P
     for (int p = 0; p < T; ++p)
       for (int j = 0; j < J; ++j)
         if (!std::isfinite(src[k][p * ps + j * js]))
-          return Result::error(Errc::bad_parameter, "JointTrajectory: %s[%d][%d] is not finite", src_name[k], p, j);
+          return Result::error(Errc::kBadParameter, "JointTrajectory: %s[%d][%d] is not finite", src_name[k], p, j);
   }
   msg::Duration tfs[1];
   for (int p = 0; p < T; ++p) {
     const double t = plan.time_from_start_s != nullptr ? plan.time_from_start_s[p] : plan.t0_s + p * plan.dt_s;
     if (Result r = to_ros_duration(t, tfs[0]); !r)
-      return Result::error(Errc::bad_parameter, "JointTrajectory: time_from_start of point %d: %s", p, r.message());
+      return Result::error(Errc::kBadParameter, "JointTrajectory: time_from_start of point %d: %s", p, r.message());
   }
   msg::Time stamp{};
   if (Result r = to_ros_time(stamp_s, stamp); !r) return r;
@@ -237,14 +237,14 @@ Result validate(const msg::JointTrajectory& m) noexcept {
   const std::uint32_t J = m.joint_names_._length;
   const std::uint32_t T = m.points_._length;
   if (J > static_cast<std::uint32_t>(kMaxJoints))
-    return Result::error(Errc::bad_sample, "JointTrajectory: %u joints exceed kMaxJoints %d", J, kMaxJoints);
+    return Result::error(Errc::kBadSample, "JointTrajectory: %u joints exceed kMaxJoints %d", J, kMaxJoints);
   if (T > static_cast<std::uint32_t>(kMaxPoints))
-    return Result::error(Errc::bad_sample, "JointTrajectory: %u points exceed kMaxPoints %d", T, kMaxPoints);
+    return Result::error(Errc::kBadSample, "JointTrajectory: %u points exceed kMaxPoints %d", T, kMaxPoints);
   if ((J > 0 && m.joint_names_._buffer == nullptr) || (T > 0 && m.points_._buffer == nullptr))
-    return Result::error(Errc::bad_sample, "JointTrajectory: null sequence buffer");
+    return Result::error(Errc::kBadSample, "JointTrajectory: null sequence buffer");
   for (std::uint32_t j = 0; j < J; ++j)
     if (Result r = check_bounded(m.joint_names_._buffer[j], kMaxNameLength, "joint name"); !r)
-      return Result::error(Errc::bad_sample, "JointTrajectory: joint %u: %s", j, r.message());
+      return Result::error(Errc::kBadSample, "JointTrajectory: joint %u: %s", j, r.message());
   for (std::uint32_t p = 0; p < T; ++p) {
     const msg::JointTrajectoryPoint& pt = m.points_._buffer[p];
     const dds_sequence_double* seqs[4] = {&pt.positions_, &pt.velocities_, &pt.accelerations_, &pt.effort_};
@@ -253,15 +253,15 @@ Result validate(const msg::JointTrajectory& m) noexcept {
       const std::uint32_t n = seqs[k]->_length;
       const bool ok_len = k == 0 ? n == J : (n == 0 || n == J);
       if (!ok_len)
-        return Result::error(Errc::bad_sample, "JointTrajectory: point %u has %u %s for %u joints", p, n, names[k], J);
+        return Result::error(Errc::kBadSample, "JointTrajectory: point %u has %u %s for %u joints", p, n, names[k], J);
       if (n > 0 && seqs[k]->_buffer == nullptr)
-        return Result::error(Errc::bad_sample, "JointTrajectory: point %u: null %s buffer", p, names[k]);
+        return Result::error(Errc::kBadSample, "JointTrajectory: point %u: null %s buffer", p, names[k]);
       for (std::uint32_t j = 0; j < n; ++j)
         if (!std::isfinite(seqs[k]->_buffer[j]))
-          return Result::error(Errc::bad_sample, "JointTrajectory: point %u: %s[%u] not finite", p, names[k], j);
+          return Result::error(Errc::kBadSample, "JointTrajectory: point %u: %s[%u] not finite", p, names[k], j);
     }
     if (pt.time_from_start_.nanosec_ >= 1000000000u)
-      return Result::error(Errc::bad_sample, "JointTrajectory: point %u: time_from_start.nanosec >= 1e9", p);
+      return Result::error(Errc::kBadSample, "JointTrajectory: point %u: time_from_start.nanosec >= 1e9", p);
   }
   return Result();
 }
@@ -277,18 +277,18 @@ IntentionBuffer::IntentionBuffer() noexcept : msg_{} {
 }
 
 Result IntentionBuffer::fill(const IntentionView& v) noexcept {
-  if (v.clusters < 0) return Result::error(Errc::bad_parameter, "Intention: negative cluster count %d", v.clusters);
+  if (v.clusters < 0) return Result::error(Errc::kBadParameter, "Intention: negative cluster count %d", v.clusters);
   if (v.clusters > kMaxClusters)
-    return Result::error(Errc::capacity_exceeded, "Intention: %d clusters exceed the capacity of %d (kMaxClusters)",
+    return Result::error(Errc::kCapacityExceeded, "Intention: %d clusters exceed the capacity of %d (kMaxClusters)",
                          v.clusters, kMaxClusters);
-  if (v.clusters > 0 && v.probabilities == nullptr) return Result::error(Errc::bad_parameter, "Intention: no probabilities");
+  if (v.clusters > 0 && v.probabilities == nullptr) return Result::error(Errc::kBadParameter, "Intention: no probabilities");
   if (v.most_likely < -1 || v.most_likely >= v.clusters)
-    return Result::error(Errc::bad_parameter, "Intention: most_likely %d outside [-1, %d)", v.most_likely, v.clusters);
+    return Result::error(Errc::kBadParameter, "Intention: most_likely %d outside [-1, %d)", v.most_likely, v.clusters);
   for (int k = 0; k < v.clusters; ++k)
     if (!std::isfinite(v.probabilities[k]))
-      return Result::error(Errc::bad_parameter, "Intention: probabilities[%d] not finite", k);
-  if (!std::isfinite(v.confidence)) return Result::error(Errc::bad_parameter, "Intention: confidence not finite");
-  if (!finite3(v.goal[0], v.goal[1], v.goal[2])) return Result::error(Errc::bad_parameter, "Intention: goal not finite");
+      return Result::error(Errc::kBadParameter, "Intention: probabilities[%d] not finite", k);
+  if (!std::isfinite(v.confidence)) return Result::error(Errc::kBadParameter, "Intention: confidence not finite");
+  if (!finite3(v.goal[0], v.goal[1], v.goal[2])) return Result::error(Errc::kBadParameter, "Intention: goal not finite");
   msg::Time stamp{};
   if (Result r = to_ros_time(v.stamp_s, stamp); !r) return r;
   char frame[kMaxFrameIdLength + 1];
@@ -316,15 +316,15 @@ Result validate(const msg::Intention& m) noexcept {
   if (Result r = check_bounded(m.model_id_, kMaxModelIdLength, "Intention: model_id"); !r) return r;
   const std::uint32_t K = m.probabilities_._length;
   if (K > static_cast<std::uint32_t>(kMaxClusters))
-    return Result::error(Errc::bad_sample, "Intention: %u probabilities exceed kMaxClusters %d", K, kMaxClusters);
-  if (K > 0 && m.probabilities_._buffer == nullptr) return Result::error(Errc::bad_sample, "Intention: null probabilities");
+    return Result::error(Errc::kBadSample, "Intention: %u probabilities exceed kMaxClusters %d", K, kMaxClusters);
+  if (K > 0 && m.probabilities_._buffer == nullptr) return Result::error(Errc::kBadSample, "Intention: null probabilities");
   for (std::uint32_t k = 0; k < K; ++k)
     if (!std::isfinite(m.probabilities_._buffer[k]))
-      return Result::error(Errc::bad_sample, "Intention: probabilities[%u] not finite", k);
+      return Result::error(Errc::kBadSample, "Intention: probabilities[%u] not finite", k);
   if (m.most_likely_ < -1 || m.most_likely_ >= static_cast<std::int64_t>(K))
-    return Result::error(Errc::bad_sample, "Intention: most_likely %d outside [-1, %u)", static_cast<int>(m.most_likely_), K);
+    return Result::error(Errc::kBadSample, "Intention: most_likely %d outside [-1, %u)", static_cast<int>(m.most_likely_), K);
   if (!std::isfinite(m.confidence_) || !finite3(m.goal_.x_, m.goal_.y_, m.goal_.z_))
-    return Result::error(Errc::bad_sample, "Intention: confidence or goal not finite");
+    return Result::error(Errc::kBadSample, "Intention: confidence or goal not finite");
   return Result();
 }
 
@@ -342,9 +342,9 @@ Result NodeStatusBuffer::fill(const NodeStatusView& v) noexcept {
   const CycleStats* cs[2] = {&v.recognise, &v.plan};
   for (const CycleStats* c : cs)
     if (!(std::isfinite(c->last_us) && std::isfinite(c->median_us) && std::isfinite(c->p99_us) && std::isfinite(c->max_us)))
-      return Result::error(Errc::bad_parameter, "NodeStatus: cycle time not finite");
-  if (static_cast<int>(v.state) > static_cast<int>(NodeState::fault))
-    return Result::error(Errc::bad_parameter, "NodeStatus: state %d unknown", static_cast<int>(v.state));
+      return Result::error(Errc::kBadParameter, "NodeStatus: cycle time not finite");
+  if (static_cast<int>(v.state) > static_cast<int>(NodeState::kFault))
+    return Result::error(Errc::kBadParameter, "NodeStatus: state %d unknown", static_cast<int>(v.state));
   msg::Time stamp{};
   if (Result r = to_ros_time(v.stamp_s, stamp); !r) return r;
   char frame[kMaxFrameIdLength + 1];
@@ -385,11 +385,11 @@ Result NodeStatusBuffer::fill(const NodeStatusView& v) noexcept {
 
 Result validate(const msg::NodeStatus& m) noexcept {
   if (Result r = validate_header(m.header_, "NodeStatus"); !r) return r;
-  if (m.state_ > static_cast<std::uint8_t>(NodeState::fault))
-    return Result::error(Errc::bad_sample, "NodeStatus: state %u unknown", static_cast<unsigned>(m.state_));
+  if (m.state_ > static_cast<std::uint8_t>(NodeState::kFault))
+    return Result::error(Errc::kBadSample, "NodeStatus: state %u unknown", static_cast<unsigned>(m.state_));
   if (Result r = check_bounded(m.model_id_, kMaxModelIdLength, "NodeStatus: model_id"); !r) return r;
   // Another publisher's message may be longer than ours: accept any length.
-  if (m.message_ == nullptr) return Result::error(Errc::bad_sample, "NodeStatus: message is null");
+  if (m.message_ == nullptr) return Result::error(Errc::kBadSample, "NodeStatus: message is null");
   return Result();
 }
 

@@ -33,11 +33,11 @@ void unref_domain_locked(int domain_id) noexcept {
 dds_qos_t* make_qos(const QosProfile& p, bool writer) noexcept {
   dds_qos_t* q = dds_create_qos();
   if (q == nullptr) return nullptr;
-  dds_qset_reliability(q, p.reliability == Reliability::reliable ? DDS_RELIABILITY_RELIABLE : DDS_RELIABILITY_BEST_EFFORT,
+  dds_qset_reliability(q, p.reliability == Reliability::kReliable ? DDS_RELIABILITY_RELIABLE : DDS_RELIABILITY_BEST_EFFORT,
                        p.max_blocking_ns);
-  dds_qset_durability(q, p.durability == Durability::transient_local ? DDS_DURABILITY_TRANSIENT_LOCAL
+  dds_qset_durability(q, p.durability == Durability::kTransientLocal ? DDS_DURABILITY_TRANSIENT_LOCAL
                                                                       : DDS_DURABILITY_VOLATILE);
-  if (p.history == History::keep_all)
+  if (p.history == History::kKeepAll)
     dds_qset_history(q, DDS_HISTORY_KEEP_ALL, DDS_LENGTH_UNLIMITED);
   else
     dds_qset_history(q, DDS_HISTORY_KEEP_LAST, p.depth);
@@ -54,9 +54,9 @@ dds_qos_t* make_qos(const QosProfile& p, bool writer) noexcept {
 }
 
 Result check_qos(const QosProfile& p) noexcept {
-  if (p.history == History::keep_last && p.depth < 1)
-    return Result::error(Errc::bad_parameter, "QoS: keep-last depth %d must be >= 1", static_cast<int>(p.depth));
-  if (p.max_blocking_ns < 0) return Result::error(Errc::bad_parameter, "QoS: negative max_blocking");
+  if (p.history == History::kKeepLast && p.depth < 1)
+    return Result::error(Errc::kBadParameter, "QoS: keep-last depth %d must be >= 1", static_cast<int>(p.depth));
+  if (p.max_blocking_ns < 0) return Result::error(Errc::kBadParameter, "QoS: negative max_blocking");
   return Result();
 }
 
@@ -66,7 +66,7 @@ Result poll_until(Pred pred, std::int64_t timeout_ns, const char* what) noexcept
   for (;;) {
     if (pred()) return Result();
     if (deadline != DDS_NEVER && dds_time() >= deadline)
-      return Result::error(Errc::timeout, "%s: timed out after %.3f s", what, static_cast<double>(timeout_ns) * 1e-9);
+      return Result::error(Errc::kTimeout, "%s: timed out after %.3f s", what, static_cast<double>(timeout_ns) * 1e-9);
     dds_sleepfor(DDS_MSECS(1));
   }
 }
@@ -77,17 +77,17 @@ void delete_entity(dds_entity_t& e) noexcept {
 }
 
 Result not_valid(const char* what, const Result& why) noexcept {
-  return Result::error(Errc::not_valid, "%s: not valid (%s)", what, why.ok() ? "moved from or default" : why.message());
+  return Result::error(Errc::kNotValid, "%s: not valid (%s)", what, why.ok() ? "moved from or default" : why.message());
 }
 
 }  // namespace
 
 // ---- Participant -----------------------------------------------------------------------------
-Participant::Participant() noexcept : status_(Result::error(Errc::not_valid, "Participant: default-constructed")) {}
+Participant::Participant() noexcept : status_(Result::error(Errc::kNotValid, "Participant: default-constructed")) {}
 
 Participant::Participant(int domain_id, const char* config) noexcept {
   if (domain_id < 0 || domain_id > kMaxDomainId) {
-    status_ = Result::error(Errc::bad_parameter, "Participant: domain id %d outside [0, %d]", domain_id, kMaxDomainId);
+    status_ = Result::error(Errc::kBadParameter, "Participant: domain id %d outside [0, %d]", domain_id, kMaxDomainId);
     return;
   }
   domain_id_ = domain_id;
@@ -149,7 +149,7 @@ Participant& Participant::operator=(Participant&& o) noexcept {
 namespace detail {
 
 // ---- TopicBase -------------------------------------------------------------------------------
-TopicBase::TopicBase() noexcept : status_(Result::error(Errc::not_valid, "Topic: default-constructed")) {}
+TopicBase::TopicBase() noexcept : status_(Result::error(Errc::kNotValid, "Topic: default-constructed")) {}
 
 TopicBase::TopicBase(const Participant& p, const dds_topic_descriptor_t* desc, const char* name) noexcept
     : desc_(desc) {
@@ -158,7 +158,7 @@ TopicBase::TopicBase(const Participant& p, const dds_topic_descriptor_t* desc, c
     return;
   }
   if (name == nullptr || name[0] == '\0') {
-    status_ = Result::error(Errc::bad_parameter, "Topic: empty name");
+    status_ = Result::error(Errc::kBadParameter, "Topic: empty name");
     return;
   }
   const dds_entity_t t = dds_create_topic(p.handle(), desc, name, nullptr, nullptr);
@@ -188,7 +188,7 @@ TopicBase& TopicBase::operator=(TopicBase&& o) noexcept {
 }
 
 // ---- WriterBase ------------------------------------------------------------------------------
-WriterBase::WriterBase() noexcept : status_(Result::error(Errc::not_valid, "Writer: default-constructed")) {}
+WriterBase::WriterBase() noexcept : status_(Result::error(Errc::kNotValid, "Writer: default-constructed")) {}
 
 WriterBase::WriterBase(const Participant& p, TopicBase&& own_topic, const QosProfile& qos) noexcept
     : own_topic_(std::move(own_topic)) {
@@ -212,7 +212,7 @@ void WriterBase::create(dds_entity_t participant, const TopicBase& topic, const 
   }
   dds_qos_t* q = make_qos(qos, true);
   if (q == nullptr) {
-    status_ = Result::error(Errc::dds_error, "Writer: dds_create_qos failed");
+    status_ = Result::error(Errc::kDdsError, "Writer: dds_create_qos failed");
     return;
   }
   const dds_entity_t w = dds_create_writer(participant, topic.handle(), q, nullptr);
@@ -276,7 +276,7 @@ std::uint32_t WriterBase::incompatible_qos_count() const noexcept {
 }
 
 // ---- ReaderBase ------------------------------------------------------------------------------
-ReaderBase::ReaderBase() noexcept : status_(Result::error(Errc::not_valid, "Reader: default-constructed")) {}
+ReaderBase::ReaderBase() noexcept : status_(Result::error(Errc::kNotValid, "Reader: default-constructed")) {}
 
 ReaderBase::ReaderBase(const Participant& p, TopicBase&& own_topic, const QosProfile& qos, std::size_t capacity) noexcept
     : own_topic_(std::move(own_topic)) {
@@ -302,7 +302,7 @@ void ReaderBase::create(dds_entity_t participant, const TopicBase& topic, const 
     return;
   }
   if (capacity == 0 || capacity > 4096) {
-    status_ = Result::error(Errc::bad_parameter, "Reader: capacity %zu outside [1, 4096]", capacity);
+    status_ = Result::error(Errc::kBadParameter, "Reader: capacity %zu outside [1, 4096]", capacity);
     return;
   }
   desc_ = topic.descriptor();
@@ -313,7 +313,7 @@ void ReaderBase::create(dds_entity_t participant, const TopicBase& topic, const 
   ptrs_.reset(new (std::nothrow) void*[capacity]);
   infos_.reset(new (std::nothrow) dds_sample_info_t[capacity]);
   if (!samples_ || !ptrs_ || !infos_) {
-    status_ = Result::error(Errc::dds_error, "Reader: out of memory for %zu samples", capacity);
+    status_ = Result::error(Errc::kDdsError, "Reader: out of memory for %zu samples", capacity);
     return;
   }
   capacity_ = capacity;
@@ -321,7 +321,7 @@ void ReaderBase::create(dds_entity_t participant, const TopicBase& topic, const 
 
   dds_qos_t* q = make_qos(qos, false);
   if (q == nullptr) {
-    status_ = Result::error(Errc::dds_error, "Reader: dds_create_qos failed");
+    status_ = Result::error(Errc::kDdsError, "Reader: dds_create_qos failed");
     return;
   }
   const dds_entity_t r = dds_create_reader(participant, topic.handle(), q, nullptr);
@@ -433,7 +433,7 @@ Result ReaderBase::wait(std::int64_t timeout_ns) noexcept {
   dds_attach_t triggered[1];
   const dds_return_t rc = dds_waitset_wait(waitset_, triggered, 1, timeout_ns);
   if (rc < 0) return Result::from_dds(rc, "Reader::wait");
-  if (rc == 0) return Result::error(Errc::timeout, "Reader::wait: no data within %.3f s", static_cast<double>(timeout_ns) * 1e-9);
+  if (rc == 0) return Result::error(Errc::kTimeout, "Reader::wait: no data within %.3f s", static_cast<double>(timeout_ns) * 1e-9);
   return Result();
 }
 
@@ -504,7 +504,7 @@ WaitSet& WaitSet::operator=(WaitSet&& o) noexcept {
 Result WaitSet::attach(const detail::ReaderBase& r, std::intptr_t token) noexcept {
   if (!valid()) return not_valid("WaitSet::attach", status_);
   if (!r.valid()) return not_valid("WaitSet::attach: reader", r.status());
-  if (token == kInterrupted) return Result::error(Errc::bad_parameter, "WaitSet::attach: token kInterrupted is reserved");
+  if (token == kInterrupted) return Result::error(Errc::kBadParameter, "WaitSet::attach: token kInterrupted is reserved");
   return Result::from_dds(dds_waitset_attach(handle_, r.read_condition(), token), "WaitSet::attach");
 }
 
@@ -521,7 +521,7 @@ Result WaitSet::wait(std::int64_t timeout_ns, std::intptr_t* tokens, std::size_t
   dds_attach_t xs[kMax];
   const dds_return_t rc = dds_waitset_wait(handle_, xs, kMax, timeout_ns);
   if (rc < 0) return Result::from_dds(rc, "WaitSet::wait");
-  if (rc == 0) return Result::error(Errc::timeout, "WaitSet::wait: nothing within %.3f s", static_cast<double>(timeout_ns) * 1e-9);
+  if (rc == 0) return Result::error(Errc::kTimeout, "WaitSet::wait: nothing within %.3f s", static_cast<double>(timeout_ns) * 1e-9);
   const std::size_t got = static_cast<std::size_t>(rc) < kMax ? static_cast<std::size_t>(rc) : kMax;
   for (std::size_t i = 0; i < got; ++i) {
     if (xs[i] == kInterrupted) {

@@ -26,11 +26,11 @@ constexpr const char* kLoopbackTemplate =
 
 Result loopback_config(int domain_id, char* buf, std::size_t size) noexcept {
   if (domain_id < 0 || domain_id > kMaxDomainId)
-    return Result::error(Errc::bad_parameter, "loopback_config: domain id %d outside [0, %d]", domain_id, kMaxDomainId);
-  if (buf == nullptr || size == 0) return Result::error(Errc::bad_parameter, "loopback_config: no buffer");
+    return Result::error(Errc::kBadParameter, "loopback_config: domain id %d outside [0, %d]", domain_id, kMaxDomainId);
+  if (buf == nullptr || size == 0) return Result::error(Errc::kBadParameter, "loopback_config: no buffer");
   const int n = std::snprintf(buf, size, kLoopbackTemplate, domain_id);
   if (n < 0 || static_cast<std::size_t>(n) >= size)
-    return Result::error(Errc::capacity_exceeded, "loopback_config: needs %d bytes, buffer has %zu", n + 1, size);
+    return Result::error(Errc::kCapacityExceeded, "loopback_config: needs %d bytes, buffer has %zu", n + 1, size);
   return Result();
 }
 
@@ -44,12 +44,12 @@ Result write_loopback_config_file(int domain_id, const char* path) noexcept {
   char buf[1024];
   Result r = loopback_config(domain_id, buf, sizeof buf);
   if (!r) return r;
-  if (path == nullptr) return Result::error(Errc::bad_parameter, "write_loopback_config_file: no path");
+  if (path == nullptr) return Result::error(Errc::kBadParameter, "write_loopback_config_file: no path");
   std::FILE* f = std::fopen(path, "w");
-  if (f == nullptr) return Result::error(Errc::bad_parameter, "write_loopback_config_file: cannot open %s", path);
+  if (f == nullptr) return Result::error(Errc::kBadParameter, "write_loopback_config_file: cannot open %s", path);
   const bool ok = std::fputs(buf, f) >= 0 && std::fputc('\n', f) != EOF;
   const bool closed = std::fclose(f) == 0;
-  if (!ok || !closed) return Result::error(Errc::bad_parameter, "write_loopback_config_file: cannot write %s", path);
+  if (!ok || !closed) return Result::error(Errc::kBadParameter, "write_loopback_config_file: cannot write %s", path);
   return Result();
 }
 
@@ -58,7 +58,7 @@ Result set_loopback_env(int domain_id) noexcept {
   Result r = loopback_config(domain_id, buf, sizeof buf);
   if (!r) return r;
   if (::setenv("CYCLONEDDS_URI", buf, 1) != 0)
-    return Result::error(Errc::bad_parameter, "set_loopback_env: setenv failed");
+    return Result::error(Errc::kBadParameter, "set_loopback_env: setenv failed");
   return Result();
 }
 

@@ -11,24 +11,24 @@ namespace mf::dds {
 
 const char* to_string(Errc code) noexcept {
   switch (code) {
-    case Errc::ok: return "ok";
-    case Errc::bad_parameter: return "bad_parameter";
-    case Errc::capacity_exceeded: return "capacity_exceeded";
-    case Errc::timeout: return "timeout";
-    case Errc::not_valid: return "not_valid";
-    case Errc::bad_sample: return "bad_sample";
-    case Errc::dds_error: return "dds_error";
+    case Errc::kOk: return "ok";
+    case Errc::kBadParameter: return "bad_parameter";
+    case Errc::kCapacityExceeded: return "capacity_exceeded";
+    case Errc::kTimeout: return "timeout";
+    case Errc::kNotValid: return "not_valid";
+    case Errc::kBadSample: return "bad_sample";
+    case Errc::kDdsError: return "dds_error";
   }
   return "?";
 }
 
 const char* to_string(NodeState s) noexcept {
   switch (s) {
-    case NodeState::booting: return "BOOTING";
-    case NodeState::waiting: return "WAITING";
-    case NodeState::running: return "RUNNING";
-    case NodeState::holding: return "HOLDING";
-    case NodeState::fault: return "FAULT";
+    case NodeState::kBooting: return "BOOTING";
+    case NodeState::kWaiting: return "WAITING";
+    case NodeState::kRunning: return "RUNNING";
+    case NodeState::kHolding: return "HOLDING";
+    case NodeState::kFault: return "FAULT";
   }
   return "?";
 }
@@ -46,7 +46,7 @@ Result Result::error(Errc code, const char* fmt, ...) noexcept {
 Result Result::from_dds(std::int32_t rc, const char* what) noexcept {
   if (rc >= 0) return Result();
   Result r;
-  r.code_ = rc == DDS_RETCODE_TIMEOUT ? Errc::timeout : Errc::dds_error;
+  r.code_ = rc == DDS_RETCODE_TIMEOUT ? Errc::kTimeout : Errc::kDdsError;
   r.dds_code_ = rc;
   std::snprintf(r.msg_, sizeof r.msg_, "%s: %s (DDS_RETCODE %d)", what, dds_strretcode(rc), static_cast<int>(rc));
   return r;

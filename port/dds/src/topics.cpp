@@ -11,33 +11,33 @@ bool is_digit(char c) { return c >= '0' && c <= '9'; }
 
 Result ros_topic_to_dds(const char* ros_name, char* buf, std::size_t size) noexcept {
   if (ros_name == nullptr || buf == nullptr || size == 0)
-    return Result::error(Errc::bad_parameter, "ros_topic_to_dds: null argument");
+    return Result::error(Errc::kBadParameter, "ros_topic_to_dds: null argument");
   const char* s = ros_name;
   if (*s == '/') ++s;
-  if (*s == '\0') return Result::error(Errc::bad_parameter, "ros_topic_to_dds: empty topic name '%s'", ros_name);
+  if (*s == '\0') return Result::error(Errc::kBadParameter, "ros_topic_to_dds: empty topic name '%s'", ros_name);
   bool token_start = true;
   for (const char* c = s; *c != '\0'; ++c) {
     if (*c == '/') {
-      if (token_start) return Result::error(Errc::bad_parameter, "ros_topic_to_dds: empty token in '%s'", ros_name);
+      if (token_start) return Result::error(Errc::kBadParameter, "ros_topic_to_dds: empty token in '%s'", ros_name);
       token_start = true;
       continue;
     }
     if (!(is_alpha(*c) || is_digit(*c) || *c == '_'))
-      return Result::error(Errc::bad_parameter, "ros_topic_to_dds: character '%c' not allowed in '%s'", *c, ros_name);
+      return Result::error(Errc::kBadParameter, "ros_topic_to_dds: character '%c' not allowed in '%s'", *c, ros_name);
     if (token_start && is_digit(*c))
-      return Result::error(Errc::bad_parameter, "ros_topic_to_dds: token starts with a digit in '%s'", ros_name);
+      return Result::error(Errc::kBadParameter, "ros_topic_to_dds: token starts with a digit in '%s'", ros_name);
     token_start = false;
   }
-  if (token_start) return Result::error(Errc::bad_parameter, "ros_topic_to_dds: trailing '/' in '%s'", ros_name);
+  if (token_start) return Result::error(Errc::kBadParameter, "ros_topic_to_dds: trailing '/' in '%s'", ros_name);
   const std::size_t n = std::strlen(s);
-  if (n + 4 > size) return Result::error(Errc::capacity_exceeded, "ros_topic_to_dds: buffer too small for '%s'", ros_name);
+  if (n + 4 > size) return Result::error(Errc::kCapacityExceeded, "ros_topic_to_dds: buffer too small for '%s'", ros_name);
   std::memcpy(buf, "rt/", 3);
   std::memcpy(buf + 3, s, n + 1);
   return Result();
 }
 
 Result dds_topic_name(const std::string& name, std::string* out) {
-  if (out == nullptr) return Result::error(Errc::bad_parameter, "dds_topic_name: null argument");
+  if (out == nullptr) return Result::error(Errc::kBadParameter, "dds_topic_name: null argument");
   const std::string ros = name.rfind("rt/", 0) == 0 ? name.substr(2) : name;  // "rt/a/b" -> "/a/b"
   char buf[512];
   const Result r = ros_topic_to_dds(ros.c_str(), buf, sizeof buf);

@@ -147,7 +147,7 @@ class Node {
   Hysteresis hyst_;
   TimingStats rec_stats_, plan_stats_;
   Counters c_;
-  NodeState state_ = NodeState::booting;
+  NodeState state_ = NodeState::kBooting;
 
   char model_id_[17] = {};
   const char* joint_names_[J] = {};

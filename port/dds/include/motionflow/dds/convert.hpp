@@ -4,7 +4,7 @@
 // point into them (_release = false, so Cyclone never frees them). fill() writes the message;
 // msg() is what Writer<T>::write takes. A buffer is neither copyable nor movable (the message
 // points into it); create it once (JointTrajectoryBuffer is ~120 KB: keep it off small stacks).
-// Inputs beyond the bounds of types.hpp give Errc::capacity_exceeded and leave the message
+// Inputs beyond the bounds of types.hpp give Errc::kCapacityExceeded and leave the message
 // unchanged; nothing is truncated silently (except NodeStatus.message, see there).
 //
 // Reader side: validate() checks a received message against the same bounds and for
@@ -21,7 +21,7 @@ namespace mf::dds {
 
 // ---- time ---------------------------------------------------------------------------------
 /// ROS 2 time of t_s seconds: sec = floor(t_s), nanosec = the rest rounded to the nanosecond
-/// (in [0, 1e9)). Errc::bad_parameter when t_s is not finite or sec does not fit int32.
+/// (in [0, 1e9)). Errc::kBadParameter when t_s is not finite or sec does not fit int32.
 Result to_ros_time(double t_s, msg::Time& out) noexcept;
 Result to_ros_duration(double d_s, msg::Duration& out) noexcept;
 double to_seconds(const msg::Time& t) noexcept;
@@ -55,7 +55,7 @@ struct HandSample {
 };
 
 /// Copies stamp, point and frame id (cut at kMaxFrameIdLength) into out, always, and sets
-/// out.wire_ok to the result of validate(in): Errc::bad_sample when a coordinate or the stamp
+/// out.wire_ok to the result of validate(in): Errc::kBadSample when a coordinate or the stamp
 /// is not finite, nanosec >= 1e9, or the frame id is longer than kMaxFrameIdLength.
 Result to_hand_sample(const msg::PointStamped& in, HandSample& out) noexcept;
 Result validate(const msg::PointStamped& m) noexcept;
@@ -87,8 +87,8 @@ class JointTrajectoryBuffer {
   JointTrajectoryBuffer& operator=(const JointTrajectoryBuffer&) = delete;
 
   /// header = (stamp_s, frame_id); joint_names, points from plan; effort stays empty.
-  /// Errc::capacity_exceeded for joints > kMaxJoints, points > kMaxPoints or a name longer than
-  /// kMaxNameLength; Errc::bad_parameter for null arrays, negative counts, non-finite values.
+  /// Errc::kCapacityExceeded for joints > kMaxJoints, points > kMaxPoints or a name longer than
+  /// kMaxNameLength; Errc::kBadParameter for null arrays, negative counts, non-finite values.
   Result fill(double stamp_s, const char* frame_id, const PlanView& plan) noexcept;
   const msg::JointTrajectory& msg() const noexcept { return msg_; }
 
@@ -128,7 +128,7 @@ class IntentionBuffer {
   IntentionBuffer(const IntentionBuffer&) = delete;
   IntentionBuffer& operator=(const IntentionBuffer&) = delete;
 
-  /// Errc::capacity_exceeded for clusters > kMaxClusters or ids too long; Errc::bad_parameter
+  /// Errc::kCapacityExceeded for clusters > kMaxClusters or ids too long; Errc::kBadParameter
   /// for most_likely outside [-1, clusters), null probabilities with clusters > 0, non-finite values.
   Result fill(const IntentionView& v) noexcept;
   const msg::Intention& msg() const noexcept { return msg_; }
@@ -150,7 +150,7 @@ struct CycleStats {
 struct NodeStatusView {
   double stamp_s = 0;
   const char* frame_id = "";
-  NodeState state = NodeState::booting;
+  NodeState state = NodeState::kBooting;
   const char* model_id = "";
   std::uint64_t samples_received = 0;
   std::uint64_t rejected_samples = 0;
@@ -170,7 +170,7 @@ class NodeStatusBuffer {
   NodeStatusBuffer(const NodeStatusBuffer&) = delete;
   NodeStatusBuffer& operator=(const NodeStatusBuffer&) = delete;
 
-  /// Errc::capacity_exceeded for a frame or model id too long. A message longer than
+  /// Errc::kCapacityExceeded for a frame or model id too long. A message longer than
   /// kMaxMessageLength is truncated (ending in "...") rather than refused: a FAULT status must
   /// always go out.
   Result fill(const NodeStatusView& v) noexcept;

@@ -2,7 +2,7 @@
 //
 // Conventions
 // - Constructors never throw: an object whose creation failed is !valid(), status() says why,
-//   and every call on it returns Errc::not_valid. Objects are move-only.
+//   and every call on it returns Errc::kNotValid. Objects are move-only.
 // - Entities may be destroyed in any order (deleting a participant deletes its children in
 //   Cyclone; a later delete of a child is harmless).
 // - Hot-path calls (Writer::write, Reader::take, Reader::wait, WaitSet::wait) do not allocate in
@@ -117,7 +117,7 @@ class WriterBase {
   /// Readers seen that asked for an incompatible QoS (e.g. reliable reader, best-effort writer).
   std::uint32_t incompatible_qos_count() const noexcept;
   /// Blocks until every matched reliable reader acknowledged all samples written (e.g. before
-  /// the process exits), or Errc::timeout.
+  /// the process exits), or Errc::kTimeout.
   Result wait_for_acks(std::int64_t timeout_ns) const noexcept;
 
   ~WriterBase();
@@ -162,7 +162,7 @@ class ReaderBase {
   std::size_t invalid_count() const noexcept { return invalid_; }
   const dds_sample_info_t& info(std::size_t i) const noexcept { return infos_[i]; }
 
-  /// Blocks until data is available (ok), or timeout_ns passed (Errc::timeout).
+  /// Blocks until data is available (ok), or timeout_ns passed (Errc::kTimeout).
   Result wait(std::int64_t timeout_ns) noexcept;
 
   /// Writers currently matched.
@@ -226,7 +226,7 @@ class Writer : public detail::WriterBase {
   Writer(const Topic<T>& topic, const QosProfile& qos) noexcept : WriterBase(topic, qos) {}
 
   /// Publishes sample (source timestamp = now). The sample is serialised before return, so it
-  /// may be changed right after. Errc::timeout when a reliable reader lags beyond max_blocking.
+  /// may be changed right after. Errc::kTimeout when a reliable reader lags beyond max_blocking.
   Result write(const T& sample) noexcept { return write_raw(&sample); }
   Result write(const T& sample, std::int64_t source_timestamp_ns) noexcept {
     return write_raw(&sample, source_timestamp_ns);
@@ -272,7 +272,7 @@ class WaitSet {
   Result detach(const detail::ReaderBase& r) noexcept;
 
   /// Blocks until an attached reader has data, interrupt() is called, or timeout_ns passed
-  /// (Errc::timeout). Writes the tokens of up to cap triggered readers (kInterrupted for an
+  /// (Errc::kTimeout). Writes the tokens of up to cap triggered readers (kInterrupted for an
   /// interrupt, which is then cleared) to tokens and their number to n.
   Result wait(std::int64_t timeout_ns, std::intptr_t* tokens, std::size_t cap, std::size_t& n) noexcept;
 

@@ -18,7 +18,7 @@ namespace mf::dds {
 constexpr int kMaxDomainId = 232;
 
 /// Writes the loopback-only XML configuration for domain_id (0..kMaxDomainId) into buf (NUL
-/// terminated). Errc::bad_parameter for a bad id, capacity_exceeded if size is too small
+/// terminated). Errc::kBadParameter for a bad id, capacity_exceeded if size is too small
 /// (1024 bytes always suffice).
 Result loopback_config(int domain_id, char* buf, std::size_t size) noexcept;
 

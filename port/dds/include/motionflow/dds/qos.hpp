@@ -12,30 +12,30 @@
 
 namespace mf::dds {
 
-enum class Reliability : std::uint8_t { best_effort, reliable };
-enum class Durability : std::uint8_t { volatile_, transient_local };
-enum class History : std::uint8_t { keep_last, keep_all };
+enum class Reliability : std::uint8_t { kBestEffort, kReliable };
+enum class Durability : std::uint8_t { kVolatile, kTransientLocal };
+enum class History : std::uint8_t { kKeepLast, kKeepAll };
 
 struct QosProfile {
-  Reliability reliability = Reliability::reliable;
-  Durability durability = Durability::volatile_;
-  History history = History::keep_last;
+  Reliability reliability = Reliability::kReliable;
+  Durability durability = Durability::kVolatile;
+  History history = History::kKeepLast;
   std::int32_t depth = 10;  ///< keep-last depth (ignored for keep_all)
-  /// Longest a reliable writer's write() blocks when its readers lag (then Errc::timeout).
+  /// Longest a reliable writer's write() blocks when its readers lag (then Errc::kTimeout).
   std::int64_t max_blocking_ns = 100'000'000;
 
   /// Best effort, keep last `depth`, volatile: a newer sample beats a retransmitted old one.
   static constexpr QosProfile sensor_data(std::int32_t depth = 5) noexcept {
-    return {Reliability::best_effort, Durability::volatile_, History::keep_last, depth, 0};
+    return {Reliability::kBestEffort, Durability::kVolatile, History::kKeepLast, depth, 0};
   }
   /// Reliable, keep last `depth`, volatile: every message arrives unless `depth` newer ones
   /// overtake it in a history.
   static constexpr QosProfile reliable_latest(std::int32_t depth = 10) noexcept {
-    return {Reliability::reliable, Durability::volatile_, History::keep_last, depth, 100'000'000};
+    return {Reliability::kReliable, Durability::kVolatile, History::kKeepLast, depth, 100'000'000};
   }
   /// Reliable, transient local, keep last 1: a reader that joins late gets the last message.
   static constexpr QosProfile latched() noexcept {
-    return {Reliability::reliable, Durability::transient_local, History::keep_last, 1, 100'000'000};
+    return {Reliability::kReliable, Durability::kTransientLocal, History::kKeepLast, 1, 100'000'000};
   }
 };
 

@@ -29,7 +29,7 @@ using NodeStatus = motionflow_msgs_msg_dds__NodeStatus_;
 
 // ---- bounds -------------------------------------------------------------------------------
 // ROS 2 sequences and strings are unbounded. What motionflow *writes* fits these bounds, so its
-// writers use fixed arrays (no heap); the converters in convert.hpp return Errc::capacity_exceeded
+// writers use fixed arrays (no heap); the converters in convert.hpp return Errc::kCapacityExceeded
 // beyond them. Received messages are checked against the same bounds by validate().
 constexpr int kMaxJoints = 16;          ///< JointTrajectory.joint_names / per-point lengths
 constexpr int kMaxPoints = 256;         ///< JointTrajectory.points
@@ -42,11 +42,11 @@ constexpr int kMaxMessageLength = 255;  ///< NodeStatus.message, characters (lon
 // ---- NodeStatus.state ----------------------------------------------------------------------
 /// NodeStatus.state values (the constants of motionflow_msgs/msg/NodeStatus).
 enum class NodeState : std::uint8_t {
-  booting = motionflow_msgs_msg_dds__NodeStatus_Constants_BOOTING_,  ///< starting, model not loaded
-  waiting = motionflow_msgs_msg_dds__NodeStatus_Constants_WAITING_,  ///< model loaded, no hand data
-  running = motionflow_msgs_msg_dds__NodeStatus_Constants_RUNNING_,  ///< recognising and planning
-  holding = motionflow_msgs_msg_dds__NodeStatus_Constants_HOLDING_,  ///< alive, output paused (stale data)
-  fault = motionflow_msgs_msg_dds__NodeStatus_Constants_FAULT_,      ///< stopped by an error (see message)
+  kBooting = motionflow_msgs_msg_dds__NodeStatus_Constants_BOOTING_,  ///< starting, model not loaded
+  kWaiting = motionflow_msgs_msg_dds__NodeStatus_Constants_WAITING_,  ///< model loaded, no hand data
+  kRunning = motionflow_msgs_msg_dds__NodeStatus_Constants_RUNNING_,  ///< recognising and planning
+  kHolding = motionflow_msgs_msg_dds__NodeStatus_Constants_HOLDING_,  ///< alive, output paused (stale data)
+  kFault = motionflow_msgs_msg_dds__NodeStatus_Constants_FAULT_,      ///< stopped by an error (see message)
 };
 const char* to_string(NodeState s) noexcept;
 
