@@ -1,5 +1,5 @@
 # `motionflow recognize` (mf_cmd_recognize): early recognition of demos with the core's streaming
-# recognizer, model loaded through motionflow_port as on the controller. recognize/replay.hpp is
+# recognizer, model loaded through motionflow_port as on the controller. recognize/early_recognition.hpp is
 # header-only and also used by tests/regression (on every target, without the CLI).
 if(MF_BUILD_APPS)
   add_library(mf_cmd_recognize STATIC recognize_cmd.cpp)

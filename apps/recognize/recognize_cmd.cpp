@@ -1,7 +1,7 @@
 // `motionflow recognize MODEL DEMOS.csv [--ratios 0.2,0.4,0.6,0.8,1.0] [-o OUT.csv]`: early
 // recognition of every demo at every observation ratio with the core's streaming Recognizer, the
 // model loaded exactly as the controller loads it (mf::port::load_model_file: mmap + core
-// validation). Writes one CSV row per (demo, ratio) (format in recognize/replay.hpp; the goldens
+// validation). Writes one CSV row per (demo, ratio) (format in recognize/early_recognition.hpp; the goldens
 // under fixtures/golden/ are its output) and prints the accuracy per ratio.
 #include <CLI/CLI.hpp>
 
@@ -19,7 +19,7 @@
 #include "motionflow/model_format.hpp"
 #include "motionflow/port/model_file.hpp"
 #include "motionflow/recognizer.hpp"
-#include "recognize/replay.hpp"
+#include "recognize/early_recognition.hpp"
 
 namespace mf::apps {
 namespace {

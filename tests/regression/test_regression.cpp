@@ -29,7 +29,7 @@
 #include "motionflow/model.hpp"
 #include "motionflow/port/model_file.hpp"
 #include "motionflow/recognizer.hpp"
-#include "recognize/replay.hpp"
+#include "recognize/early_recognition.hpp"
 #include "support/synthetic_model.hpp"
 #include "train/model_writer.hpp"
 #include "train/trainer.hpp"

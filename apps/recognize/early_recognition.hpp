@@ -1,8 +1,8 @@
 // Early recognition of recorded demonstrations with the core's streaming Recognizer: the part of
-// `motionflow recognize` that the regression test (tests/regression) shares, so both replay a
+// `motionflow recognize` that the regression test (tests/regression) shares, so both feed a
 // demo the same way and read / write the same golden CSV (docs/fixtures.md).
 //
-// Replaying a demo at observation ratio r: reset the recognizer, push the first
+// Recognising a demo at observation ratio r: reset the recognizer, push the first
 // observed_samples(r, n) raw samples (n = the demo's sample count) with their recorded times,
 // read the descriptor, the most likely cluster and its confidence. Nothing else (no smoothing,
 // no resampling here: the recognizer resamples onto the model grid itself, as on the controller).
@@ -54,7 +54,7 @@ struct RecognitionRow {
 /// Resets `rec` (bound to a model) and pushes the first `count` samples of `d`. Throws DataError
 /// if the recognizer rejects a sample.
 template <class Cfg>
-void replay_prefix(Recognizer<Cfg>& rec, const Demo& d, int count) {
+void push_prefix(Recognizer<Cfg>& rec, const Demo& d, int count) {
   rec.reset();
   for (int i = 0; i < count; ++i) {
     const auto k = static_cast<std::size_t>(i);
@@ -64,7 +64,7 @@ void replay_prefix(Recognizer<Cfg>& rec, const Demo& d, int count) {
   }
 }
 
-/// One row: replays the demo at `ratio` and reads the recognizer's results.
+/// One row: pushes the demo up to `ratio` and reads the recognizer's results.
 template <class Cfg>
 RecognitionRow recognize_demo(Recognizer<Cfg>& rec, const Model<Cfg>& model, const Demo& d, double ratio) {
   RecognitionRow r;
@@ -72,7 +72,7 @@ RecognitionRow recognize_demo(Recognizer<Cfg>& rec, const Model<Cfg>& model, con
   r.label = d.label;
   r.ratio = ratio;
   r.samples = observed_samples(ratio, d.t.size());
-  replay_prefix(rec, d, r.samples);
+  push_prefix(rec, d, r.samples);
   r.most_likely = rec.most_likely();
   r.cluster_label = model.cluster_label(r.most_likely);
   r.confidence = static_cast<double>(rec.confidence());
