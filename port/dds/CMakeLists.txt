@@ -31,11 +31,9 @@ target_include_directories(motionflow_dds PUBLIC
   ${CMAKE_CURRENT_BINARY_DIR})  # the idlc-generated headers
 target_link_libraries(motionflow_dds PUBLIC CycloneDDS::ddsc)
 target_compile_features(motionflow_dds PUBLIC cxx_std_17)
-# Strict warnings on our C++; the idlc-generated C is compiled as it comes.
-target_compile_options(motionflow_dds PRIVATE $<$<COMPILE_LANGUAGE:CXX>:${MF_WARNINGS}>)
-if(MF_WERROR)
-  target_compile_options(motionflow_dds PRIVATE $<$<COMPILE_LANGUAGE:CXX>:-Werror>)
-endif()
+# Strict warnings on our C++; the idlc-generated C is compiled as it comes (the target's
+# warnings are for C++ sources only).
+target_link_libraries(motionflow_dds PRIVATE motionflow_build_options)
 
 # Loopback-only configuration for tests and single-machine runs (CYCLONEDDS_URI=file://...).
 set(MF_DDS_LOOPBACK_XML ${CMAKE_CURRENT_SOURCE_DIR}/cyclonedds-loopback.xml CACHE INTERNAL "")
@@ -43,4 +41,4 @@ set(MF_DDS_LOOPBACK_XML ${CMAKE_CURRENT_SOURCE_DIR}/cyclonedds-loopback.xml CACH
 # ---- round-trip latency benchmark (two processes over loopback) ------------------------------
 add_executable(mf_dds_pingpong bench/pingpong.cpp)
 target_link_libraries(mf_dds_pingpong PRIVATE motionflow::dds)
-target_compile_options(mf_dds_pingpong PRIVATE ${MF_WARNINGS})
+target_link_libraries(mf_dds_pingpong PRIVATE motionflow_build_options)
