@@ -31,7 +31,7 @@ option(MF_INSTALL "Generate the install rules and the package config" ${PROJECT_
 # idlc-generated ones, compile as they come), -Werror with MF_WERROR. Nothing here reaches a
 # consumer: motionflow::core states cxx_std_17 as its own usage requirement.
 set(CMAKE_CXX_EXTENSIONS OFF)  # this project's targets only (a variable: a parent is not affected)
-set(MF_WARNINGS -Wall -Wextra -Wpedantic -Wconversion -Wdouble-promotion -Wshadow)  # for target_compile_options; prefer the target
+set(MF_WARNINGS -Wall -Wextra -Wpedantic -Wconversion -Wdouble-promotion -Wshadow)  # used only here: link the target
 add_library(motionflow_build_options INTERFACE)
 target_compile_features(motionflow_build_options INTERFACE cxx_std_17)
 target_compile_options(motionflow_build_options INTERFACE
