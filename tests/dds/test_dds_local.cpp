@@ -281,6 +281,14 @@ TEST_CASE("Intention and NodeStatus converters: bounds and truncation", "[dds][c
   CHECK_FALSE(ib.msg().probabilities_._release);
   CHECK(ib.msg().most_likely_ == 4);
   CHECK(mfd::validate(ib.msg()));
+  // A refused fill leaves the message as it was (ids included).
+  iv.model_id = long_id.c_str();
+  iv.frame_id = "other";
+  CHECK(ib.fill(iv).code() == Errc::kCapacityExceeded);
+  CHECK(std::string(ib.msg().model_id_) == "m1");
+  CHECK(std::string(ib.msg().header_.frame_id_).empty());
+  iv.model_id = "m1";
+  iv.frame_id = "";
 
   mfd::NodeStatusBuffer sb;
   mfd::NodeStatusView sv;
@@ -294,8 +302,12 @@ TEST_CASE("Intention and NodeStatus converters: bounds and truncation", "[dds][c
   sv.state = static_cast<mfd::NodeState>(9);
   CHECK(sb.fill(sv).code() == Errc::kBadParameter);
   sv.state = mfd::NodeState::kRunning;
+  sv.model_id = "m2";
+  REQUIRE(sb.fill(sv));
   sv.model_id = long_id.c_str();
   CHECK(sb.fill(sv).code() == Errc::kCapacityExceeded);
+  CHECK(std::string(sb.msg().model_id_) == "m2");
+  CHECK(sb.msg().state_ == static_cast<std::uint8_t>(mfd::NodeState::kRunning));
   CHECK(std::string(mfd::to_string(mfd::NodeState::kHolding)) == "HOLDING");
   CHECK(static_cast<int>(mfd::NodeState::kFault) == 4);
 }

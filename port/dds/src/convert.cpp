@@ -71,27 +71,23 @@ Result validate_header(const msg::Header& h, const char* what) noexcept {
 }  // namespace
 
 // ---- time ---------------------------------------------------------------------------------
-Result to_ros_time(double t_s, msg::Time& out) noexcept {
+namespace {
+// Time and Duration have the same two members; out is left as it was on error.
+template <class SecNanosec>
+Result to_sec_nanosec(double s, SecNanosec& out, const char* what) noexcept {
   std::int32_t sec = 0;
   std::uint32_t ns = 0;
-  Result r = to_stamp(t_s, sec, ns, "to_ros_time");
+  Result r = to_stamp(s, sec, ns, what);
   if (r) {
     out.sec_ = sec;
     out.nanosec_ = ns;
   }
   return r;
 }
+}  // namespace
 
-Result to_ros_duration(double d_s, msg::Duration& out) noexcept {
-  std::int32_t sec = 0;
-  std::uint32_t ns = 0;
-  Result r = to_stamp(d_s, sec, ns, "to_ros_duration");
-  if (r) {
-    out.sec_ = sec;
-    out.nanosec_ = ns;
-  }
-  return r;
-}
+Result to_ros_time(double t_s, msg::Time& out) noexcept { return to_sec_nanosec(t_s, out, "to_ros_time"); }
+Result to_ros_duration(double d_s, msg::Duration& out) noexcept { return to_sec_nanosec(d_s, out, "to_ros_duration"); }
 
 double to_seconds(const msg::Time& t) noexcept { return static_cast<double>(t.sec_) + static_cast<double>(t.nanosec_) / kNsPerS; }
 void format_time(const msg::Time& t, char* buf, std::size_t n) noexcept {
@@ -276,6 +272,22 @@ IntentionBuffer::IntentionBuffer() noexcept : msg_{} {
   msg_.most_likely_ = -1;
 }
 
+namespace {
+// The header stamp, frame id and model id of an Intention or a NodeStatus, checked into
+// temporaries: on error nothing of the message has been written.
+struct StampedIds {
+  msg::Time stamp{};
+  char frame[kMaxFrameIdLength + 1];
+  char model[kMaxModelIdLength + 1];
+};
+Result check_stamped_ids(double stamp_s, const char* frame_id, const char* model_id, const char* frame_what,
+                         const char* model_what, StampedIds& out) noexcept {
+  if (Result r = to_ros_time(stamp_s, out.stamp); !r) return r;
+  if (Result r = copy_bounded(out.frame, kMaxFrameIdLength, frame_id, frame_what); !r) return r;
+  return copy_bounded(out.model, kMaxModelIdLength, model_id, model_what);
+}
+}  // namespace
+
 Result IntentionBuffer::fill(const IntentionView& v) noexcept {
   if (v.clusters < 0) return Result::error(Errc::kBadParameter, "Intention: negative cluster count %d", v.clusters);
   if (v.clusters > kMaxClusters)
@@ -289,13 +301,12 @@ Result IntentionBuffer::fill(const IntentionView& v) noexcept {
       return Result::error(Errc::kBadParameter, "Intention: probabilities[%d] not finite", k);
   if (!std::isfinite(v.confidence)) return Result::error(Errc::kBadParameter, "Intention: confidence not finite");
   if (!finite3(v.goal[0], v.goal[1], v.goal[2])) return Result::error(Errc::kBadParameter, "Intention: goal not finite");
-  msg::Time stamp{};
-  if (Result r = to_ros_time(v.stamp_s, stamp); !r) return r;
-  char frame[kMaxFrameIdLength + 1];
-  if (Result r = copy_bounded(frame, kMaxFrameIdLength, v.frame_id, "Intention: frame_id"); !r) return r;
-  if (Result r = copy_bounded(model_id_, kMaxModelIdLength, v.model_id, "Intention: model_id"); !r) return r;
-  std::memcpy(frame_id_, frame, sizeof frame);
-  msg_.header_.stamp_ = stamp;
+  StampedIds ids;
+  if (Result r = check_stamped_ids(v.stamp_s, v.frame_id, v.model_id, "Intention: frame_id", "Intention: model_id", ids); !r)
+    return r;
+  std::memcpy(frame_id_, ids.frame, sizeof ids.frame);
+  std::memcpy(model_id_, ids.model, sizeof ids.model);
+  msg_.header_.stamp_ = ids.stamp;
   msg_.header_.frame_id_ = frame_id_;
   msg_.model_id_ = model_id_;
   msg_.sequence_number_ = v.sequence_number;
@@ -345,12 +356,12 @@ Result NodeStatusBuffer::fill(const NodeStatusView& v) noexcept {
       return Result::error(Errc::kBadParameter, "NodeStatus: cycle time not finite");
   if (static_cast<int>(v.state) > static_cast<int>(NodeState::kFault))
     return Result::error(Errc::kBadParameter, "NodeStatus: state %d unknown", static_cast<int>(v.state));
-  msg::Time stamp{};
-  if (Result r = to_ros_time(v.stamp_s, stamp); !r) return r;
-  char frame[kMaxFrameIdLength + 1];
-  if (Result r = copy_bounded(frame, kMaxFrameIdLength, v.frame_id, "NodeStatus: frame_id"); !r) return r;
-  if (Result r = copy_bounded(model_id_, kMaxModelIdLength, v.model_id, "NodeStatus: model_id"); !r) return r;
-  std::memcpy(frame_id_, frame, sizeof frame);
+  StampedIds ids;
+  if (Result r = check_stamped_ids(v.stamp_s, v.frame_id, v.model_id, "NodeStatus: frame_id", "NodeStatus: model_id", ids);
+      !r)
+    return r;
+  std::memcpy(frame_id_, ids.frame, sizeof ids.frame);
+  std::memcpy(model_id_, ids.model, sizeof ids.model);
   const char* text = v.message != nullptr ? v.message : "";
   const std::size_t n = bounded_len(text, kMaxMessageLength);
   if (n <= static_cast<std::size_t>(kMaxMessageLength)) {
@@ -360,7 +371,7 @@ Result NodeStatusBuffer::fill(const NodeStatusView& v) noexcept {
     std::memcpy(message_, text, kMaxMessageLength - 3);
     std::memcpy(message_ + kMaxMessageLength - 3, "...", 4);
   }
-  msg_.header_.stamp_ = stamp;
+  msg_.header_.stamp_ = ids.stamp;
   msg_.header_.frame_id_ = frame_id_;
   msg_.state_ = static_cast<std::uint8_t>(v.state);
   msg_.model_id_ = model_id_;
