@@ -122,8 +122,8 @@ class FakeTransport final : public Transport {
     return r;
   }
 
-  bool publish_intention(const mf::dds::IntentionView& m) noexcept override {
-    if (fail_publish) return false;
+  mf::dds::Result publish_intention(const mf::dds::IntentionView& m) noexcept override {
+    if (fail_publish) return refused();
     RecIntention r;
     r.stamp = m.stamp_s;
     r.seq = m.sequence_number;
@@ -136,11 +136,11 @@ class FakeTransport final : public Transport {
     for (int c = 0; c < 3; ++c) r.goal[c] = m.goal[c];
     std::strncpy(r.model_id, m.model_id, 16);
     if (intentions.size() < intentions.capacity()) intentions.push_back(r);
-    return true;
+    return {};
   }
 
-  bool publish_plan(double stamp_s, const char* frame_id, const mf::dds::PlanView& m) noexcept override {
-    if (fail_publish) return false;
+  mf::dds::Result publish_plan(double stamp_s, const char* frame_id, const mf::dds::PlanView& m) noexcept override {
+    if (fail_publish) return refused();
     RecPlan r;
     r.stamp = stamp_s;
     r.mono = clock_.peek();
@@ -153,10 +153,10 @@ class FakeTransport final : public Transport {
     if (plan_info) plan_info(r);  // seed and cluster: not on the wire, from the node
     std::strncpy(r.frame_id, frame_id, 15);
     if (plans.size() < plans.capacity()) plans.push_back(r);
-    return true;
+    return {};
   }
 
-  bool publish_status(const mf::dds::NodeStatusView& m) noexcept override {
+  mf::dds::Result publish_status(const mf::dds::NodeStatusView& m) noexcept override {
     RecStatus r;
     r.mono = clock_.peek();
     r.s = m;
@@ -164,10 +164,11 @@ class FakeTransport final : public Transport {
     r.s.message = nullptr;
     r.s.model_id = nullptr;
     if (statuses.size() < statuses.capacity()) statuses.push_back(r);
-    return true;
+    return {};
   }
 
   int publishers() noexcept override { return 1; }
+  static mf::dds::Result refused() noexcept { return mf::dds::Result::error(mf::dds::Errc::kDdsError, "fake: refused"); }
   void wake() noexcept override { woken_.store(true); }
 
   std::vector<RecIntention> intentions;

@@ -602,6 +602,7 @@ TEST_CASE("node: failed publications are counted and reported", "[node]") {
   CHECK(c.intentions == 0);
   CHECK(c.publish_errors >= d.t.size());
   CHECK(std::strstr(r.node->status_message(), "errors publish=") != nullptr);
+  CHECK(std::strstr(r.node->status_message(), "(last dds_error)") != nullptr);  // the transport's code
 }
 
 TEST_CASE("node: summary table", "[node]") {

@@ -63,19 +63,19 @@ PollResult DdsTransport::poll(std::int64_t timeout_ns, SampleQueue& queue) noexc
   return out;
 }
 
-bool DdsTransport::publish_intention(const mfd::IntentionView& m) noexcept {
-  if (!intention_buf_.fill(m).ok()) return false;
-  return intention_.write(intention_buf_.msg()).ok();
+mfd::Result DdsTransport::publish_intention(const mfd::IntentionView& m) noexcept {
+  if (mfd::Result r = intention_buf_.fill(m); !r) return r;
+  return intention_.write(intention_buf_.msg());
 }
 
-bool DdsTransport::publish_plan(double stamp_s, const char* frame_id, const mfd::PlanView& m) noexcept {
-  if (!plan_buf_->fill(stamp_s, frame_id, m).ok()) return false;
-  return plan_.write(plan_buf_->msg()).ok();
+mfd::Result DdsTransport::publish_plan(double stamp_s, const char* frame_id, const mfd::PlanView& m) noexcept {
+  if (mfd::Result r = plan_buf_->fill(stamp_s, frame_id, m); !r) return r;
+  return plan_.write(plan_buf_->msg());
 }
 
-bool DdsTransport::publish_status(const mfd::NodeStatusView& m) noexcept {
-  if (!status_buf_.fill(m).ok()) return false;
-  return status_.write(status_buf_.msg()).ok();
+mfd::Result DdsTransport::publish_status(const mfd::NodeStatusView& m) noexcept {
+  if (mfd::Result r = status_buf_.fill(m); !r) return r;
+  return status_.write(status_buf_.msg());
 }
 
 int DdsTransport::publishers() noexcept { return static_cast<int>(hand_.matched_writers()); }

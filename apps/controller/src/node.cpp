@@ -170,10 +170,7 @@ void Node<Cfg>::handle(const HandSample& s, double recv_wall) noexcept {
   out.most_likely = rec_.most_likely();
   out.confidence = static_cast<double>(rec_.confidence());
   compute_goal(&out);
-  if (tr_.publish_intention(out))
-    ++c_.intentions;
-  else
-    ++c_.publish_errors;
+  count_publication(tr_.publish_intention(out), &c_.intentions);
 
   const double us = us_between(t0, clock_.mono_ns());
   rec_stats_.add(us);
@@ -310,10 +307,7 @@ void Node<Cfg>::collect_plan() noexcept {
   out.joint_stride = 1;
   out.t0_s = 0;
   out.dt_s = published_.span_s / static_cast<double>(NT - 1);
-  if (tr_.publish_plan(clock_.wall_s(), opt_.plan_frame_id, out))
-    ++c_.plans;
-  else
-    ++c_.publish_errors;
+  count_publication(tr_.publish_plan(clock_.wall_s(), opt_.plan_frame_id, out), &c_.plans);
 }
 
 template <class Cfg>
@@ -325,6 +319,16 @@ void Node<Cfg>::stop() noexcept {
 template <class Cfg>
 Node<Cfg>::~Node() {
   stop();
+}
+
+template <class Cfg>
+void Node<Cfg>::count_publication(const mf::dds::Result& r, std::uint64_t* published) noexcept {
+  if (r.ok()) {
+    ++*published;
+    return;
+  }
+  ++c_.publish_errors;
+  last_publish_error_ = r.code();
 }
 
 template <class Cfg>

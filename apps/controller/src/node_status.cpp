@@ -44,8 +44,8 @@ const char* Node<Cfg>::status_message(const char* note) noexcept {
   if (c_.plans_superseded)
     put(std::snprintf(m, left, "; plans_superseded=%llu", static_cast<unsigned long long>(c_.plans_superseded)));
   if (c_.publish_errors || c_.transport_errors)
-    put(std::snprintf(m, left, "; errors publish=%llu transport=%llu",
-                      static_cast<unsigned long long>(c_.publish_errors),
+    put(std::snprintf(m, left, "; errors publish=%llu (last %s) transport=%llu",
+                      static_cast<unsigned long long>(c_.publish_errors), mf::dds::to_string(last_publish_error_),
                       static_cast<unsigned long long>(c_.transport_errors)));
   const int pubs = tr_.publishers();
   if (pubs >= 0) put(std::snprintf(m, left, "; publishers=%d", pubs));
@@ -72,7 +72,8 @@ void Node<Cfg>::publish_status(const char* note) noexcept {
   s.plan = {plan_stats_.last(), plan_stats_.window_quantile(0.5), plan_stats_.window_quantile(0.99),
             plan_stats_.max()};
   s.message = status_message(note);
-  if (!tr_.publish_status(s)) ++c_.publish_errors;
+  std::uint64_t sent = 0;
+  count_publication(tr_.publish_status(s), &sent);
   next_status_ns_ = clock_.mono_ns() + to_ns(opt_.status_period_s);
 }
 

@@ -32,9 +32,9 @@ class DdsTransport final : public Transport {
   std::int32_t hand_history_depth() const { return depth_; }
 
   PollResult poll(std::int64_t timeout_ns, SampleQueue& queue) noexcept override;
-  bool publish_intention(const mf::dds::IntentionView& m) noexcept override;
-  bool publish_plan(double stamp_s, const char* frame_id, const mf::dds::PlanView& m) noexcept override;
-  bool publish_status(const mf::dds::NodeStatusView& m) noexcept override;
+  mf::dds::Result publish_intention(const mf::dds::IntentionView& m) noexcept override;
+  mf::dds::Result publish_plan(double stamp_s, const char* frame_id, const mf::dds::PlanView& m) noexcept override;
+  mf::dds::Result publish_status(const mf::dds::NodeStatusView& m) noexcept override;
   int publishers() noexcept override;
   void wake() noexcept override { waitset_.interrupt(); }
 

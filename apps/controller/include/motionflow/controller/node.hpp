@@ -132,6 +132,7 @@ class Node {
   void set_state(NodeState s) noexcept;
   void configuration_at(std::int64_t now, double* q) noexcept;
   void compute_goal(mf::dds::IntentionView* out) noexcept;
+  void count_publication(const mf::dds::Result& r, std::uint64_t* published) noexcept;
 
   Options opt_;
   Transport& tr_;
@@ -176,6 +177,7 @@ class Node {
   FramePose<Scalar> frames_[Cfg::kFrames];
   double cur_q_[NT][J] = {};
   Status last_plan_status_ = Status::kOk;
+  mf::dds::Errc last_publish_error_ = mf::dds::Errc::kOk;  // the transport's code of the last failed publication
   // The job handed to the planner and its result: job_ is written by the loop thread while the
   // worker is not busy; plan_, job_status_, job_us_ by run_job() while it is.
   struct Job {

@@ -4,8 +4,9 @@
 // scripted fake.
 //
 // Contract for implementations: no allocation and no exceptions in poll() and publish_*() (the
-// node's loop calls them every cycle); publish_*() return false when the message was refused or
-// not sent (the node counts it). wake() is the only call made from another thread.
+// node's loop calls them every cycle); publish_*() return an error when the message was refused or
+// not sent: their Result says why (mf::dds::Result, the transport layer's one error type; the
+// node counts it and reports the last code). wake() is the only call made from another thread.
 #pragma once
 
 #include <cstddef>
@@ -28,10 +29,10 @@ class Transport {
   /// Waits up to timeout_ns for hand samples, then moves every available one into `queue`
   /// (queue.push_slot()), oldest first. Returns at once if samples are already there.
   virtual PollResult poll(std::int64_t timeout_ns, SampleQueue& queue) noexcept = 0;
-  virtual bool publish_intention(const mf::dds::IntentionView& m) noexcept = 0;
+  virtual mf::dds::Result publish_intention(const mf::dds::IntentionView& m) noexcept = 0;
   /// header = (stamp_s, frame_id), as JointTrajectoryBuffer::fill takes it.
-  virtual bool publish_plan(double stamp_s, const char* frame_id, const mf::dds::PlanView& m) noexcept = 0;
-  virtual bool publish_status(const mf::dds::NodeStatusView& m) noexcept = 0;
+  virtual mf::dds::Result publish_plan(double stamp_s, const char* frame_id, const mf::dds::PlanView& m) noexcept = 0;
+  virtual mf::dds::Result publish_status(const mf::dds::NodeStatusView& m) noexcept = 0;
   /// Hand publishers currently matched; -1 if unknown.
   virtual int publishers() noexcept { return -1; }
   /// Makes a current or the next poll() return early (thread-safe; called by the plan worker).
