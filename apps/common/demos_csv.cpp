@@ -4,11 +4,11 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
 #include <map>
 #include <sstream>
 
 #include "atomic_file.hpp"
+#include "bounded_read.hpp"
 #include "text.hpp"
 
 namespace mf::apps {
@@ -179,11 +179,9 @@ DemoSet parse_demos_csv(const std::string& text, const std::string& path, const 
 }
 
 DemoSet read_demos_csv(const std::string& path, const ReadOptions& opt) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw DataError(path + ": cannot open demonstrations file");
-  std::ostringstream ss;
-  ss << f.rdbuf();
-  return parse_demos_csv(ss.str(), path, opt);
+  std::string text, error;
+  if (!read_bounded(path, kMaxCsvBytes, &text, &error)) throw DataError(error + " (demonstrations file)");
+  return parse_demos_csv(text, path, opt);
 }
 
 namespace {

@@ -1,9 +1,7 @@
 #include "common/model_io.hpp"
 
-#include <fstream>
-#include <sstream>
-
 #include "common/atomic_file.hpp"
+#include "common/bounded_read.hpp"
 #include "motionflow/model_format.hpp"
 
 namespace mf::apps {
@@ -20,11 +18,8 @@ void write_file(const std::string& path, const std::vector<unsigned char>& bytes
 }
 
 std::vector<unsigned char> read_file(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw ModelError(path + ": cannot open file");
-  std::ostringstream ss;
-  ss << f.rdbuf();
-  const std::string s = ss.str();
+  std::string s, error;
+  if (!read_bounded(path, kMaxModelFileBytes, &s, &error)) throw ModelError(error);
   return std::vector<unsigned char>(s.begin(), s.end());
 }
 

@@ -52,7 +52,8 @@ Capacities preset_capacities(const std::string& name);
 
 /// Writes bytes to a file (atomically: temp file + rename). Throws ModelError.
 void write_file(const std::string& path, const std::vector<unsigned char>& bytes);
-/// The whole file. Throws ModelError when it cannot be opened.
+/// The whole file (a regular file of at most kMaxModelFileBytes). Throws ModelError naming the
+/// path and the reason otherwise.
 std::vector<unsigned char> read_file(const std::string& path);
 
 /// Preset name ("sbc" / "mcu") and scalar bytes recorded in a model file header, or false if

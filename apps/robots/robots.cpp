@@ -4,11 +4,10 @@
 
 #include <Eigen/Geometry>
 
-#include <fstream>
 #include <functional>
 #include <map>
-#include <sstream>
 
+#include "common/bounded_read.hpp"
 #include "robots_embedded.hpp"
 
 namespace mf::apps {
@@ -117,11 +116,9 @@ RobotDescription robot_from_urdf(const std::string& xml, const std::string& sour
 }
 
 RobotDescription robot_from_urdf_file(const std::string& path, const UrdfChainOptions& opt) {
-  std::ifstream f(path);
-  if (!f) throw ModelError(path + ": cannot open URDF file");
-  std::ostringstream ss;
-  ss << f.rdbuf();
-  return robot_from_urdf(ss.str(), path, opt);
+  std::string xml, error;
+  if (!read_bounded(path, kMaxUrdfBytes, &xml, &error)) throw ModelError(error + " (URDF file)");
+  return robot_from_urdf(xml, path, opt);
 }
 
 const std::string& bundled_urdf(const std::string& name) {

@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# Inputs without a size are refused at once with the reason, never read without bound:
+# /dev/zero and /dev/urandom as a model, demonstrations or URDF; a FIFO. Each command must fail (exit != 0) within the timeout and name the path.
+# Usage: bounded_read.sh MOTIONFLOW DEMOS_DIR WORK_DIR
+set -u
+M="$1"; D="$2"; W="$3"
+rm -rf "$W" && mkdir -p "$W" || exit 1
+fail=0
+expect_refused() {  # what, expected text, command...
+  local what="$1" text="$2"; shift 2
+  local out rc
+  out=$(timeout 20 "$@" 2>&1); rc=$?
+  if [ $rc -eq 124 ]; then echo "FAIL: $what: still reading after 20 s"; fail=1; return; fi
+  if [ $rc -eq 0 ]; then echo "FAIL: $what: accepted (exit 0)"; fail=1; return; fi
+  if ! grep -q -- "$text" <<<"$out"; then echo "FAIL: $what: message lacks '$text': $out"; fail=1; return; fi
+  echo "ok: $what: $(head -n1 <<<"$out")"
+}
+expect_refused "inspect /dev/zero" "/dev/zero: not a regular file" "$M" inspect /dev/zero
+expect_refused "train /dev/urandom" "/dev/urandom: not a regular file" "$M" train /dev/urandom -o "$W/m.mfm"
+expect_refused "describe /dev/zero" "/dev/zero: not a regular file" "$M" describe /dev/zero
+expect_refused "train --urdf /dev/zero" "/dev/zero: not a regular file" "$M" train "$D/train.csv" -o "$W/u.mfm" --urdf /dev/zero
+mkfifo "$W/fifo" || exit 1  # no writer: opening it must not wait for one either
+expect_refused "train FIFO" "not a regular file" "$M" train "$W/fifo" -o "$W/f.mfm"
+expect_refused "describe FIFO" "not a regular file" "$M" describe "$W/fifo"
+[ ! -e "$W/m.mfm" ] && [ ! -e "$W/u.mfm" ] && [ ! -e "$W/f.mfm" ] || { echo "FAIL: an output was written"; fail=1; }
+exit $fail
