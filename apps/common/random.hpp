@@ -4,7 +4,8 @@
 //  - xoshiro256** (Blackman, Vigna 2018) with its state from four splitmix64 outputs: the
 //    synthetic demonstrations (apps/synth, docs/synth.md "Random numbers").
 // Uniforms carry the top 53 bits of a 64-bit output: [0, 1), every value a multiple of 2^-53.
-// The core has its own (mf::Rng, xoshiro128**: 32-bit operations for the Cortex-M7).
+// The core has its own (mf::Rng, xoshiro128**: 32-bit operations for the Cortex-M7); the
+// splitmix64 step is the core's, shared by all three.
 // Header-only, no allocation.
 #pragma once
 
@@ -12,15 +13,11 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "motionflow/rng.hpp"
+
 namespace mf::apps {
 
-/// One splitmix64 step: advances `state` by the golden-ratio increment and returns its mix.
-inline std::uint64_t splitmix64(std::uint64_t& state) {
-  std::uint64_t z = (state += 0x9E3779B97F4A7C15ULL);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  return z ^ (z >> 31);
-}
+using mf::splitmix64;  // one splitmix64 step, the core's (motionflow/rng.hpp)
 
 /// [0, 1) from the top 53 bits of a 64-bit word.
 inline double unit_double(std::uint64_t bits) { return static_cast<double>(bits >> 11) * 0x1.0p-53; }

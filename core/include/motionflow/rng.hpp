@@ -11,6 +11,16 @@
 
 namespace mf {
 
+/// One splitmix64 step (Steele, Lea, Flood 2014): advances `state` by the golden-ratio increment
+/// and returns its mix. Integer operations only; the seeding of Rng and of the desktop tools'
+/// generators (apps/common/random.hpp).
+inline std::uint64_t splitmix64(std::uint64_t& state) noexcept {
+  std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
 class Rng {
  public:
   explicit Rng(std::uint64_t seed = 1) noexcept { seed_with(seed); }
