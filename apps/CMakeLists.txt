@@ -5,7 +5,7 @@ if(MF_BUILD_APPS)
   find_package(CLI11 REQUIRED)
 endif()
 
-add_library(motionflow_apps_common STATIC common/demos_csv.cpp common/atomic_file.cpp common/model_io.cpp common/bounded_read.cpp)
+add_library(motionflow_apps_common STATIC common/demos_csv.cpp common/atomic_file.cpp common/model_io.cpp common/bounded_read.cpp common/kmeans.cpp)
 target_include_directories(motionflow_apps_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(motionflow_apps_common PUBLIC motionflow::core Eigen3::Eigen)
 target_link_libraries(motionflow_apps_common PRIVATE motionflow_build_options)
