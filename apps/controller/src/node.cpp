@@ -11,8 +11,8 @@
 namespace mf::controller {
 
 namespace {
-constexpr double kNsPerS = 1e9;
-std::int64_t to_ns(double s) noexcept { return static_cast<std::int64_t>(std::llround(s * kNsPerS)); }
+using port::kNsPerS;
+using port::ns_from_s;
 double us_between(std::int64_t a, std::int64_t b) noexcept { return static_cast<double>(b - a) * 1e-3; }
 }  // namespace
 
@@ -123,7 +123,7 @@ void Node<Cfg>::start_motion(std::int64_t now) noexcept {
   motion_samples_ = 0;
   have_last_ = false;
   replan_pending_ = false;
-  next_plan_ns_ = now + to_ns(opt_.replan_period_s);
+  next_plan_ns_ = now + ns_from_s(opt_.replan_period_s);
   ++c_.motions;
 }
 
@@ -196,7 +196,7 @@ template <class Cfg>
 void Node<Cfg>::tick() noexcept {
   collect_plan();
   const std::int64_t now = clock_.mono_ns();
-  if (state_ == NodeState::kRunning && now - last_accept_ns_ > to_ns(opt_.hold_after_s)) {
+  if (state_ == NodeState::kRunning && now - last_accept_ns_ > ns_from_s(opt_.hold_after_s)) {
     ++c_.holds;
     replan_pending_ = false;
     set_state(NodeState::kHolding);
@@ -228,7 +228,7 @@ template <class Cfg>
 void Node<Cfg>::request_plan(std::int64_t now) noexcept {
   if (replan_pending_) ++c_.replans_on_change;
   replan_pending_ = false;
-  next_plan_ns_ = now + to_ns(opt_.replan_period_s);
+  next_plan_ns_ = now + ns_from_s(opt_.replan_period_s);
   const Status ws = rec_.demo_weights(job_.weights);
   if (ws != Status::kOk) {  // no observation yet (cannot happen with window_count() > 0)
     last_plan_status_ = ws;
@@ -324,7 +324,7 @@ Node<Cfg>::~Node() {
 template <class Cfg>
 void Node<Cfg>::count_publication(const mf::dds::Result& r, std::uint64_t* published) noexcept {
   if (r.ok()) {
-    ++*published;
+    if (published) ++*published;
     return;
   }
   ++c_.publish_errors;

@@ -6,10 +6,8 @@
 
 namespace mf::controller {
 
-namespace {
-constexpr double kNsPerS = 1e9;
-std::int64_t to_ns(double s) noexcept { return static_cast<std::int64_t>(std::llround(s * kNsPerS)); }
-}  // namespace
+using port::kNsPerS;
+using port::ns_from_s;
 
 template <class Cfg>
 const char* Node<Cfg>::status_message(const char* note) noexcept {
@@ -72,9 +70,8 @@ void Node<Cfg>::publish_status(const char* note) noexcept {
   s.plan = {plan_stats_.last(), plan_stats_.window_quantile(0.5), plan_stats_.window_quantile(0.99),
             plan_stats_.max()};
   s.message = status_message(note);
-  std::uint64_t sent = 0;
-  count_publication(tr_.publish_status(s), &sent);
-  next_status_ns_ = clock_.mono_ns() + to_ns(opt_.status_period_s);
+  count_publication(tr_.publish_status(s), nullptr);
+  next_status_ns_ = clock_.mono_ns() + ns_from_s(opt_.status_period_s);
 }
 
 template <class Cfg>

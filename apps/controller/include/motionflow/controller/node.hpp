@@ -132,6 +132,7 @@ class Node {
   void set_state(NodeState s) noexcept;
   void configuration_at(std::int64_t now, double* q) noexcept;
   void compute_goal(mf::dds::IntentionView* out) noexcept;
+  // ++*published (when given) on success, else a publish error with its code.
   void count_publication(const mf::dds::Result& r, std::uint64_t* published) noexcept;
 
   Options opt_;

@@ -6,9 +6,14 @@
 // plug in a manual clock); SystemClock reads the two POSIX clocks.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 
 namespace mf::port {
+
+constexpr double kNsPerS = 1e9;
+/// A span in seconds as nanoseconds, rounded to the nearest (the timers' unit).
+inline std::int64_t ns_from_s(double s) noexcept { return static_cast<std::int64_t>(std::llround(s * kNsPerS)); }
 
 /// CLOCK_MONOTONIC in nanoseconds.
 std::int64_t monotonic_ns() noexcept;
