@@ -7,7 +7,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <memory>
 #include <string>
 #include <vector>
@@ -38,10 +37,10 @@ struct RecognizeArgs {
 // Preset and scalar bytes from the file header alone (the controller's loader then validates
 // everything).
 bool header_config(const std::string& path, std::string* preset, int* scalar_bytes) {
-  std::ifstream f(path, std::ios::binary);
-  std::vector<unsigned char> h(format::kHeaderSize);
-  if (!f.read(reinterpret_cast<char*>(h.data()), static_cast<std::streamsize>(h.size()))) return false;
-  return header_preset(h, preset, scalar_bytes);
+  port::ModelFile f;  // regular files only; the loader reports why another one is refused
+  std::string ignored;
+  if (!f.open(path, &ignored) || f.size() < format::kHeaderSize) return false;
+  return header_preset(std::vector<unsigned char>(f.data(), f.data() + format::kHeaderSize), preset, scalar_bytes);
 }
 
 template <class Cfg>

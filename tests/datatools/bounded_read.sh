@@ -3,8 +3,7 @@
 # /dev/zero and /dev/urandom as a model, demonstrations or URDF; a FIFO. Each command must fail (exit != 0) within the timeout and name the path.
 # Usage: bounded_read.sh MOTIONFLOW DEMOS_DIR WORK_DIR
 set -u
-M="$1"; D="$2"; W="$3"
-rm -rf "$W" && mkdir -p "$W" || exit 1
+source "$(dirname "$0")/lib.sh" "$@"
 fail=0
 expect_refused() {  # what, expected text, command...
   local what="$1" text="$2"; shift 2
@@ -15,12 +14,13 @@ expect_refused() {  # what, expected text, command...
   if ! grep -q -- "$text" <<<"$out"; then echo "FAIL: $what: message lacks '$text': $out"; fail=1; return; fi
   echo "ok: $what: $(head -n1 <<<"$out")"
 }
-expect_refused "inspect /dev/zero" "/dev/zero: not a regular file" "$M" inspect /dev/zero
-expect_refused "train /dev/urandom" "/dev/urandom: not a regular file" "$M" train /dev/urandom -o "$W/m.mfm"
-expect_refused "describe /dev/zero" "/dev/zero: not a regular file" "$M" describe /dev/zero
-expect_refused "train --urdf /dev/zero" "/dev/zero: not a regular file" "$M" train "$D/train.csv" -o "$W/u.mfm" --urdf /dev/zero
+expect_refused "inspect /dev/zero" "/dev/zero: not a regular file" "$MF" inspect /dev/zero
+expect_refused "train /dev/urandom" "/dev/urandom: not a regular file" "$MF" train /dev/urandom -o "$W/m.mfm"
+expect_refused "describe /dev/zero" "/dev/zero: not a regular file" "$MF" describe /dev/zero
+expect_refused "train --urdf /dev/zero" "/dev/zero: not a regular file" "$MF" train "$FX/train.csv" -o "$W/u.mfm" --urdf /dev/zero
 mkfifo "$W/fifo" || exit 1  # no writer: opening it must not wait for one either
-expect_refused "train FIFO" "not a regular file" "$M" train "$W/fifo" -o "$W/f.mfm"
-expect_refused "describe FIFO" "not a regular file" "$M" describe "$W/fifo"
+expect_refused "train FIFO" "not a regular file" "$MF" train "$W/fifo" -o "$W/f.mfm"
+expect_refused "describe FIFO" "not a regular file" "$MF" describe "$W/fifo"
+expect_refused "recognize, model a FIFO" "not a regular file" "$MF" recognize "$W/fifo" "$FX/test.csv"
 [ ! -e "$W/m.mfm" ] && [ ! -e "$W/u.mfm" ] && [ ! -e "$W/f.mfm" ] || { echo "FAIL: an output was written"; fail=1; }
 exit $fail

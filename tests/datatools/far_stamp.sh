@@ -4,11 +4,7 @@
 # error naming the file, the demo and the limit, and leaves an existing output file as it was.
 # Usage: far_stamp.sh MOTIONFLOW FIXTURE_DEMOS_DIR WORKDIR
 set -euo pipefail
-MF="$1"
-FX="$2"
-W="$3"
-rm -rf "$W" && mkdir -p "$W"
-fail() { echo "FAIL: $*"; exit 1; }
+source "$(dirname "$0")/lib.sh" "$@"
 # The first demo's last row gets t = 1e300 (still strictly increasing).
 awk -F, -v OFS=, 'NR == 1 { for (i = 1; i <= NF; i++) { if ($i == "t") tc = i; if ($i == "demo") dc = i }; print; next }
   { rows[NR] = $0; id[NR] = $dc } END {

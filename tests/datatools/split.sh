@@ -4,11 +4,7 @@
 # with the labels' proportions, and bad arguments or input fail with a message naming them.
 # Usage: split.sh MOTIONFLOW FIXTURE_DEMOS_DIR WORKDIR
 set -euo pipefail
-MF="$1"
-FX="$2"
-W="$3"
-rm -rf "$W" && mkdir -p "$W"
-fail() { echo "FAIL: $*"; exit 1; }
+source "$(dirname "$0")/lib.sh" "$@"
 { cat "$FX/train.csv"; tail -n +2 "$FX/test.csv"; } >"$W/all.csv"
 ids() { tail -n +2 "$1" | cut -d, -f1 | uniq; }
 ids "$W/all.csv" | sort >"$W/all.ids"

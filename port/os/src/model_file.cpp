@@ -35,7 +35,8 @@ void ModelFile::release() {
 }
 
 bool ModelFile::open(const std::string& path, std::string* error) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  // O_NONBLOCK: a FIFO without a writer is refused below instead of waiting for one.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
   if (fd < 0) {
     if (error) *error = path + ": cannot open model file: " + std::strerror(errno);
     return false;
