@@ -382,3 +382,15 @@ TEST_CASE("grid resampler: a far-off stamp saturates the pending count instead o
   for (double t : {1e18, 1e19, 1e300, std::numeric_limits<double>::max()}) CHECK(rs.pending(t) == kMax);
   CHECK(rs.pending(1e17) == static_cast<std::uint64_t>(1e18));  // below 2^63: exact
 }
+
+TEST_CASE("dcos: an overflowing flow mean counts as uninformative (1), never NaN", "[recognition][bad-input]") {
+  // A model whose GP weights are huge but finite (found by fuzz_model_load) made the predicted
+  // mean overflow: inf / inf gave a NaN distance.
+  const float v[3] = {1.0f, 0.0f, 0.0f};
+  const float inf_mean[3] = {std::numeric_limits<float>::infinity(), 1.0f, 0.0f};
+  const float big_mean[3] = {3e38f, 3e38f, 3e38f};
+  CHECK(mf::dcos<float, 3>(v, inf_mean, 1e-3f) == 1.0f);
+  CHECK(std::isfinite(mf::dcos<float, 3>(v, big_mean, 1e-3f)));
+  const float same[3] = {2.0f, 0.0f, 0.0f};
+  CHECK(mf::dcos<float, 3>(v, same, 1e-3f) == Approx(0.0f).margin(1e-6));
+}

@@ -26,7 +26,9 @@ inline T dcos(const T* a, const T* b, T eps) noexcept {
   T den = std::sqrt(aa) * std::sqrt(bb);
   const T floor = eps * eps;
   if (!(den > floor)) den = floor;
-  return clamp(T(1) - ab / den, T(0), T(2));
+  const T c = ab / den;
+  if (!std::isfinite(c)) return T(1);  // an overflowing mean (a hostile model) is uninformative, like a zero velocity
+  return clamp(T(1) - c, T(0), T(2));
 }
 
 /// One sample's term of d: dcos(v, mean(x)) + var(x). Cost: one gp_predict.
