@@ -1,5 +1,5 @@
 # OS services for the controller and tools: model files at boot, clocks, stop signals (POSIX).
-add_library(motionflow_port STATIC src/model_file.cpp src/clock.cpp src/stop_signal.cpp)
+add_library(motionflow_port STATIC src/model_file.cpp src/clock.cpp src/stop_signal.cpp src/socket_drops.cpp)
 add_library(motionflow::port ALIAS motionflow_port)
 set_target_properties(motionflow_port PROPERTIES EXPORT_NAME port)  # installed: motionflow::port
 target_include_directories(motionflow_port PUBLIC

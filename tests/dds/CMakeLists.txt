@@ -26,7 +26,7 @@ function(mf_add_dds_test name)
 endfunction()
 
 mf_add_dds_test(test_dds_local SOURCES test_dds_local.cpp)
-mf_add_dds_test(test_dds_wire SOURCES test_dds_wire.cpp)
+mf_add_dds_test(test_dds_wire SOURCES test_dds_wire.cpp LIBS motionflow::port)
 target_compile_definitions(test_dds_wire PRIVATE MF_DDS_TEST_PEER="$<TARGET_FILE:mf_dds_test_peer>")
 add_dependencies(test_dds_wire mf_dds_test_peer)
 # The malloc interposer must not meet ASan's.

@@ -6,8 +6,12 @@
 //   echo <domain> <hand|plan|intention|status> <timeout_ms>
 //       Republishes each sample of rt/test/<type>/ping on rt/test/<type>/pong (reliable, keep
 //       last 64) until a sample with header.stamp.sec == -1 or timeout_ms without data.
-//   publish-hand <domain> <topic> <best_effort|reliable> <count> <first_seq> <period_us>
-//       Publishes count PointStamped samples with header.stamp.sec = first_seq, first_seq+1, ...
+//   publish-hand <domain> <topic> <best_effort|reliable> <count> <first_seq> <period_us> [linger_ms [settle_ms]]
+//       Once matched, waits settle_ms (default 0), publishes count PointStamped samples with
+//       header.stamp.sec = first_seq, first_seq+1, ..., says "done", then keeps its writer
+//       linger_ms (default 0) before it ends. (Discovery is not symmetric: samples written before
+//       the reader's side has matched this writer are not delivered, and samples still on their
+//       way when a writer is deleted may be discarded; settle and linger keep a count exact.)
 //   publish-plans <domain> <topic> <count>
 //       Publishes count 7x50 JointTrajectory messages back to back (reliable, keep last 64),
 //       header.stamp.sec = 0..count-1, then waits for the acknowledgements.
@@ -69,12 +73,13 @@ int echo(const mfd::Participant& p, const std::string& type, std::int64_t timeou
 }
 
 int publish_hand(const mfd::Participant& p, const char* topic, const std::string& qos, int count, int first,
-                 int period_us) {
+                 int period_us, int linger_ms, int settle_ms) {
   const mfd::QosProfile q = qos == "reliable" ? mfd::QosProfile::reliable_latest(64) : mfd::QosProfile::sensor_data();
   mfd::Writer<mfd::msg::PointStamped> w(p, topic, q);
   if (!w) return fail("publish-hand writer", w.status());
   if (mfd::Result r = w.wait_for_readers(1, 10 * kSecond); !r) return fail("publish-hand match", r);
   say("ready");
+  if (settle_ms > 0) usleep(static_cast<useconds_t>(settle_ms) * 1000u);
   mfd::PointStampedBuffer b;
   for (int i = 0; i < count; ++i) {
     const int seq = first + i;
@@ -85,6 +90,7 @@ int publish_hand(const mfd::Participant& p, const char* topic, const std::string
   if (qos == "reliable")
     if (mfd::Result r = w.wait_for_acks(10 * kSecond); !r) return fail("publish-hand acks", r);
   say("done");
+  if (linger_ms > 0) usleep(static_cast<useconds_t>(linger_ms) * 1000u);
   return 0;
 }
 
@@ -208,8 +214,9 @@ int main(int argc, char** argv) {
     if (type == "status") return echo<mfd::msg::NodeStatus>(p, type, timeout_ns);
     return usage();
   }
-  if (mode == "publish-hand" && argc == 8)
-    return publish_hand(p, argv[3], argv[4], std::atoi(argv[5]), std::atoi(argv[6]), std::atoi(argv[7]));
+  if (mode == "publish-hand" && argc >= 8 && argc <= 10)
+    return publish_hand(p, argv[3], argv[4], std::atoi(argv[5]), std::atoi(argv[6]), std::atoi(argv[7]),
+                        argc >= 9 ? std::atoi(argv[8]) : 0, argc == 10 ? std::atoi(argv[9]) : 0);
   if (mode == "publish-plans" && argc == 5) return publish_plans(p, argv[3], std::atoi(argv[4]));
   if (mode == "publish-status" && argc == 5) return publish_status(p, argv[3], std::atoi(argv[4]));
   if (mode == "publish-bad-plans" && argc == 4) return publish_bad_plans(p, argv[3]);

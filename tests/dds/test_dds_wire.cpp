@@ -23,6 +23,7 @@
 
 #include "child_process.hpp"
 #include "motionflow/dds/dds.hpp"
+#include "motionflow/port/socket_drops.hpp"
 
 namespace mfd = mf::dds;
 using mfd::msg::Intention;
@@ -419,6 +420,51 @@ TEST_CASE("wire: best-effort reader receives from a best-effort writer in anothe
   CHECK(seqs.back() == 49);
   for (std::size_t i = 1; i < seqs.size(); ++i) CHECK(seqs[i] > seqs[i - 1]);
   WARN("best effort over loopback: " << seqs.size() << " of 50 samples (2 ms apart) received");
+}
+
+TEST_CASE("wire: a burst into a keep-all reader that is not taken is received, refused or lost - all counted",
+          "[dds][wire][qos][burst]") {
+  // The node's hand reader (sensor_data_counted) while its loop is busy: nothing is taken until
+  // the burst is over. Every sample must be accounted for: taken afterwards, refused at the full
+  // reader (rejected_samples) or reported lost on the way (lost_samples).
+  constexpr int kDomain = 130;
+  constexpr int kSent = 20000;
+  constexpr std::int32_t kHeld = 64;
+  mfd::Participant p = loopback_participant(kDomain);
+  mfd::Reader<PointStamped> r(p, "rt/test/hand_burst", mfd::QosProfile::sensor_data_counted(kHeld), 256);
+  INFO(r.status().message());
+  REQUIRE(r.valid());
+  mf::port::UdpDropCounter kernel;
+  REQUIRE(kernel.refresh());
+  const std::uint64_t kernel0 = kernel.drops();
+  Peer peer({"publish-hand", std::to_string(kDomain), "rt/test/hand_burst", "best_effort", std::to_string(kSent), "0", "0", "3000", "500"});
+  REQUIRE(peer.wait_line("ready", 10000));
+  REQUIRE(peer.wait_line("done", 30000));
+  // The writer starts 0.5 s after its match (so this side has matched it too) and lingers 3 s
+  // (what is still on its way is delivered or refused meanwhile).
+  std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+  std::uint64_t taken = 0;
+  int last = -1, first = -1;
+  for (;;) {
+    REQUIRE(r.take());
+    if (r.count() == 0) break;
+    for (std::size_t i = 0; i < r.count(); ++i) {
+      CHECK(r[i].header_.stamp_.sec_ > last);
+      last = r[i].header_.stamp_.sec_;
+      if (first < 0) first = last;
+    }
+    taken += r.count();
+  }
+  CHECK(peer.wait_exit(10000) == 0);
+  REQUIRE(kernel.refresh());
+  const std::uint64_t refused = r.rejected_samples(), lost = r.lost_samples(), dropped = kernel.drops() - kernel0;
+  INFO("sent " << kSent << ": taken " << taken << ", refused " << refused << ", lost " << lost
+               << ", dropped by the kernel " << dropped << " (" << kernel.sockets() << " UDP sockets); first taken "
+               << first);
+  CHECK(first == 0);
+  CHECK(taken <= static_cast<std::uint64_t>(kHeld));
+  CHECK(refused > 0);
+  CHECK(taken + refused + lost + dropped == static_cast<std::uint64_t>(kSent));
 }
 
 TEST_CASE("wire: reliable plan topic delivers all of N plans written back to back", "[dds][wire][qos]") {

@@ -41,6 +41,7 @@ dds_qos_t* make_qos(const QosProfile& p, bool writer) noexcept {
     dds_qset_history(q, DDS_HISTORY_KEEP_ALL, DDS_LENGTH_UNLIMITED);
   else
     dds_qset_history(q, DDS_HISTORY_KEEP_LAST, p.depth);
+  if (p.max_samples > 0) dds_qset_resource_limits(q, p.max_samples, DDS_LENGTH_UNLIMITED, p.max_samples);
   // XCDR1 is what ROS 2 over rmw_cyclonedds writes and reads. Writers offer only XCDR1; readers
   // also take XCDR2 (other Cyclone writers).
   if (writer) {
@@ -57,6 +58,11 @@ Result check_qos(const QosProfile& p) noexcept {
   if (p.history == History::kKeepLast && p.depth < 1)
     return Result::error(Errc::kBadParameter, "QoS: keep-last depth %d must be >= 1", static_cast<int>(p.depth));
   if (p.max_blocking_ns < 0) return Result::error(Errc::kBadParameter, "QoS: negative max_blocking");
+  if (p.max_samples == 0 || p.max_samples < -1)
+    return Result::error(Errc::kBadParameter, "QoS: max_samples %d must be >= 1 or -1 (no limit)", static_cast<int>(p.max_samples));
+  if (p.history == History::kKeepLast && p.max_samples > 0 && p.max_samples < p.depth)
+    return Result::error(Errc::kBadParameter, "QoS: max_samples %d below the keep-last depth %d",
+                         static_cast<int>(p.max_samples), static_cast<int>(p.depth));
   return Result();
 }
 
@@ -372,6 +378,7 @@ ReaderBase::ReaderBase(ReaderBase&& o) noexcept
       count_(std::exchange(o.count_, 0)),
       invalid_(std::exchange(o.invalid_, 0)),
       lost_(o.lost_),
+      rejected_(o.rejected_),
       samples_(std::move(o.samples_)),
       ptrs_(std::move(o.ptrs_)),
       infos_(std::move(o.infos_)),
@@ -390,6 +397,7 @@ ReaderBase& ReaderBase::operator=(ReaderBase&& o) noexcept {
     count_ = std::exchange(o.count_, 0);
     invalid_ = std::exchange(o.invalid_, 0);
     lost_ = o.lost_;
+    rejected_ = o.rejected_;
     samples_ = std::move(o.samples_);
     ptrs_ = std::move(o.ptrs_);
     infos_ = std::move(o.infos_);
@@ -452,6 +460,12 @@ std::uint64_t ReaderBase::lost_samples() noexcept {
   dds_sample_lost_status_t st;
   if (valid() && dds_get_sample_lost_status(handle_, &st) >= 0) lost_ = st.total_count;
   return lost_;
+}
+
+std::uint64_t ReaderBase::rejected_samples() noexcept {
+  dds_sample_rejected_status_t st;
+  if (valid() && dds_get_sample_rejected_status(handle_, &st) >= 0) rejected_ = st.total_count;
+  return rejected_;
 }
 
 std::uint32_t ReaderBase::incompatible_qos_count() const noexcept {

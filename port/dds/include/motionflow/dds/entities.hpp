@@ -171,6 +171,9 @@ class ReaderBase {
   Result wait_for_writers(std::uint32_t n, std::int64_t timeout_ns) const noexcept;
   /// Samples Cyclone reported lost (best-effort gaps) since the reader was created.
   std::uint64_t lost_samples() noexcept;
+  /// Samples Cyclone refused since the reader was created because the reader was full (its
+  /// QosProfile::max_samples): with keep_all these are the samples a slow taker missed.
+  std::uint64_t rejected_samples() noexcept;
   /// Writers seen that offered an incompatible QoS.
   std::uint32_t incompatible_qos_count() const noexcept;
 
@@ -199,6 +202,7 @@ class ReaderBase {
   std::size_t count_ = 0;
   std::size_t invalid_ = 0;
   std::uint64_t lost_ = 0;
+  std::uint64_t rejected_ = 0;
   std::unique_ptr<unsigned char[]> samples_;  // capacity_ + 1 slots (the last is swap scratch)
   std::unique_ptr<void*[]> ptrs_;
   std::unique_ptr<dds_sample_info_t[]> infos_;
