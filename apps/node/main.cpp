@@ -150,7 +150,8 @@ int run(const Args& a, const mf::Model<Cfg>& model) {
     }
     if (t_end && clock.mono_ns() >= t_end) break;
   }
-  node->stop();  // finishes (and publishes) a plan in flight
+  node->drain();  // what the reader still holds, and the transport's final counts
+  node->stop();   // finishes (and publishes) a plan in flight
   node->publish_status(mf::port::stop_requested() ? "shutting down (signal)" : "shutting down (--duration)");
   transport->flush(1'000'000'000);
   node->print_summary(stdout);
@@ -184,6 +185,16 @@ int main(int argc, char** argv) {
   app.add_option("--future", a.opt.future_s, "reject samples whose stamp is this far ahead of the clock, s")
       ->capture_default_str()
       ->check(CLI::Range(0.001, 3600.0));
+  app.add_option("--source-timeout", a.opt.source_timeout_s,
+                 "one hand writer at a time: another writer's samples are rejected until the current one "
+                 "has been silent this long, s")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 3600.0));
+  app.add_option("--workspace-margin", a.opt.workspace_margin,
+                 "reject samples farther outside the training positions' box than this many times its "
+                 "diagonal; negative: no check")
+      ->capture_default_str()
+      ->check(CLI::Range(-1.0, 1000.0));
   app.add_option("--queue", a.opt.queue_capacity, "sample queue capacity (newest kept)")
       ->capture_default_str()
       ->check(CLI::Range(1, 100000));

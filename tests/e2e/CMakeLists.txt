@@ -3,7 +3,7 @@
 # Every process gets CYCLONEDDS_URI: from ctest (port/dds/cyclonedds-loopback.xml), overridden by
 # the driver with the loopback XML of the test's domain, plus --loopback on every command line.
 if(NOT MF_BUILD_APPS OR NOT TARGET motionflow-node OR NOT TARGET motionflow OR NOT TARGET mf_cmd_replay
-   OR NOT TARGET mf_cmd_record)
+   OR NOT TARGET mf_cmd_record OR NOT TARGET mf_dds_test_peer)
   return()
 endif()
 
@@ -15,7 +15,8 @@ target_compile_definitions(test_e2e PRIVATE
   MF_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   MF_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}"
   MF_NODE_EXE="$<TARGET_FILE:motionflow-node>"
-  MF_TOOL_EXE="$<TARGET_FILE:motionflow>")
-add_dependencies(test_e2e motionflow-node motionflow)
+  MF_TOOL_EXE="$<TARGET_FILE:motionflow>"
+  MF_DDS_PEER_EXE="$<TARGET_FILE:mf_dds_test_peer>")
+add_dependencies(test_e2e motionflow-node motionflow mf_dds_test_peer)
 catch_discover_tests(test_e2e TEST_PREFIX "test_e2e:" DISCOVERY_TIMEOUT 120
   PROPERTIES ENVIRONMENT "CYCLONEDDS_URI=file://${MF_DDS_LOOPBACK_XML}" TIMEOUT 300 LABELS e2e)

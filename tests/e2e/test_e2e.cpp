@@ -401,6 +401,82 @@ TEST_CASE("e2e: bad samples over the wire are rejected and counted - intentions 
   s.finish();
 }
 
+// The node's run summary line "samples: received R, accepted A, rejected X (...), dropped D (queue
+// q, reader r, transport t, kernel k); ..." as numbers (-1 where absent).
+struct SampleCounts {
+  long long received = -1, accepted = -1, rejected = -1, dropped = -1, queue = -1, reader = -1, transport = -1,
+            kernel = -1, other_source = -1, outside = -1;
+};
+SampleCounts summary_counts(const std::string& log) {
+  SampleCounts c;
+  const auto num = [&](const std::string& key) -> long long {
+    const std::size_t at = log.find(key);
+    return at == std::string::npos ? -1 : std::stoll(log.substr(at + key.size()));
+  };
+  c.received = num("samples: received ");
+  c.accepted = num(", accepted ");
+  c.rejected = num(", rejected ");
+  c.dropped = num("), dropped ");
+  c.queue = num("(queue ");
+  c.reader = num(", reader ");
+  c.transport = num(", transport ");
+  c.kernel = num(", kernel ");
+  c.other_source = num("other_source ");
+  c.outside = num("outside_workspace ");
+  return c;
+}
+
+TEST_CASE("e2e: a burst at a known count is accounted for exactly - sent = accepted + rejected + dropped",
+          "[e2e]") {
+  // 30,000 samples back to back from a raw best-effort writer (stamps near 1970: all of them stale,
+  // which costs the node least, so this measures the transport's accounting, not recognition).
+  constexpr int kSent = 30000;
+  Session s(154, {"--queue", "8"});
+  Proc peer({MF_DDS_PEER_EXE, "publish-hand", "154", "rt/motionflow/hand", "best_effort", std::to_string(kSent), "0",
+             "0", "3000", "500"},
+            s.path("peer.log"));
+  CHECK(peer.wait(120) == 0);
+  INFO("peer log:\n" << peer.log());
+  s.finish();
+  const std::string log = s.node().log();
+  INFO("node log:\n" << log);
+  const SampleCounts c = summary_counts(log);
+  REQUIRE(c.received >= 0);
+  REQUIRE(c.kernel >= 0);
+  CHECK(c.received == c.accepted + c.rejected + c.queue);
+  CHECK(c.dropped == c.queue + c.reader + c.transport + c.kernel);
+  CHECK(c.accepted + c.rejected + c.dropped == kSent);
+  WARN("burst of " << kSent << ": accepted " << c.accepted << ", rejected " << c.rejected << ", dropped " << c.dropped
+                   << " (queue " << c.queue << ", reader " << c.reader << ", transport " << c.transport << ", kernel "
+                   << c.kernel << ")");
+}
+
+TEST_CASE("e2e: one hand writer at a time - a second writer's samples are refused and counted", "[e2e]") {
+  Session s(155);
+  // Writer A: 500 samples 10 ms apart (5 s). Once the node has taken A's first samples (its
+  // status counts them), writer B sends 100 samples 5 ms apart while A is still going. Each
+  // writer starts 1 s after its match (the node's side has matched it by then).
+  Proc a({MF_DDS_PEER_EXE, "publish-hand", "155", "rt/motionflow/hand", "best_effort", "500", "0", "10000", "2000", "1000"},
+         s.path("peer_a.log"));
+  const bool locked = wait_for([&] {
+    const auto st = s.last_status();
+    return st.size() > 5 && std::stoull(st[5]) > 0;
+  }, 30);
+  REQUIRE(locked);
+  Proc b({MF_DDS_PEER_EXE, "publish-hand", "155", "rt/motionflow/hand", "best_effort", "100", "100000", "5000",
+          "2000", "1000"},
+         s.path("peer_b.log"));
+  CHECK(b.wait(60) == 0);
+  CHECK(a.wait(60) == 0);
+  s.finish();
+  const std::string log = s.node().log();
+  INFO("node log:\n" << log);
+  const SampleCounts c = summary_counts(log);
+  CHECK(c.other_source == 100);
+  CHECK(c.accepted + c.rejected + c.dropped == 600);
+  CHECK(c.rejected == c.other_source + c.outside);  // the peer's points lie outside the model's workspace
+}
+
 TEST_CASE("e2e: boot failures give one clear line and exit code 2 - --duration ends cleanly", "[e2e]") {
   REQUIRE(mf::dds::set_loopback_env(153).ok());
   const std::string dir = std::string(MF_TEST_TMP_DIR) + "/e2e-153";

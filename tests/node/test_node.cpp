@@ -262,7 +262,7 @@ TEST_CASE("node: bad samples are rejected per reason and leave the recognition u
     HandSample& g = dirty.tr.add_point(at, d.h[k].x(), d.h[k].y(), d.h[k].z());
     const double stamp = g.t;
     if (k % 3 == 1) {
-      const int kind = static_cast<int>(k / 3) % 7;
+      const int kind = static_cast<int>(k / 3) % 9;
       HandSample& b = dirty.tr.add_point(at, d.h[k].x(), d.h[k].y(), d.h[k].z());
       switch (kind) {
         case 0: b.y = std::numeric_limits<double>::quiet_NaN(); ++injected[int(Reject::kNonFinite)]; break;
@@ -271,6 +271,8 @@ TEST_CASE("node: bad samples are rejected per reason and leave the recognition u
         case 3: b.t -= 1.0; ++injected[int(Reject::kStale)]; break;
         case 4: b.t += 1.0; ++injected[int(Reject::kFuture)]; break;
         case 5: b.t = prev_stamp - 0.01 > 0 ? stamp - 0.01 : stamp; ++injected[int(Reject::kBackwards)]; break;
+        case 6: b.x = 1e300; b.t += 0.0005; ++injected[int(Reject::kOutsideWorkspace)]; break;  // finite, far off
+        case 7: b.source = 99; b.t += 0.0005; ++injected[int(Reject::kOtherSource)]; break;  // a second writer
         default: b.t = stamp; ++injected[int(Reject::kBackwards)]; break;  // duplicate stamp
       }
     }
@@ -284,7 +286,8 @@ TEST_CASE("node: bad samples are rejected per reason and leave the recognition u
     CHECK(c.rejected[i] == static_cast<std::uint64_t>(injected[i]));
     total += injected[i];
   }
-  CHECK(total >= 7);
+  CHECK(total >= 9);
+  for (int i = 0; i < kRejectReasons; ++i) CHECK(injected[i] > 0);
   CHECK(c.received == d.t.size() + static_cast<std::size_t>(total));
   CHECK(c.accepted == d.t.size());
   CHECK(c.restarts == 0);
@@ -301,6 +304,55 @@ TEST_CASE("node: bad samples are rejected per reason and leave the recognition u
   const RecStatus& st = dirty.tr.statuses.back();
   CHECK(st.s.rejected_samples == static_cast<std::uint64_t>(total));
   CHECK(std::strstr(st.message, "rejected malformed=") != nullptr);
+  CHECK(std::strstr(st.message, "other_source=") != nullptr);
+  CHECK(std::strstr(st.message, "outside_workspace=") != nullptr);
+}
+
+TEST_CASE("node: one hand writer at a time - another is taken once the first has been silent", "[node]") {
+  Rig r;
+  std::int64_t at = 2 * kS;
+  // Writer 7 moves; writer 9 sends in between (same stamps' range): all of 9's are refused.
+  for (int i = 0; i < 20; ++i, at += 10 * kMs) {
+    r.tr.add_point(at, 0.5 + 0.005 * i, -0.2, 0.1).source = 7;
+    r.tr.add_point(at + 5 * kMs, 0.9, 0.3, 0.1).source = 9;
+  }
+  // Writer 7 goes silent; 9 goes on. Within source_timeout_s (1 s) 9 is still refused, then locked.
+  const std::int64_t silent_from = at - 10 * kMs;
+  for (int i = 0; i < 200; ++i, at += 10 * kMs) r.tr.add_point(at, 0.9, 0.3 - 0.001 * i, 0.1).source = 9;
+  r.run_until(at);
+  const Counters& c = r.node->counters();
+  const std::uint64_t refused_9 = c.rejected[int(Reject::kOtherSource)];
+  CHECK(refused_9 >= 20 + 95);  // the 20 interleaved, and about 1 s of writer 9 alone
+  CHECK(refused_9 <= 20 + 101);
+  CHECK(c.source_switches == 1);
+  CHECK(c.accepted + refused_9 == 240);
+  CHECK(c.rejected_total() == refused_9);
+  CHECK(c.motions == 2);  // writer 9's samples are a motion of their own
+  // The first intention after the switch starts a count of its own, at least 1 s after 7 fell silent.
+  bool found = false;
+  for (const RecIntention& i : r.tr.intentions)
+    if (!found && i.sample_count == 1 && i.stamp > r.clock.wall_at(2 * kS + 50 * kMs)) {
+      found = true;
+      CHECK(i.stamp >= r.clock.wall_at(silent_from + kS) - 0.002);
+    }
+  CHECK(found);
+}
+
+TEST_CASE("node: samples far outside the training positions are rejected - the margin is an option", "[node]") {
+  const mf::apps::Demo& d = demo("left_swipe_12");
+  Options wide = sync_options();
+  wide.workspace_margin = -1;  // no check
+  Rig on, off(wide);
+  for (Rig* r : {&on, &off}) {
+    std::int64_t at = 2 * kS;
+    for (std::size_t k = 0; k < 20; ++k, at += 10 * kMs) r->tr.add_point(at, d.h[k].x(), d.h[k].y(), d.h[k].z());
+    r->tr.add_point(at, 1e300, 0, 0);      // finite but absurd
+    r->tr.add_point(at + 10 * kMs, d.h[20].x() + 50.0, d.h[20].y(), d.h[20].z());  // 50 m off
+    r->run_until(at + 20 * kMs);
+  }
+  CHECK(on.node->counters().rejected[int(Reject::kOutsideWorkspace)] == 2);
+  CHECK(on.node->counters().accepted == 20);
+  CHECK(off.node->counters().rejected[int(Reject::kOutsideWorkspace)] == 0);
 }
 
 TEST_CASE("node: five consecutive backwards stamps are a publisher restart", "[node]") {
@@ -625,5 +677,7 @@ TEST_CASE("node: state names and reasons", "[node]") {
   CHECK(std::string(mf::dds::to_string(NodeState::kHolding)) == "HOLDING");
   CHECK(static_cast<int>(NodeState::kRunning) == 2);
   CHECK(std::string(reject_name(Reject::kStale)) == "stale");
+  CHECK(std::string(reject_name(Reject::kOtherSource)) == "other_source");
+  CHECK(std::string(reject_name(Reject::kOutsideWorkspace)) == "outside_workspace");
   CHECK(std::string(reject_name(Reject::kCount)) == "?");
 }

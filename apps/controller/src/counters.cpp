@@ -9,6 +9,8 @@ const char* reject_name(Reject r) noexcept {
     case Reject::kStale: return "stale";
     case Reject::kFuture: return "future";
     case Reject::kBackwards: return "backwards";
+    case Reject::kOtherSource: return "other_source";
+    case Reject::kOutsideWorkspace: return "outside_workspace";
     case Reject::kCount: break;
   }
   return "?";

@@ -1,5 +1,7 @@
 #include "motionflow/controller/dds_transport.hpp"
 
+#include "motionflow/port/clock.hpp"
+
 namespace mfd = mf::dds;
 
 namespace mf::controller {
@@ -14,7 +16,7 @@ std::int32_t history_depth(std::size_t queue_capacity) {
 DdsTransport::DdsTransport(const DdsTransportConfig& cfg)
     : depth_(history_depth(cfg.queue_capacity)),
       participant_(cfg.domain, cfg.dds_config),
-      hand_(participant_, cfg.topics.hand.c_str(), mfd::QosProfile::sensor_data(depth_),
+      hand_(participant_, cfg.topics.hand.c_str(), mfd::QosProfile::sensor_data_counted(depth_),
             cfg.queue_capacity > 0 ? cfg.queue_capacity : 1),
       intention_(participant_, cfg.topics.intention.c_str(), mfd::intention_qos()),
       plan_(participant_, cfg.topics.plan.c_str(), mfd::plan_qos()),
@@ -30,6 +32,7 @@ DdsTransport::DdsTransport(const DdsTransportConfig& cfg)
   check("status writer", cfg.topics.status, status_.status());
   check("waitset", "", waitset_.status());
   if (error_.empty()) check("waitset attach", "", waitset_.attach(hand_, 1));
+  if (error_.empty() && kernel_.refresh()) kernel_seen_ = kernel_.drops();  // what others' traffic caused before
 }
 
 PollResult DdsTransport::poll(std::int64_t timeout_ns, SampleQueue& queue) noexcept {
@@ -37,11 +40,8 @@ PollResult DdsTransport::poll(std::int64_t timeout_ns, SampleQueue& queue) noexc
   std::intptr_t tokens[2];
   std::size_t n = 0;
   const mfd::Result w = waitset_.wait(timeout_ns, tokens, 2, n);
-  if (!w.ok()) {
-    if (w.code() != mfd::Errc::kTimeout) out.error = true;
-    return out;
-  }
-  for (;;) {
+  if (!w.ok() && w.code() != mfd::Errc::kTimeout) out.error = true;
+  for (; w.ok();) {
     const mfd::Result r = hand_.take();
     if (!r.ok()) {
       out.error = true;
@@ -50,15 +50,24 @@ PollResult DdsTransport::poll(std::int64_t timeout_ns, SampleQueue& queue) noexc
     const std::size_t c = hand_.count();
     for (std::size_t i = 0; i < c; ++i) {
       // Numbers, frame id and validity (bounds, nanosec); non-finite numbers are classified by the node.
-      (void)mfd::to_hand_sample(hand_[i], queue.push_slot());
+      HandSample& s = queue.push_slot();
+      (void)mfd::to_hand_sample(hand_[i], s);
+      s.source = hand_.info(i).publication_handle;
       ++out.taken;
     }
     if (c < hand_.capacity()) break;  // the reader is empty
   }
-  const std::uint64_t lost = hand_.lost_samples();
-  if (lost > lost_seen_) {
-    out.lost = lost - lost_seen_;
-    lost_seen_ = lost;
+  const auto since = [](std::uint64_t now, std::uint64_t& seen) {
+    const std::uint64_t d = now > seen ? now - seen : 0;
+    seen = now > seen ? now : seen;
+    return d;
+  };
+  out.lost = since(hand_.lost_samples(), lost_seen_);
+  out.refused = since(hand_.rejected_samples(), refused_seen_);
+  const std::int64_t now = mf::port::monotonic_ns();
+  if ((timeout_ns == 0 || now >= kernel_next_ns_) && kernel_.refresh()) {
+    kernel_next_ns_ = now + 100'000'000;
+    out.kernel_drops = since(kernel_.drops(), kernel_seen_);
   }
   return out;
 }

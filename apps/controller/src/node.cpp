@@ -47,6 +47,7 @@ Status Node<Cfg>::bind(const Model<Cfg>& model) noexcept {
   for (int r = 0; r < 3; ++r)
     for (int k = 0; k < 3; ++k) to_data_[3 * r + k] = model.param(format::kDataToRobotR + 3 * k + r);  // transpose
   for (int c = 0; c < 3; ++c) to_data_[9 + c] = model.param(format::kDataToRobotT + c);
+  set_workspace(model);
 
   const std::int64_t now = clock_.mono_ns();
   next_status_ns_ = now;
@@ -63,11 +64,52 @@ Status Node<Cfg>::bind(const Model<Cfg>& model) noexcept {
 }
 
 template <class Cfg>
+void Node<Cfg>::set_workspace(const Model<Cfg>& model) noexcept {
+  // The box of every training position (the demos' GP inputs, data frame), grown on each side by
+  // workspace_margin x its diagonal. No demo points or a negative margin: no check.
+  workspace_on_ = false;
+  if (!(opt_.workspace_margin >= 0)) return;
+  double lo[3] = {}, hi[3] = {};
+  bool any = false;
+  for (int i = 0; i < model.num_demos; ++i) {
+    const auto& g = model.demo[i];
+    for (int n = 0; n < g.n; ++n)
+      for (int c = 0; c < 3; ++c) {
+        const double v = static_cast<double>(g.X[n * Cfg::kDim + c]);
+        lo[c] = any ? std::fmin(lo[c], v) : v;
+        hi[c] = any ? std::fmax(hi[c], v) : v;
+      }
+    any = any || g.n > 0;
+  }
+  if (!any) return;
+  const double diag = std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
+                                (hi[2] - lo[2]) * (hi[2] - lo[2]));
+  const double grow = opt_.workspace_margin * diag;
+  for (int c = 0; c < 3; ++c) {
+    workspace_lo_[c] = lo[c] - grow;
+    workspace_hi_[c] = hi[c] + grow;
+  }
+  workspace_on_ = std::isfinite(grow);
+}
+
+template <class Cfg>
 void Node<Cfg>::step() noexcept {
-  const PollResult r = tr_.poll(opt_.wait_timeout_ns, queue_);
+  step_with(opt_.wait_timeout_ns);
+}
+
+template <class Cfg>
+void Node<Cfg>::drain() noexcept {
+  step_with(0);
+}
+
+template <class Cfg>
+void Node<Cfg>::step_with(std::int64_t timeout_ns) noexcept {
+  const PollResult r = tr_.poll(timeout_ns, queue_);
   const double recv_wall = clock_.wall_s();
   c_.received += r.taken;
   c_.lost_transport += r.lost;
+  c_.refused_reader += r.refused;
+  c_.dropped_kernel += r.kernel_drops;
   if (r.error) ++c_.transport_errors;
   c_.dropped_queue = queue_.dropped();
   while (!queue_.empty()) {
@@ -78,14 +120,37 @@ void Node<Cfg>::step() noexcept {
 }
 
 template <class Cfg>
-bool Node<Cfg>::classify(const HandSample& s, double recv_wall, Reject* why, bool* restart) noexcept {
+bool Node<Cfg>::from_locked_source(const HandSample& s, std::int64_t now) noexcept {
+  if (have_source_ && s.source != source_ && now - source_last_ns_ <= ns_from_s(opt_.source_timeout_s)) return false;
+  if (have_source_ && s.source != source_) {
+    ++c_.source_switches;
+    source_switched_ = true;  // another writer's motion: its stamps owe nothing to the last one's
+    have_last_ = false;
+  }
+  have_source_ = true;
+  source_ = s.source;
+  source_last_ns_ = now;
+  return true;
+}
+
+template <class Cfg>
+bool Node<Cfg>::classify(const HandSample& s, double recv_wall, std::int64_t now, Reject* why, bool* restart) noexcept {
   *restart = false;
+  if (!from_locked_source(s, now)) {
+    *why = Reject::kOtherSource;
+    return false;
+  }
   if (!std::isfinite(s.t) || !std::isfinite(s.x) || !std::isfinite(s.y) || !std::isfinite(s.z)) {
     *why = Reject::kNonFinite;
     return false;
   }
   if (!s.wire_ok) {
     *why = Reject::kMalformed;
+    return false;
+  }
+  if (workspace_on_ && (s.x < workspace_lo_[0] || s.x > workspace_hi_[0] || s.y < workspace_lo_[1] ||
+                        s.y > workspace_hi_[1] || s.z < workspace_lo_[2] || s.z > workspace_hi_[2])) {
+    *why = Reject::kOutsideWorkspace;
     return false;
   }
   if (s.t < recv_wall - opt_.stale_s) {
@@ -132,12 +197,13 @@ void Node<Cfg>::handle(const HandSample& s, double recv_wall) noexcept {
   const std::int64_t t0 = clock_.mono_ns();
   Reject why = Reject::kCount;
   bool restart = false;
-  if (!classify(s, recv_wall, &why, &restart)) {
+  if (!classify(s, recv_wall, t0, &why, &restart)) {
     ++c_.rejected[static_cast<int>(why)];
     return;
   }
   if (restart) ++c_.restarts;
-  if (state_ != NodeState::kRunning || restart) start_motion(t0);
+  if (state_ != NodeState::kRunning || restart || source_switched_) start_motion(t0);
+  source_switched_ = false;
   Scalar x[3] = {static_cast<Scalar>(s.x), static_cast<Scalar>(s.y), static_cast<Scalar>(s.z)};
   const Status st = rec_.push(s.t, x);
   if (st != Status::kOk) {  // the core's own checks (state untouched); should not happen after classify

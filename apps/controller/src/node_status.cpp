@@ -27,15 +27,16 @@ const char* Node<Cfg>::status_message(const char* note) noexcept {
   } else if (state_ == NodeState::kWaiting) {
     put(std::snprintf(m, left, "waiting for hand samples; "));
   }
-  const std::uint64_t* r = c_.rejected;
-  put(std::snprintf(m, left, "rejected malformed=%llu non_finite=%llu stale=%llu future=%llu backwards=%llu; ",
-                    static_cast<unsigned long long>(r[0]), static_cast<unsigned long long>(r[1]),
-                    static_cast<unsigned long long>(r[2]), static_cast<unsigned long long>(r[3]),
-                    static_cast<unsigned long long>(r[4])));
-  put(std::snprintf(m, left, "dropped queue=%llu transport=%llu; motions=%llu restarts=%llu",
-                    static_cast<unsigned long long>(c_.dropped_queue),
-                    static_cast<unsigned long long>(c_.lost_transport), static_cast<unsigned long long>(c_.motions),
-                    static_cast<unsigned long long>(c_.restarts)));
+  put(std::snprintf(m, left, "rejected"));
+  for (int i = 0; i < kRejectReasons; ++i)
+    put(std::snprintf(m, left, " %s=%llu", reject_name(static_cast<Reject>(i)),
+                      static_cast<unsigned long long>(c_.rejected[i])));
+  put(std::snprintf(m, left, "; dropped queue=%llu reader=%llu transport=%llu kernel=%llu; motions=%llu restarts=%llu",
+                    static_cast<unsigned long long>(c_.dropped_queue), static_cast<unsigned long long>(c_.refused_reader),
+                    static_cast<unsigned long long>(c_.lost_transport), static_cast<unsigned long long>(c_.dropped_kernel),
+                    static_cast<unsigned long long>(c_.motions), static_cast<unsigned long long>(c_.restarts)));
+  if (c_.source_switches)
+    put(std::snprintf(m, left, "; source_switches=%llu", static_cast<unsigned long long>(c_.source_switches)));
   if (c_.plan_failures)
     put(std::snprintf(m, left, "; plan_failures=%llu (last %s)", static_cast<unsigned long long>(c_.plan_failures),
                       mf::status_name(last_plan_status_)));
@@ -79,12 +80,13 @@ void Node<Cfg>::print_summary(std::FILE* f) noexcept {
   const Counters& c = c_;
   const auto u = [](std::uint64_t v) { return static_cast<unsigned long long>(v); };
   std::fprintf(f, "motionflow-node: summary (model %s, final state %s)\n", model_id_, mf::dds::to_string(state_));
-  std::fprintf(f,
-               "  samples: received %llu, accepted %llu, rejected %llu (malformed %llu, non_finite %llu, stale %llu, "
-               "future %llu, backwards %llu), dropped %llu (queue %llu, transport %llu)\n",
-               u(c.received), u(c.accepted), u(c.rejected_total()), u(c.rejected[0]), u(c.rejected[1]),
-               u(c.rejected[2]), u(c.rejected[3]), u(c.rejected[4]), u(c.dropped_total()), u(c.dropped_queue),
-               u(c.lost_transport));
+  std::fprintf(f, "  samples: received %llu, accepted %llu, rejected %llu (", u(c.received), u(c.accepted),
+               u(c.rejected_total()));
+  for (int i = 0; i < kRejectReasons; ++i)
+    std::fprintf(f, "%s%s %llu", i ? ", " : "", reject_name(static_cast<Reject>(i)), u(c.rejected[i]));
+  std::fprintf(f, "), dropped %llu (queue %llu, reader %llu, transport %llu, kernel %llu); source switches %llu\n",
+               u(c.dropped_total()), u(c.dropped_queue), u(c.refused_reader), u(c.lost_transport), u(c.dropped_kernel),
+               u(c.source_switches));
   std::fprintf(f,
                "  published: intentions %llu, plans %llu (plan failures %llu, superseded %llu); motions %llu, holds %llu, "
                "publisher restarts %llu; errors: publish %llu, transport %llu\n",

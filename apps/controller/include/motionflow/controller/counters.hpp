@@ -14,6 +14,8 @@ enum class Reject : int {
   kStale,          ///< stamp older than receipt time - stale threshold
   kFuture,         ///< stamp newer than receipt time + future threshold
   kBackwards,      ///< stamp not after the previous accepted sample's (equal included)
+  kOtherSource,    ///< from a writer other than the one the node is locked on (Options::source_timeout_s)
+  kOutsideWorkspace,  ///< farther from the training data's box than Options::workspace_margin allows
   kCount
 };
 constexpr int kRejectReasons = static_cast<int>(Reject::kCount);
@@ -24,7 +26,10 @@ struct Counters {
   std::uint64_t accepted = 0;
   std::uint64_t rejected[kRejectReasons] = {};
   std::uint64_t dropped_queue = 0;       ///< overwritten in the full queue
-  std::uint64_t lost_transport = 0;      ///< reported lost by the transport
+  std::uint64_t refused_reader = 0;      ///< refused by the transport's full reader (the loop fell behind)
+  std::uint64_t lost_transport = 0;      ///< reported lost by the transport (gaps it saw)
+  std::uint64_t dropped_kernel = 0;      ///< datagrams the kernel dropped on the node's sockets
+  std::uint64_t source_switches = 0;     ///< times the node locked onto another hand writer
   std::uint64_t deadline_sample = 0;
   std::uint64_t deadline_plan = 0;
   std::uint64_t intentions = 0;
@@ -43,7 +48,9 @@ struct Counters {
     for (std::uint64_t r : rejected) n += r;
     return n;
   }
-  std::uint64_t dropped_total() const noexcept { return dropped_queue + lost_transport; }
+  /// Every sample that did not reach classification: sent = received + refused + lost + kernel
+  /// drops, and received = accepted + rejected + dropped_queue (docs/node.md, "Counting").
+  std::uint64_t dropped_total() const noexcept { return dropped_queue + refused_reader + lost_transport + dropped_kernel; }
   std::uint64_t deadline_total() const noexcept { return deadline_sample + deadline_plan; }
 };
 

@@ -1,11 +1,18 @@
 // The controller's Transport over Cyclone DDS (motionflow::dds): hand samples from a
 // PointStamped reader, intentions / plans / status to their writers. Used by motionflow-node.
 //
-// The hand reader is best effort (sensor data QoS) with history depth 4 x the node's queue
-// capacity, and takes up to queue-capacity samples per take(); poll() takes until the reader is
-// empty, so a burst overflows the node's queue (newest kept, drops counted) before it could
-// overflow the DDS history (which would drop silently). No allocation in poll() / publish_*()
-// on our side after the first messages of each shape (docs/transport.md).
+// The hand reader is best effort, keep all, holding at most 4 x the node's queue capacity
+// (QosProfile::sensor_data_counted; at least 64): a sample that arrives while it is full is
+// refused and counted (PollResult::refused), never overwritten without a trace. It takes up to
+// queue-capacity samples per take(); poll() takes until the reader is empty, so a burst
+// overflows the node's queue (newest kept, drops counted) first. What never reaches the reader
+// is counted too where it can be: gaps Cyclone reports (PollResult::lost) and datagrams the
+// kernel dropped on the participant's sockets (port::UdpDropCounter, read at most every 100 ms,
+// and at every poll with timeout 0: Node::drain() gets the final counts).
+// Not countable: samples written before this reader matched their writer (discovery) and
+// samples still in flight when their writer is deleted (docs/node.md, "Counting").
+// No allocation in poll() / publish_*() on our side after the first messages of each shape
+// (docs/transport.md).
 #pragma once
 
 #include <cstdint>
@@ -14,6 +21,7 @@
 
 #include "motionflow/dds/dds.hpp"
 #include "motionflow/controller/transport.hpp"
+#include "motionflow/port/socket_drops.hpp"
 
 namespace mf::controller {
 
@@ -53,6 +61,10 @@ class DdsTransport final : public Transport {
   std::unique_ptr<mf::dds::JointTrajectoryBuffer> plan_buf_;
   mf::dds::NodeStatusBuffer status_buf_;
   std::uint64_t lost_seen_ = 0;
+  std::uint64_t refused_seen_ = 0;
+  mf::port::UdpDropCounter kernel_;
+  std::uint64_t kernel_seen_ = 0;
+  std::int64_t kernel_next_ns_ = 0;
   std::string error_;
 };
 

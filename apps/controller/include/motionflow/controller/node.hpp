@@ -50,6 +50,14 @@ struct Options {
   int hysteresis_samples = 3;
   double hysteresis_margin = 0.1;
   int restart_after_backwards = 5;  ///< this many consecutive backwards stamps = publisher restart
+  /// One hand writer at a time: the node locks onto the writer of the first sample and counts
+  /// every other writer's samples as Reject::kOtherSource until the locked one has sent nothing
+  /// for this long; the next sample's writer is then locked (a new motion). docs/node.md.
+  double source_timeout_s = 1.0;
+  /// Workspace rule: a sample farther outside the box of the model's training positions (every
+  /// demo's points) than workspace_margin x the box's diagonal, on any axis, is rejected as
+  /// Reject::kOutsideWorkspace. < 0: no workspace check.
+  double workspace_margin = 1.0;
   double status_period_s = 1.0;
   double deadline_sample_ms = 10.0;
   double deadline_plan_ms = 100.0;
@@ -98,6 +106,9 @@ class Node {
 
   /// One loop iteration (see file comment). No allocation.
   void step() noexcept;
+  /// One last step without waiting: takes what the transport holds and its final counts (call
+  /// before stop() at the end of a run, so the summary accounts for every sample).
+  void drain() noexcept;
   /// Only the timers (hold, replan, status) at the clock's current time.
   void tick() noexcept;
   /// Publishes a status now, with `note` appended to the message (e.g. "shutting down").
@@ -124,8 +135,11 @@ class Node {
 
  private:
   void handle(const HandSample& s, double recv_wall) noexcept;
-  bool classify(const HandSample& s, double recv_wall, Reject* why, bool* restart) noexcept;
+  bool classify(const HandSample& s, double recv_wall, std::int64_t now, Reject* why, bool* restart) noexcept;
+  bool from_locked_source(const HandSample& s, std::int64_t now) noexcept;
+  void step_with(std::int64_t timeout_ns) noexcept;
   void start_motion(std::int64_t now) noexcept;
+  void set_workspace(const Model<Cfg>& model) noexcept;
   void request_plan(std::int64_t now) noexcept;
   void run_job() noexcept;       // computes job_ into plan_ (worker thread or inline)
   void collect_plan() noexcept;  // publishes a finished plan (loop thread)
@@ -161,6 +175,12 @@ class Node {
   int backwards_run_ = 0;
   std::int64_t last_accept_ns_ = 0;
   std::uint32_t motion_samples_ = 0;
+  bool have_source_ = false;     // locked onto source_ (Options::source_timeout_s)
+  std::uint64_t source_ = 0;
+  std::int64_t source_last_ns_ = 0;
+  bool source_switched_ = false;  // the next accepted sample starts a new motion
+  bool workspace_on_ = false;
+  double workspace_lo_[3] = {}, workspace_hi_[3] = {};  // the training box grown by the margin
   std::uint32_t sequence_ = 0;
   double probs_[K] = {};
   Scalar weights_[M] = {};

@@ -19,7 +19,9 @@ namespace mf::controller {
 
 struct PollResult {
   std::size_t taken = 0;   ///< samples moved into the queue (including any it dropped)
-  std::uint64_t lost = 0;  ///< samples the transport reported lost since the last poll
+  std::uint64_t lost = 0;     ///< samples the transport reported lost since the last poll
+  std::uint64_t refused = 0;  ///< samples its full reader refused since the last poll
+  std::uint64_t kernel_drops = 0;  ///< datagrams the kernel dropped on its sockets since the last poll
   bool error = false;      ///< the wait or take failed (counted; the node carries on)
 };
 
@@ -27,7 +29,8 @@ class Transport {
  public:
   virtual ~Transport() = default;
   /// Waits up to timeout_ns for hand samples, then moves every available one into `queue`
-  /// (queue.push_slot()), oldest first. Returns at once if samples are already there.
+  /// (queue.push_slot()), oldest first, each with its writer in HandSample::source. Returns at
+  /// once if samples are already there.
   virtual PollResult poll(std::int64_t timeout_ns, SampleQueue& queue) noexcept = 0;
   virtual mf::dds::Result publish_intention(const mf::dds::IntentionView& m) noexcept = 0;
   /// header = (stamp_s, frame_id), as JointTrajectoryBuffer::fill takes it.

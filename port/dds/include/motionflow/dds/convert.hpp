@@ -51,6 +51,7 @@ struct HandSample {
   double t = 0;                ///< header.stamp in seconds
   double x = 0, y = 0, z = 0;  ///< point (m), in frame_id
   bool wire_ok = true;         ///< validate() passed
+  std::uint64_t source = 0;    ///< the writer it came from (DDS publication handle; 0 = unknown)
   char frame_id[kMaxFrameIdLength + 1] = {};  ///< header.frame_id, cut at kMaxFrameIdLength
 };
 
