@@ -112,10 +112,20 @@ void run(const ReplayArgs& a) {
   if (sel.empty()) fail(a.csv + " holds no demos");
 
   // Schedule of one pass: good samples at their recorded times / speed, a gap between demos.
+  // A pass is at most kMaxPassS of wall time: a far-off stamp (t = 1e300) or a tiny --speed
+  // would otherwise make the sleeps' nanosecond offsets overflow (no pacing at all).
+  constexpr double kMaxPassS = 86400;
   std::vector<Item> items;
   double base = 0;
   for (std::size_t d = 0; d < sel.size(); ++d) {
     const Demo& dm = *sel[d];
+    const double span = (dm.t.back() - dm.t.front()) / a.speed;
+    if (!(base + a.gap_s + span <= kMaxPassS)) {
+      char msg[256];
+      std::snprintf(msg, sizeof msg, "demo '%s' spans %g s (at --speed %g: %g s of wall time): a pass longer than %g s is refused",
+                    dm.id.c_str(), dm.t.back() - dm.t.front(), a.speed, span, kMaxPassS);
+      fail(a.csv + ": " + msg);
+    }
     if (d > 0) base += a.gap_s;
     for (std::size_t k = 0; k < dm.t.size(); ++k)
       items.push_back({static_cast<int>(d), static_cast<int>(k), base + (dm.t[k] - dm.t.front()) / a.speed, Kind::kGood});

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # One finite but far-off stamp (t = 1e300 as a demo's last sample) must not make `motionflow
-# train` or `motionflow transform --rate` resample without bound: each stops at once with an
+# train` or `motionflow transform --rate` resample without bound, nor `motionflow replay` send
+# without pacing: each stops at once with an
 # error naming the file, the demo and the limit, and leaves an existing output file as it was.
 # Usage: far_stamp.sh MOTIONFLOW FIXTURE_DEMOS_DIR WORKDIR
 set -euo pipefail
@@ -28,4 +29,16 @@ check() {  # name, output file, command...
 }
 check train "$W/m.mfm" "$MF" train "$W/far.csv" -o "$W/m.mfm"
 check transform "$W/o.csv" "$MF" transform "$W/far.csv" -o "$W/o.csv" --rate 30
+# replay: refused before any DDS traffic (its pacing would overflow: no sleeps at all).
+rc=0
+timeout 30 "$MF" replay "$W/far.csv" --domain 199 --loopback --wait 0 >"$W/replay.txt" 2>&1 || rc=$?
+cat "$W/replay.txt"
+[ "$rc" -ne 124 ] || fail "replay did not stop within 30 s"
+[ "$rc" -ne 0 ] || fail "replay accepted a demo spanning 1e300 s"
+grep -q "demo '$first' spans 1e+300 s" "$W/replay.txt" || fail "replay: no message naming the demo and its span"
+grep -q "longer than 86400 s" "$W/replay.txt" || fail "replay: no message naming the limit"
+rc=0
+timeout 30 "$MF" replay "$FX/train.csv" --speed 1e-300 --domain 199 --loopback --wait 0 >"$W/replay_speed.txt" 2>&1 || rc=$?
+[ "$rc" -ne 0 ] && [ "$rc" -ne 124 ] || fail "replay --speed 1e-300 was not refused at once"
+grep -q "longer than 86400 s" "$W/replay_speed.txt" || fail "replay --speed 1e-300: no message naming the limit"
 echo "far_stamp: ok"

@@ -12,8 +12,15 @@
 namespace mf::port {
 
 constexpr double kNsPerS = 1e9;
-/// A span in seconds as nanoseconds, rounded to the nearest (the timers' unit).
-inline std::int64_t ns_from_s(double s) noexcept { return static_cast<std::int64_t>(std::llround(s * kNsPerS)); }
+/// A span in seconds as nanoseconds, rounded to the nearest (the timers' unit). Saturates at
+/// +-9.2e18 ns (292 years) instead of overflowing; NaN gives 0.
+inline std::int64_t ns_from_s(double s) noexcept {
+  const double ns = s * kNsPerS;
+  if (!(ns == ns)) return 0;
+  if (ns >= 9.2e18) return INT64_MAX;
+  if (ns <= -9.2e18) return INT64_MIN;
+  return static_cast<std::int64_t>(std::llround(ns));
+}
 
 /// CLOCK_MONOTONIC in nanoseconds.
 std::int64_t monotonic_ns() noexcept;
