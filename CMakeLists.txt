@@ -38,9 +38,12 @@ target_compile_options(motionflow_build_options INTERFACE
   "$<$<COMPILE_LANGUAGE:CXX>:${MF_WARNINGS}>"
   "$<$<AND:$<BOOL:${MF_WERROR}>,$<COMPILE_LANGUAGE:CXX>>:-Werror>")
 
+# float-cast-overflow (a double out of an integer's range cast to it) is not part of GCC's
+# "undefined" group; both compilers take it by this name.
 if(MF_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
-  add_link_options(-fsanitize=address,undefined)
+  add_compile_options(-fsanitize=address,undefined,float-cast-overflow -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined,float-cast-overflow)
+  add_link_options(-fsanitize=address,undefined,float-cast-overflow)
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

@@ -30,6 +30,11 @@ check() {  # name, output file, command...
 check train "$W/m.mfm" "$MF" train "$W/far.csv" -o "$W/m.mfm"
 check transform "$W/o.csv" "$MF" transform "$W/far.csv" -o "$W/o.csv" --rate 30
 # replay: refused before any DDS traffic (its pacing would overflow: no sleeps at all).
+tools_help=$("$MF" --help 2>&1 || true)
+if ! grep -qE "^ +replay " <<<"$tools_help"; then
+  echo "far_stamp: ok (this motionflow is built without DDS: no replay to check)"
+  exit 0
+fi
 rc=0
 timeout 30 "$MF" replay "$W/far.csv" --domain 199 --loopback --wait 0 >"$W/replay.txt" 2>&1 || rc=$?
 cat "$W/replay.txt"
