@@ -1,5 +1,6 @@
-# OS services for the controller and tools: model files at boot, clocks, stop signals (POSIX).
-add_library(motionflow_port STATIC src/model_file.cpp src/clock.cpp src/stop_signal.cpp)
+# OS services for the controller and tools: model files at boot, clocks, stop signals, safe output
+# files (POSIX).
+add_library(motionflow_port STATIC src/model_file.cpp src/clock.cpp src/stop_signal.cpp src/output_file.cpp)
 add_library(motionflow::port ALIAS motionflow_port)
 set_target_properties(motionflow_port PROPERTIES EXPORT_NAME port)  # installed: motionflow::port
 target_include_directories(motionflow_port PUBLIC
