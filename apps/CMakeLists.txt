@@ -7,7 +7,7 @@ endif()
 
 add_library(motionflow_apps_common STATIC common/demos_csv.cpp common/atomic_file.cpp common/model_io.cpp common/bounded_read.cpp common/kmeans.cpp)
 target_include_directories(motionflow_apps_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(motionflow_apps_common PUBLIC motionflow::core Eigen3::Eigen)
+target_link_libraries(motionflow_apps_common PUBLIC motionflow::core Eigen3::Eigen PRIVATE motionflow::port)
 target_link_libraries(motionflow_apps_common PRIVATE motionflow_build_options)
 
 # Subcommand libraries (mf_cmd_<name>) and other app parts; `motionflow` itself comes last so

@@ -1,29 +1,40 @@
 #include "atomic_file.hpp"
 
-#include <cerrno>
-#include <cstdio>
-#include <cstring>
+#include <unistd.h>
+
+#include <stdexcept>
+
+#include "motionflow/port/output_file.hpp"
 
 namespace mf::apps {
 
 std::string write_file_atomic(const std::string& path, const char* data, std::size_t size) {
-  const std::string tmp = path + ".tmp";
-  std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (f == nullptr) return path + ": cannot create " + tmp + ": " + std::strerror(errno);
-  const bool wrote = size == 0 || std::fwrite(data, 1, size, f) == size;
-  const int werr = errno;
-  const bool closed = std::fclose(f) == 0;
-  const int cerr = errno;
-  if (!wrote || !closed) {
-    std::remove(tmp.c_str());
-    return path + ": write failed: " + std::strerror(wrote ? cerr : werr);
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    const int rerr = errno;
-    std::remove(tmp.c_str());
-    return path + ": cannot rename " + tmp + " into place: " + std::strerror(rerr);
-  }
+  std::string error;
+  if (!port::replace_file(path, data, size, &error)) return error;
   return {};
+}
+
+std::string output_target_error(const std::string& path) {
+  std::string error;
+  if (!port::output_target_ok(path, &error)) return error;
+  return {};
+}
+
+std::FILE* open_stream_output(const std::string& path, std::string* error) {
+  const int fd = port::open_stream_output(path, error);
+  if (fd < 0) return nullptr;
+  std::FILE* f = ::fdopen(fd, "w");
+  if (f == nullptr) {
+    *error = path + ": fdopen failed";
+    ::close(fd);
+  }
+  return f;
+}
+
+void AtomicTextFile::commit() {
+  const std::string text = str();
+  const std::string err = write_file_atomic(path_, text.data(), text.size());
+  if (!err.empty()) throw std::runtime_error(err);
 }
 
 }  // namespace mf::apps

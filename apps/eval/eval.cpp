@@ -6,13 +6,13 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <memory>
 #include <numeric>
 #include <sstream>
 #include <stdexcept>
 
+#include "common/atomic_file.hpp"
 #include "common/demos_csv.hpp"
 #include "common/text.hpp"
 #include "eval/iaal.hpp"
@@ -41,11 +41,6 @@ Stats stats(std::vector<double> v) {
   return s;
 }
 
-std::ofstream open_out(const std::string& path) {
-  std::ofstream f(path);
-  if (!f) throw std::runtime_error(path + ": cannot create file");
-  return f;
-}
 
 // The observed prefix of a demo for ratio r: samples with t - t0 <= r * duration (at least one),
 // the same definition for every method (mip::observe_prefix).
@@ -124,6 +119,9 @@ constexpr double kTransition = 0.5;  // s, the hand's move between two intention
 bool have_gnuplot() { return std::system("command -v gnuplot >/dev/null 2>&1") == 0; }
 
 void run_gnuplot(const std::string& script_path, const EvalOptions& opt) {
+  // gnuplot opens the PNG itself (following links): refuse what write_file_atomic would refuse.
+  if (const std::string err = output_target_error(script_path.substr(0, script_path.size() - 3) + ".png"); !err.empty())
+    throw std::runtime_error(err);
   const std::string cmd = "gnuplot '" + script_path + "' 2>&1";
   if (std::system(cmd.c_str()) != 0 && opt.log) opt.log("warning: gnuplot failed on " + script_path);
 }
@@ -255,12 +253,13 @@ struct Scoring {
   // recogniser that is always right and a prior without per-demo weights); `hold_start`: the
   // partner keeps its start position.
   std::map<std::string, Eigen::MatrixXd> label_mean;
-  std::ofstream rms_csv, rec_csv, abl_csv;
+  AtomicTextFile rms_csv, rec_csv, abl_csv;
   TestResults res;
 
-  void record(std::ofstream& csv, int protocol, const std::string& method, double r, const Demo& d, double e) {
+  void record(std::ostream& csv, int protocol, const std::string& method, double r, const Demo& d, double e) {
     char line[512];
-    std::snprintf(line, sizeof line, "%d,%s,%.2f,%s,%s,%.6f\n", protocol, method.c_str(), r, d.id.c_str(), d.label.c_str(), e);
+    std::snprintf(line, sizeof line, "%d,%s,%.2f,%s,%s,%.6f\n", protocol, method.c_str(), r, d.id.c_str(),
+                  d.label.c_str(), e);
     csv << line;
     res.rms[{protocol, method}][r].push_back(e);
   }
@@ -287,7 +286,7 @@ void score_iaal(Scoring& sc, const Trial& tr) {
   for (const auto* list : {&sc.variants, &sc.ablations})
     for (const IaalVariant& v : *list) {
       const bool main = list == &sc.variants;
-      std::ofstream& csv = main ? sc.rms_csv : sc.abl_csv;
+      std::ostream& csv = main ? sc.rms_csv : sc.abl_csv;
       const IaalPrediction p = sc.iaal.predict(tr.px.t, tr.px.h, d.r.front(), v, tr.seed, d.duration());
       sc.record(csv, 1, v.name, r, d, path_rms(p.path, tr.target));
       if (!d.label.empty() && d.label == sc.iaal.model().cluster_label(p.cluster)) ++sc.res.correct_by[{v.name, r}];
@@ -296,7 +295,8 @@ void score_iaal(Scoring& sc, const Trial& tr) {
       if (v.name == "iaal") {
         const char* cl = sc.iaal.model().cluster_label(p.cluster);
         char line[512];
-        std::snprintf(line, sizeof line, "%.2f,%s,%s,%d,%s,%.6f\n", r, d.id.c_str(), d.label.c_str(), p.cluster, cl, p.confidence);
+        std::snprintf(line, sizeof line, "%.2f,%s,%s,%d,%s,%.6f\n", r, d.id.c_str(), d.label.c_str(),
+                      p.cluster, cl, p.confidence);
         sc.rec_csv << line;
         if (sc.opt.ablation) score_diagnostics(sc, tr);
       }
@@ -335,11 +335,11 @@ TestResults evaluate_test_demos(const EvalOptions& opt, const DemoSet& train, co
   for (int k = 0; k < NT; ++k) sc.phases[static_cast<std::size_t>(k)] = k / (NT - 1.0);
   sc.variants = {IaalVariant::ours(), IaalVariant::paper(), IaalVariant::demo_mean()};
   if (opt.ablation) sc.ablations = ablation_variants();
-  sc.rms_csv = open_out(opt.out + "/rms.csv");
+  sc.rms_csv = AtomicTextFile(opt.out + "/rms.csv");
   sc.rms_csv << "protocol,method,ratio,demo,label,rms\n";
-  sc.rec_csv = open_out(opt.out + "/recognition.csv");
+  sc.rec_csv = AtomicTextFile(opt.out + "/recognition.csv");
   sc.rec_csv << "ratio,demo,label,cluster,cluster_label,confidence\n";
-  sc.abl_csv = open_out(opt.out + "/ablation.csv");
+  sc.abl_csv = AtomicTextFile(opt.out + "/ablation.csv");
   sc.abl_csv << "protocol,method,ratio,demo,label,rms\n";
   sc.label_mean = label_mean_paths(train, NT);
   for (std::size_t i = 0; i < test.demos.size(); ++i) {
@@ -364,6 +364,7 @@ TestResults evaluate_test_demos(const EvalOptions& opt, const DemoSet& train, co
     if ((i + 1) % 10 == 0 || i + 1 == test.demos.size())
       say(opt, "evaluated " + std::to_string(i + 1) + " / " + std::to_string(test.demos.size()) + " test demos");
   }
+  for (AtomicTextFile* f : {&sc.rms_csv, &sc.rec_csv, &sc.abl_csv}) f->commit();
   return std::move(sc.res);
 }
 
@@ -475,7 +476,7 @@ void run_obstacle_experiment(std::ostringstream& table, const EvalOptions& opt, 
                              EvalSummary& sum) {
   const int NT = iaal.steps();
   char line[512];
-  std::ofstream oc = open_out(opt.out + "/obstacle.csv");
+  AtomicTextFile oc(opt.out + "/obstacle.csv");
   oc << "run,demo,label,min_distance_m,clearance_m,rms_free,rms_obstacle,rms_increase,rounds,hand_m,wrist_m,elbow_m,shoulder_m,status,"
         "chosen_sample\n";
   int avoided = 0, held = 0, single = 0;
@@ -513,6 +514,7 @@ void run_obstacle_experiment(std::ostringstream& table, const EvalOptions& opt, 
     min_c = std::min(min_c, p.min_distance - ob.radius);
     inc += eo - ef;
   }
+  oc.commit();
   sum.obstacle_runs = runs;
   sum.obstacle_avoided = avoided;
   sum.obstacle_held = held;
@@ -636,7 +638,7 @@ Stitched stitch_case(const DemoSet& test, const std::vector<std::size_t>& idx, d
 // case's result line and adds each switch's delay (< 0: never) and held share.
 std::string replay_case(std::size_t c, const std::vector<std::size_t>& idx, const Stitched& st,
                         const std::vector<std::string>& mode, bool labels, const EvalOptions& opt, Iaal& iaal,
-                        std::ofstream& sc, std::vector<double>& delays, std::vector<double>& held) {
+                        std::ostream& sc, std::vector<double>& delays, std::vector<double>& held) {
   const auto& model = iaal.model();
   auto mode_of_belief = [&](int ml) -> std::string {
     return labels ? std::string(model.cluster_label(ml)) : "cluster " + std::to_string(ml);
@@ -671,7 +673,8 @@ std::string replay_case(std::size_t c, const std::vector<std::size_t>& idx, cons
         right[w] += cl == want;
       }
     }
-    std::snprintf(line, sizeof line, "%zu,%.4f,%d,%s,%d,%s,%.6f,%d", c, T[k] - T.front(), s, want.c_str(), ml, cl.c_str(),
+    std::snprintf(line, sizeof line, "%zu,%.4f,%d,%s,%d,%s,%.6f,%d", c, T[k] - T.front(), s, want.c_str(), ml,
+                  cl.c_str(),
                   static_cast<double>(rec.confidence()), replan ? 1 : 0);
     sc << line;
     for (int q = 0; q < model.num_clusters; ++q) sc << "," << fmt("%.6f", rec.descriptor()[q]);
@@ -705,7 +708,7 @@ int run_intention_switch(std::ostringstream& table, const EvalOptions& opt, cons
   const double onset_speed = model.rest_gate > 0 ? static_cast<double>(model.rest_gate) : static_cast<double>(model.dcos_eps);
   std::vector<double> delays;  // every switch's delay (s); < 0: never
   std::vector<double> held;    // every followed switch's share of the rest of its segment with the new belief
-  std::ofstream sc = open_out(opt.out + "/intention_switch.csv");
+  AtomicTextFile sc(opt.out + "/intention_switch.csv");
   sc << "case,t,segment,segment_label,most_likely,cluster_label,confidence,replan";
   for (int k = 0; k < model.num_clusters; ++k) sc << ",p" << k;
   sc << "\n";
@@ -720,6 +723,7 @@ int run_intention_switch(std::ostringstream& table, const EvalOptions& opt, cons
     sum.switch_lines.push_back(res);
     table << res << "\n";
   }
+  sc.commit();
   if (!delays.empty()) {
     std::vector<double> seen;
     for (double d : delays)
@@ -745,7 +749,7 @@ int run_intention_switch(std::ostringstream& table, const EvalOptions& opt, cons
 // Each cluster's GP mean direction and variance on a grid over the training hand positions.
 void write_flow_field(const EvalOptions& opt, const DemoSet& train, const Model<Iaal::Cfg>& model) {
   char line[512];
-  std::ofstream ff = open_out(opt.out + "/flow_field.csv");
+  AtomicTextFile ff(opt.out + "/flow_field.csv");
   ff << "cluster,x,y,z,vx,vy,vz,var\n";
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo, mean = Eigen::Vector3d::Zero();
   std::size_t n = 0;
@@ -771,13 +775,14 @@ void write_flow_field(const EvalOptions& opt, const DemoSet& train, const Model<
                       m[2] * s, var);
         ff << line;
       }
+  ff.commit();
 }
 
 // The kept predictions (plot ratio) of one test demo per label, with its true and human paths.
 void write_predictions(const EvalOptions& opt, const DemoSet& test, const Model<Iaal::Cfg>& model, int NT,
                        const std::map<std::size_t, std::map<std::string, Eigen::MatrixXd>>& kept) {
   char line[512];
-  std::ofstream pp = open_out(opt.out + "/predictions.csv");
+  AtomicTextFile pp(opt.out + "/predictions.csv");
   pp << "demo,label,cluster_of_label,method,k,x,y,z\n";
   std::map<std::string, bool> shown;
   for (const auto& e : kept) {
@@ -789,7 +794,8 @@ void write_predictions(const EvalOptions& opt, const DemoSet& test, const Model<
       if (d.label == model.cluster_label(k)) cl = k;
     auto put = [&](const std::string& m, const Eigen::MatrixXd& p) {
       for (Eigen::Index k = 0; k < p.rows(); ++k) {
-        std::snprintf(line, sizeof line, "%s,%s,%d,%s,%ld,%.6f,%.6f,%.6f\n", d.id.c_str(), d.label.c_str(), cl, m.c_str(),
+        std::snprintf(line, sizeof line, "%s,%s,%d,%s,%ld,%.6f,%.6f,%.6f\n", d.id.c_str(),
+                      d.label.c_str(), cl, m.c_str(),
                       static_cast<long>(k), p(k, 0), p(k, 1), p(k, 2));
         pp << line;
       }
@@ -801,6 +807,7 @@ void write_predictions(const EvalOptions& opt, const DemoSet& test, const Model<
     for (const auto& m : e.second) put(m.first, m.second);
     if (shown.size() >= 4) break;
   }
+  pp.commit();
 }
 
 // ---- plots (gnuplot) ---------------------------------------------------------------------------
@@ -809,7 +816,7 @@ void write_predictions(const EvalOptions& opt, const DemoSet& test, const Model<
 // kMainMethods, protocol 1 then 2).
 void plot_rms_vs_ratio(const EvalOptions& opt, RmsTable& rms) {
   const std::string& o = opt.out;
-  std::ofstream dat = open_out(o + "/rms_vs_ratio.dat");
+  AtomicTextFile dat(o + "/rms_vs_ratio.dat");
   dat << "# ratio";
   for (int pr = 1; pr <= 2; ++pr)
     for (const auto& m : kMainMethods) dat << " p" << pr << "_" << m << "_mean p" << pr << "_" << m << "_std";
@@ -823,8 +830,8 @@ void plot_rms_vs_ratio(const EvalOptions& opt, RmsTable& rms) {
       }
     dat << "\n";
   }
-  dat.close();
-  std::ofstream gp = open_out(o + "/rms_vs_ratio.gp");
+  dat.commit();
+  AtomicTextFile gp(o + "/rms_vs_ratio.gp");
   gp << "set terminal pngcairo size 1500,600 noenhanced\nset output '" << o << "/rms_vs_ratio.png'\n"
      << "set multiplot layout 1,2\nset xlabel 'observation ratio'\nset ylabel 'RMS error (m)'\nset key top right\n"
      << "set grid\nset xrange [0.1:1.1]\nset yrange [0:*]\n";
@@ -841,13 +848,13 @@ void plot_rms_vs_ratio(const EvalOptions& opt, RmsTable& rms) {
     gp << "\n";
   }
   gp << "unset multiplot\n";
-  gp.close();
+  gp.commit();
   run_gnuplot(o + "/rms_vs_ratio.gp", opt);
 }
 
 void plot_flow_fields(const EvalOptions& opt, const Model<Iaal::Cfg>& model, double plot_ratio) {
   const std::string& o = opt.out;
-  std::ofstream gp = open_out(o + "/flow_fields.gp");
+  AtomicTextFile gp(o + "/flow_fields.gp");
   const int K = model.num_clusters;
   const int cols = K <= 2 ? K : 2, rows = (K + cols - 1) / cols;
   gp << "set terminal pngcairo size " << 700 * cols << "," << 600 * rows << " noenhanced\nset output '" << o
@@ -864,13 +871,13 @@ void plot_flow_fields(const EvalOptions& opt, const Model<Iaal::Cfg>& model, dou
     gp << "\n";
   }
   gp << "unset multiplot\n";
-  gp.close();
+  gp.commit();
   run_gnuplot(o + "/flow_fields.gp", opt);
 }
 
 void plot_obstacle(const EvalOptions& opt) {
   const std::string& o = opt.out;
-  std::ofstream gp = open_out(o + "/obstacle.gp");
+  AtomicTextFile gp(o + "/obstacle.gp");
   gp << "set terminal pngcairo size 1200,500 noenhanced\nset output '" << o << "/obstacle.png'\nset datafile separator ','\n"
      << "set multiplot layout 1,2\nset title 'Minimum distance of hand, wrist, elbow, shoulder to the obstacle centre'\n"
      << "set xlabel 'run'\nset ylabel 'mm'\nset style fill solid 0.6\nset grid\n"
@@ -879,13 +886,13 @@ void plot_obstacle(const EvalOptions& opt) {
      << "set title 'RMS error with and without the obstacle'\nset ylabel 'RMS (m)'\n"
      << "plot '" << o << "/obstacle.csv' u 1:6 every ::1 w lp t 'free', '' u 1:7 every ::1 w lp t 'with obstacle'\n"
      << "unset multiplot\n";
-  gp.close();
+  gp.commit();
   run_gnuplot(o + "/obstacle.gp", opt);
 }
 
 void plot_intention_switch(const EvalOptions& opt, const Model<Iaal::Cfg>& model, int switch_cases) {
   const std::string& o = opt.out;
-  std::ofstream gp = open_out(o + "/intention_switch.gp");
+  AtomicTextFile gp(o + "/intention_switch.gp");
   gp << "set terminal pngcairo size 1100," << 350 * switch_cases << " noenhanced\nset output '" << o
      << "/intention_switch.png'\nset datafile separator ','\nset multiplot layout " << switch_cases << ",1\n";
   for (int c = 0; c < switch_cases; ++c) {
@@ -897,7 +904,7 @@ void plot_intention_switch(const EvalOptions& opt, const Model<Iaal::Cfg>& model
     gp << ", '' u (($1==" << c << ")&&($8==1)?$2:1/0):(1.02) w p pt 2 ps 2 t 'replan'\n";
   }
   gp << "unset multiplot\n";
-  gp.close();
+  gp.commit();
   run_gnuplot(o + "/intention_switch.gp", opt);
 }
 
@@ -912,6 +919,20 @@ void write_plots(const EvalOptions& opt, const Model<Iaal::Cfg>& model, RmsTable
   if (switch_cases > 0) plot_intention_switch(opt, model, switch_cases);
 }
 
+// Every output name in --out must be absent or a regular file (common/atomic_file.hpp); checked
+// before the work starts so that a refused one costs no run and leaves every file as it was.
+void check_outputs(const EvalOptions& opt) {
+  std::vector<std::string> names = {"rms.csv",       "recognition.csv", "ablation.csv",    "obstacle.csv",
+                                    "intention_switch.csv", "flow_field.csv", "predictions.csv", "summary.txt"};
+  if (opt.model.empty()) names.push_back("model.mfm");
+  if (opt.plots)
+    for (const char* n : {"rms_vs_ratio.dat", "rms_vs_ratio.gp", "rms_vs_ratio.png", "flow_fields.gp", "flow_fields.png",
+                          "obstacle.gp", "obstacle.png", "intention_switch.gp", "intention_switch.png"})
+      names.push_back(n);
+  for (const std::string& n : names)
+    if (const std::string err = output_target_error(opt.out + "/" + n); !err.empty()) throw std::runtime_error(err);
+}
+
 }  // namespace
 
 EvalSummary run_eval(const EvalOptions& opt) {
@@ -919,6 +940,7 @@ EvalSummary run_eval(const EvalOptions& opt) {
   EvalSummary sum;
   if (opt.out.empty()) throw std::invalid_argument("--out is required");
   std::filesystem::create_directories(opt.out);
+  check_outputs(opt);
   const DemoSet train = read_demos_csv(opt.train);
   const DemoSet test = read_demos_csv(opt.test);
   say(opt, "train: " + std::to_string(train.demos.size()) + " demos from " + opt.train + "; test: " +
@@ -940,8 +962,10 @@ EvalSummary run_eval(const EvalOptions& opt) {
                       : std::string())
         << " ("
         << fmt("%.1f", sum.seconds) << " s)\n";
-  std::ofstream(opt.out + "/summary.txt") << table.str();
-  std::fputs(table.str().c_str(), stdout);
+  const std::string text = table.str();
+  if (const std::string err = write_file_atomic(opt.out + "/summary.txt", text.data(), text.size()); !err.empty())
+    throw std::runtime_error(err);
+  std::fputs(text.c_str(), stdout);
   return sum;
 }
 

@@ -2,8 +2,6 @@
 // writes them to CSV files (docs/node.md): DIR/intentions.csv, DIR/plans.csv, DIR/status.csv.
 #include <CLI/CLI.hpp>
 
-
-#include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -12,6 +10,7 @@
 #include <system_error>
 #include <vector>
 
+#include "common/atomic_file.hpp"
 #include "common/command.hpp"
 #include "motionflow/config.hpp"
 #include "motionflow/dds/dds.hpp"
@@ -90,8 +89,9 @@ ModelInfo load_info(const std::string& path) {
 }
 
 std::FILE* open_csv(const std::filesystem::path& p) {
-  std::FILE* f = std::fopen(p.c_str(), "w");
-  if (!f) fail("cannot write " + p.string() + ": " + std::strerror(errno));
+  std::string err;
+  std::FILE* f = open_stream_output(p.string(), &err);
+  if (!f) fail(err);
   return f;
 }
 
@@ -110,6 +110,10 @@ void run(const RecordArgs& a) {
   std::error_code ec;
   std::filesystem::create_directories(a.out, ec);
   if (ec) fail("cannot create --out " + a.out + ": " + ec.message());
+  // Every name checked before any is opened (and before DDS starts): a refused one leaves the
+  // others as they were.
+  for (const char* name : {"intentions.csv", "plans.csv", "status.csv"})
+    if (const std::string err = output_target_error((std::filesystem::path(a.out) / name).string()); !err.empty()) fail(err);
 
   mfd::Result ns_status;
   mfd::TopicNames topics = mfd::TopicNames::in_namespace(a.ns.c_str(), &ns_status);
@@ -256,7 +260,9 @@ void register_record_command(CLI::App& app) {
       "record",
       "Record motionflow-node's intentions, plans and status from DDS into DIR/intentions.csv, DIR/plans.csv, "
       "DIR/status.csv (docs/node.md)");
-  sub->add_option("-o,--out", a->out, "output directory (created)")->required()->type_name("DIR");
+  sub->add_option("-o,--out", a->out,
+                  "output directory (created); intentions.csv, plans.csv and status.csv in it are overwritten if they "
+                  "are regular files, refused (nothing written) if one is a symlink or any other kind of file")->required()->type_name("DIR");
   sub->add_option("--duration", a->duration_s, "stop after S s (0 = until SIGINT/SIGTERM)")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1e9));

@@ -5,7 +5,6 @@
 
 #include <time.h>
 
-#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -14,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "common/atomic_file.hpp"
 #include "common/command.hpp"
 #include "common/demos_csv.hpp"
 #include "motionflow/dds/dds.hpp"
@@ -142,25 +142,27 @@ void run(const ReplayArgs& a) {
     items.swap(mixed);
   }
 
+  const std::string topic = dds_topic_name(a.topic);
+  // The log before DDS: a refused one costs no DDS start.
+  std::FILE* log = nullptr;
+  if (!a.log.empty()) {
+    std::string err;
+    log = open_stream_output(a.log, &err);
+    if (!log) fail("--log: " + err);
+    std::setvbuf(log, nullptr, _IOLBF, 0);
+    std::fprintf(log, "pass,kind,demo,label,index,stamp,x,y,z\n");
+  }
+
   // DDS.
   std::string cfg;
   if (a.loopback) {
     if (const mfd::Result r = mfd::set_loopback_env(a.domain); !r.ok()) fail(r.message());
     cfg = mfd::loopback_config(a.domain);
   }
-  const std::string topic = dds_topic_name(a.topic);
   mfd::Participant p(a.domain, a.loopback ? cfg.c_str() : nullptr);
   if (!p) fail(std::string("DDS participant (domain ") + std::to_string(a.domain) + "): " + p.status().message(), 3);
   mfd::Writer<mfd::msg::PointStamped> w(p, topic.c_str(), mfd::hand_qos());
   if (!w) fail("writer on '" + topic + "': " + w.status().message(), 3);
-
-  std::FILE* log = nullptr;
-  if (!a.log.empty()) {
-    log = std::fopen(a.log.c_str(), "w");
-    if (!log) fail("cannot write --log " + a.log + ": " + std::strerror(errno));
-    std::setvbuf(log, nullptr, _IOLBF, 0);
-    std::fprintf(log, "pass,kind,demo,label,index,stamp,x,y,z\n");
-  }
 
   mf::port::install_stop_signals();
 
@@ -262,7 +264,8 @@ void register_replay_command(CLI::App& app) {
                   "after a reader matched, wait S s more (discovery completes in both directions)")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 60.0));
-  sub->add_option("--log", a->log, "write every sent sample to FILE (CSV: pass,kind,demo,label,index,stamp,x,y,z)")
+  sub->add_option("--log", a->log, "write every sent sample to FILE (CSV: pass,kind,demo,label,index,stamp,x,y,z); an existing regular FILE is "
+                  "overwritten, a symlink or any other kind of file is refused")
       ->type_name("FILE");
   sub->add_flag("--loopback", a->loopback, "force the loopback-only Cyclone DDS configuration");
   sub->add_flag("-v,--verbose", a->verbose, "print each demo as it starts");

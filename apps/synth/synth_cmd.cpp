@@ -9,6 +9,7 @@
 #include <string>
 #include <system_error>
 
+#include "common/atomic_file.hpp"
 #include "common/command.hpp"
 #include "common/demos_csv.hpp"
 #include "common/text.hpp"
@@ -62,11 +63,21 @@ std::size_t count_rows(const std::vector<Demo>& demos) {
   return n;
 }
 
+// Every output checked before any is written: a refused one leaves the others as they were.
+void check_outputs(const SynthArgs& a) {
+  std::vector<std::string> paths;
+  if (!a.out_dir.empty())
+    for (const char* n : {"train.csv", "test.csv"}) paths.push_back((std::filesystem::path(a.out_dir) / n).string());
+  if (!a.out_all.empty()) paths.push_back(a.out_all);
+  for (const std::string& p : paths)
+    if (const std::string err = output_target_error(p); !err.empty()) fail(err);
+}
+
 void write_file(const std::string& path, const std::vector<Demo>& demos) {
   try {
     write_demos_csv(path, demos);
   } catch (const std::exception& e) {
-    fail(std::string(e.what()) + " (is the directory writable?)");
+    fail(e.what());  // names the path and the reason (errno text, or what is in the way)
   }
   std::printf("wrote %s: %zu demos, %zu samples\n", path.c_str(), demos.size(), count_rows(demos));
 }
@@ -108,6 +119,7 @@ void run_family(const SynthArgs& a) {
         fail("--test-fraction with " + std::to_string(n) + " demos in a mode of family " + a.family + " leaves " +
              (n_test == 0 ? "test.csv" : "train.csv") + " empty (it needs at least one demo per mode; use --out-all for a single file)");
     }
+  check_outputs(a);
   const std::vector<FamilyDemo> demos = synthesize_family(fo);
   if (!a.out_dir.empty()) {
     const std::filesystem::path dir = output_dir(a.out_dir);
@@ -144,6 +156,7 @@ void run(const SynthArgs& a) {
          std::to_string(a.opt.per_mode) + " leaves " + (n_test == 0 ? "test.csv" : "train.csv") +
          " empty (it needs at least one demo per mode; use --out-all for a single file)");
 
+  check_outputs(a);
   const std::vector<SynthDemo> demos = synthesize_detailed(a.opt);
   if (!a.out_dir.empty()) {
     const std::filesystem::path dir = output_dir(a.out_dir);

@@ -29,7 +29,7 @@ set_target_properties(motionflow_dds PROPERTIES OUTPUT_NAME motionflow_dds EXPOR
 target_include_directories(motionflow_dds PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/include
   ${CMAKE_CURRENT_BINARY_DIR})  # the idlc-generated headers
-target_link_libraries(motionflow_dds PUBLIC CycloneDDS::ddsc)
+target_link_libraries(motionflow_dds PUBLIC CycloneDDS::ddsc PRIVATE motionflow::port)
 target_compile_features(motionflow_dds PUBLIC cxx_std_17)
 # Strict warnings on our C++; the idlc-generated C is compiled as it comes (the target's
 # warnings are for C++ sources only).

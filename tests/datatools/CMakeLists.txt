@@ -1,8 +1,9 @@
 # Command-line tests of the data tools: `motionflow split` (split.sh), and a far-off stamp that
 # train and transform --rate refuse instead of resampling without bound (far_stamp.sh), inputs
-# without a size (devices, FIFOs) refused at once (bounded_read.sh).
+# without a size (devices, FIFOs) refused at once (bounded_read.sh), outputs never written
+# through a planted link or into a device, FIFO or directory (output_files.sh).
 if(TARGET motionflow)
-  foreach(_t split far_stamp bounded_read)
+  foreach(_t split far_stamp bounded_read output_files)
     add_test(NAME datatools:${_t}
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${_t}.sh $<TARGET_FILE:motionflow> ${PROJECT_SOURCE_DIR}/fixtures/demos
                      ${CMAKE_CURRENT_BINARY_DIR}/${_t})

@@ -3,6 +3,7 @@
 //
 // Domain ids 101..119 (one per test case); loopback configuration forced everywhere.
 #include <catch2/catch.hpp>
+#include <unistd.h>
 
 #include <atomic>
 #include <chrono>
@@ -66,6 +67,18 @@ TEST_CASE("loopback configuration", "[dds][config]") {
   ss << in.rdbuf();
   CHECK(ss.str() == cfg + "\n");
   CHECK(mfd::write_loopback_config_file(7, "/nonexistent-dir/x.xml").code() == Errc::kBadParameter);
+  // A symlink at the path is refused, its target untouched (port/output_file.hpp).
+  const std::string victim = std::string(MF_TEST_TMP_DIR) + "/loopback-victim", link = path + ".link";
+  std::ofstream(victim) << "precious";
+  std::remove(link.c_str());
+  REQUIRE(symlink(victim.c_str(), link.c_str()) == 0);
+  const mfd::Result lr = mfd::write_loopback_config_file(7, link.c_str());
+  CHECK(lr.code() == Errc::kBadParameter);
+  CHECK(std::string(lr.message()).find("is a symbolic link") != std::string::npos);
+  std::ifstream vin(victim);
+  std::stringstream vs;
+  vs << vin.rdbuf();
+  CHECK(vs.str() == "precious");
 
   REQUIRE(mfd::set_loopback_env(7));
   REQUIRE(std::getenv("CYCLONEDDS_URI") != nullptr);

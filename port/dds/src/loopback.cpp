@@ -2,6 +2,10 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
+#include <string>
+
+#include "motionflow/port/output_file.hpp"
 
 namespace mf::dds {
 
@@ -45,11 +49,15 @@ Result write_loopback_config_file(int domain_id, const char* path) noexcept {
   Result r = loopback_config(domain_id, buf, sizeof buf);
   if (!r) return r;
   if (path == nullptr) return Result::error(Errc::kBadParameter, "write_loopback_config_file: no path");
-  std::FILE* f = std::fopen(path, "w");
-  if (f == nullptr) return Result::error(Errc::kBadParameter, "write_loopback_config_file: cannot open %s", path);
-  const bool ok = std::fputs(buf, f) >= 0 && std::fputc('\n', f) != EOF;
-  const bool closed = std::fclose(f) == 0;
-  if (!ok || !closed) return Result::error(Errc::kBadParameter, "write_loopback_config_file: cannot write %s", path);
+  const std::size_t n = std::strlen(buf);
+  buf[n] = '\n';  // n < sizeof buf (loopback_config checked): the newline replaces the NUL
+  try {
+    std::string error;
+    if (!mf::port::replace_file(path, buf, n + 1, &error))
+      return Result::error(Errc::kBadParameter, "write_loopback_config_file: %s", error.c_str());
+  } catch (...) {  // std::bad_alloc from the message
+    return Result::error(Errc::kBadParameter, "write_loopback_config_file: cannot write %s (out of memory)", path);
+  }
   return Result();
 }
 

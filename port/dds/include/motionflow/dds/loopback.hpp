@@ -25,7 +25,10 @@ Result loopback_config(int domain_id, char* buf, std::size_t size) noexcept;
 /// The same as a string; empty for a bad domain id.
 std::string loopback_config(int domain_id);
 
-/// Writes loopback_config(domain_id) to the file at path (for CYCLONEDDS_URI=file://path).
+/// Writes loopback_config(domain_id) to the file at path (for CYCLONEDDS_URI=file://path) with
+/// mf::port::replace_file (motionflow/port/output_file.hpp): atomically, through a fresh
+/// temporary file; a symlink, directory, FIFO or device at path is refused and left as it is.
+/// Errc::kBadParameter with the path and the reason (errno text) on failure.
 Result write_loopback_config_file(int domain_id, const char* path) noexcept;
 
 /// Sets CYCLONEDDS_URI of this process to the loopback XML for domain_id, so every participant
