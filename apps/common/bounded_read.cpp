@@ -7,6 +7,8 @@
 #include <cerrno>
 #include <cstring>
 
+#include "motionflow/port/output_file.hpp"
+
 namespace mf::apps {
 
 bool read_bounded(const std::string& path, std::size_t max_bytes, std::string* out, std::string* error) {
@@ -24,7 +26,8 @@ bool read_bounded(const std::string& path, std::size_t max_bytes, std::string* o
     return false;
   }
   if (!S_ISREG(st.st_mode)) {
-    *error = path + ": not a regular file (a device, FIFO or directory has no size to bound the read)";
+    *error = path + ": is " + port::file_type_name(st.st_mode) +
+             ", not a regular file (only a regular file's size bounds the read)";
     ::close(fd);
     return false;
   }

@@ -16,7 +16,7 @@ constexpr std::size_t kMaxModelFileBytes = std::size_t{1} << 28;
 constexpr std::size_t kMaxUrdfBytes = std::size_t{1} << 26;
 
 /// The whole file in *out. False with *error naming the path and the reason when it cannot be
-/// opened, is not a regular file, is larger than max_bytes, or a read fails; *out is then
+/// opened (the errno text), is not a regular file ("is a directory, not a regular file ..."), is larger than max_bytes, or a read fails; *out is then
 /// unchanged.
 bool read_bounded(const std::string& path, std::size_t max_bytes, std::string* out, std::string* error);
 

@@ -131,9 +131,9 @@ DemoSet parse_demos_csv(const std::string& text, const std::string& path, const 
     ++lineno;
     if (trim(line).empty()) continue;
     std::vector<std::string> f = split_csv_line(line, path, lineno, &cols);
-    if (f.size() < header.size())
-      throw DataError(where(path, lineno, 0) + ": row has " + std::to_string(f.size()) + " fields, header has " +
-                      std::to_string(header.size()));
+    if (f.size() != header.size())
+      throw DataError(where(path, lineno, 0) + ": row has " + std::to_string(f.size()) + " fields, expected " +
+                      std::to_string(header.size()) + " (as many as the header)");
     auto field = [&](long c) { return f[static_cast<std::size_t>(c)]; };
     auto colno = [&](long c) { return cols[static_cast<std::size_t>(c)]; };
     std::string id = trim(field(c_demo));
@@ -184,15 +184,12 @@ DemoSet read_demos_csv(const std::string& path, const ReadOptions& opt) {
   return parse_demos_csv(text, path, opt);
 }
 
-namespace {
-// A field as the reader takes it back: quoted (with "" escapes) if it holds a comma or a quote.
 std::string csv_field(const std::string& v) {
   if (v.find_first_of(",\"\n\r") == std::string::npos) return v;
   std::string q = "\"";
   for (char c : v) q += c == '"' ? std::string("\"\"") : std::string(1, c);
   return q + "\"";
 }
-}  // namespace
 
 std::string format_demos_csv(const std::vector<Demo>& demos) {
   bool labels = false, robot = !demos.empty();

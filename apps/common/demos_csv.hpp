@@ -43,6 +43,11 @@ struct ReadOptions {
 /// unterminated quoted field.
 std::vector<std::string> split_csv_line(const std::string& line, const std::string& path = "<line>",
                                         std::size_t lineno = 0, std::vector<std::size_t>* columns = nullptr);
+/// A text field for any CSV the tools write (RFC 4180): as it is, unless it holds a comma, a
+/// double quote, CR or LF; then in double quotes with each quote doubled. split_csv_line reads
+/// it back to the same text (but for CR / LF: the readers take one line per row, so no field
+/// they return holds one). Every id and label a tool writes to a CSV goes through this.
+std::string csv_field(const std::string& v);
 /// Reads a demonstrations CSV. Throws DataError naming file:line:column and the problem.
 DemoSet read_demos_csv(const std::string& path, const ReadOptions& opt = {});
 /// Parses CSV text (path used in messages only).

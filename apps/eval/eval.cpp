@@ -258,8 +258,8 @@ struct Scoring {
 
   void record(std::ostream& csv, int protocol, const std::string& method, double r, const Demo& d, double e) {
     char line[512];
-    std::snprintf(line, sizeof line, "%d,%s,%.2f,%s,%s,%.6f\n", protocol, method.c_str(), r, d.id.c_str(),
-                  d.label.c_str(), e);
+    std::snprintf(line, sizeof line, "%d,%s,%.2f,%s,%s,%.6f\n", protocol, method.c_str(), r, csv_field(d.id).c_str(),
+                  csv_field(d.label).c_str(), e);
     csv << line;
     res.rms[{protocol, method}][r].push_back(e);
   }
@@ -295,8 +295,8 @@ void score_iaal(Scoring& sc, const Trial& tr) {
       if (v.name == "iaal") {
         const char* cl = sc.iaal.model().cluster_label(p.cluster);
         char line[512];
-        std::snprintf(line, sizeof line, "%.2f,%s,%s,%d,%s,%.6f\n", r, d.id.c_str(), d.label.c_str(),
-                      p.cluster, cl, p.confidence);
+        std::snprintf(line, sizeof line, "%.2f,%s,%s,%d,%s,%.6f\n", r, csv_field(d.id).c_str(), csv_field(d.label).c_str(),
+                      p.cluster, csv_field(cl).c_str(), p.confidence);
         sc.rec_csv << line;
         if (sc.opt.ablation) score_diagnostics(sc, tr);
       }
@@ -500,8 +500,8 @@ void run_obstacle_experiment(std::ostringstream& table, const EvalOptions& opt, 
         per[a] = std::min(per[a], (p.points[static_cast<std::size_t>(a)].row(t).transpose() - ob.center).norm());
     }
     const double ef = path_rms(free.path, target), eo = path_rms(p.path, target);
-    std::snprintf(line, sizeof line, "%d,%s,%s,%.6f,%.6f,%.6f,%.6f,%.6f,%d,%.6f,%.6f,%.6f,%.6f,%s,%d\n", k, d.id.c_str(),
-                  d.label.c_str(), p.min_distance, p.min_distance - ob.radius, ef, eo, eo - ef, p.rounds, per[0], per[1],
+    std::snprintf(line, sizeof line, "%d,%s,%s,%.6f,%.6f,%.6f,%.6f,%.6f,%d,%.6f,%.6f,%.6f,%.6f,%s,%d\n", k, csv_field(d.id).c_str(),
+                  csv_field(d.label).c_str(), p.min_distance, p.min_distance - ob.radius, ef, eo, eo - ef, p.rounds, per[0], per[1],
                   per[2], per[3], status_name(p.status), p.chosen_sample);
     oc << line;
     if (p.status == Status::kObstacleNotCleared) {
@@ -673,8 +673,8 @@ std::string replay_case(std::size_t c, const std::vector<std::size_t>& idx, cons
         right[w] += cl == want;
       }
     }
-    std::snprintf(line, sizeof line, "%zu,%.4f,%d,%s,%d,%s,%.6f,%d", c, T[k] - T.front(), s, want.c_str(), ml,
-                  cl.c_str(),
+    std::snprintf(line, sizeof line, "%zu,%.4f,%d,%s,%d,%s,%.6f,%d", c, T[k] - T.front(), s, csv_field(want).c_str(), ml,
+                  csv_field(cl).c_str(),
                   static_cast<double>(rec.confidence()), replan ? 1 : 0);
     sc << line;
     for (int q = 0; q < model.num_clusters; ++q) sc << "," << fmt("%.6f", rec.descriptor()[q]);
@@ -794,8 +794,8 @@ void write_predictions(const EvalOptions& opt, const DemoSet& test, const Model<
       if (d.label == model.cluster_label(k)) cl = k;
     auto put = [&](const std::string& m, const Eigen::MatrixXd& p) {
       for (Eigen::Index k = 0; k < p.rows(); ++k) {
-        std::snprintf(line, sizeof line, "%s,%s,%d,%s,%ld,%.6f,%.6f,%.6f\n", d.id.c_str(),
-                      d.label.c_str(), cl, m.c_str(),
+        std::snprintf(line, sizeof line, "%s,%s,%d,%s,%ld,%.6f,%.6f,%.6f\n", csv_field(d.id).c_str(),
+                      csv_field(d.label).c_str(), cl, m.c_str(),
                       static_cast<long>(k), p(k, 0), p(k, 1), p(k, 2));
         pp << line;
       }

@@ -10,6 +10,8 @@
 // Golden / output CSV, one row per (demo, ratio), numbers that are results printed with %.17g
 // (they read back to the same bits):
 //   demo,label,ratio,samples,most_likely,cluster_label,confidence,p0,...,p{K-1}
+// demo, label and cluster_label are quoted as RFC 4180 says when they hold a comma or a quote
+// (csv_field); parse_recognition_csv reads them back.
 // Header only; desktop and test code (allocates, throws DataError).
 #pragma once
 
@@ -89,10 +91,10 @@ inline std::string recognition_csv_header(int clusters) {
 
 inline std::string format_recognition_row(const RecognitionRow& r) {
   char buf[64];
-  std::string s = r.demo + "," + r.label + ",";
+  std::string s = csv_field(r.demo) + "," + csv_field(r.label) + ",";
   std::snprintf(buf, sizeof buf, "%.6g", r.ratio);  // an input: printed as given
   s += buf;
-  s += "," + std::to_string(r.samples) + "," + std::to_string(r.most_likely) + "," + r.cluster_label;
+  s += "," + std::to_string(r.samples) + "," + std::to_string(r.most_likely) + "," + csv_field(r.cluster_label);
   std::snprintf(buf, sizeof buf, ",%.17g", r.confidence);
   s += buf;
   for (double v : r.p) {
@@ -122,11 +124,7 @@ inline std::vector<RecognitionRow> parse_recognition_csv(const std::string& text
     ++lineno;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty()) continue;
-    std::vector<std::string> f;
-    std::string cell;
-    std::istringstream ls(line);
-    while (std::getline(ls, cell, ',')) f.push_back(cell);
-    if (!line.empty() && line.back() == ',') f.emplace_back();
+    const std::vector<std::string> f = split_csv_line(line, path, static_cast<std::size_t>(lineno));
     if (clusters < 0) {
       if (f.size() < 8 || f[0] != "demo" || f[6] != "confidence") fail("expected the header " + recognition_csv_header(1) + ",...");
       clusters = static_cast<int>(f.size()) - 7;

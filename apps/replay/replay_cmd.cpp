@@ -212,8 +212,8 @@ void run(const ReplayArgs& a) {
       if (log) {
         char st[48];
         mfd::format_time(m.header_.stamp_, st, sizeof st);
-        std::fprintf(log, "%d,%s,%s,%s,%d,%s,%.9g,%.9g,%.9g\n", pass, kind_name(it.kind), dm.id.c_str(),
-                     dm.label.c_str(), it.sample, st, m.point_.x_, m.point_.y_, m.point_.z_);
+        std::fprintf(log, "%d,%s,%s,%s,%d,%s,%.9g,%.9g,%.9g\n", pass, kind_name(it.kind), csv_field(dm.id).c_str(),
+                     csv_field(dm.label).c_str(), it.sample, st, m.point_.x_, m.point_.y_, m.point_.z_);
       }
     }
     if (!a.loop) break;

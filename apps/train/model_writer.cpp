@@ -306,7 +306,9 @@ std::vector<unsigned char> serialize_model(const TrainedModel& m, const Capaciti
   wr.begin(SectionId::kClusterLabels, 1);
   for (int k = 0; k < K; ++k) {
     std::string s = k < static_cast<int>(m.cluster_labels.size()) ? m.cluster_labels[static_cast<std::size_t>(k)] : "";
-    if (s.size() > static_cast<std::size_t>(kLabelBytes - 1)) s.resize(kLabelBytes - 1);
+    check_cap(s.size() <= static_cast<std::size_t>(kLabelBytes - 1),
+              "cluster label '" + s + "' has " + std::to_string(s.size()) + " bytes, a model stores at most " +
+                  std::to_string(kLabelBytes - 1));
     for (int i = 0; i < kLabelBytes; ++i) wr.byte(i < static_cast<int>(s.size()) ? static_cast<unsigned char>(s[static_cast<std::size_t>(i)]) : 0);
   }
   wr.end();

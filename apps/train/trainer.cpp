@@ -10,6 +10,7 @@
 #include <map>
 #include <memory>
 
+#include "motionflow/model_format.hpp"
 #include "motionflow/similarity.hpp"
 #include "train/clustering.hpp"
 #include "train/planning_train.hpp"
@@ -215,6 +216,12 @@ void check_capacities(const DemoSet& set, const TrainOptions& opt, const Capacit
                      set.path + " has " + std::to_string(n) + " (motionflow split --max-train " +
                      std::to_string(caps.demos()) + " keeps that many, label proportions kept)");
   if (opt.planning && !set.has_robot) throw DataError(set.path + ": no robot columns rx,ry,rz (needed for planning)");
+  // The model stores each cluster's (majority) label NUL-terminated in kLabelBytes bytes.
+  constexpr std::size_t kMaxLabel = format::kLabelBytes - 1;
+  for (const Demo& d : set.demos)
+    if (d.label.size() > kMaxLabel)
+      throw DataError(set.path + ": demo '" + d.id + "' has label '" + d.label + "' of " + std::to_string(d.label.size()) +
+                      " bytes; a model stores labels of at most " + std::to_string(kMaxLabel) + " bytes");
 }
 
 // Velocity estimator: GP-derivative FIR over W samples, hyperparameters by marginal likelihood;

@@ -4,23 +4,13 @@
 # Usage: bounded_read.sh MOTIONFLOW DEMOS_DIR WORK_DIR
 set -u
 source "$(dirname "$0")/lib.sh" "$@"
-fail=0
-expect_refused() {  # what, expected text, command...
-  local what="$1" text="$2"; shift 2
-  local out rc
-  out=$(timeout 20 "$@" 2>&1); rc=$?
-  if [ $rc -eq 124 ]; then echo "FAIL: $what: still reading after 20 s"; fail=1; return; fi
-  if [ $rc -eq 0 ]; then echo "FAIL: $what: accepted (exit 0)"; fail=1; return; fi
-  if ! grep -q -- "$text" <<<"$out"; then echo "FAIL: $what: message lacks '$text': $out"; fail=1; return; fi
-  echo "ok: $what: $(head -n1 <<<"$out")"
-}
-expect_refused "inspect /dev/zero" "/dev/zero: not a regular file" "$MF" inspect /dev/zero
-expect_refused "train /dev/urandom" "/dev/urandom: not a regular file" "$MF" train /dev/urandom -o "$W/m.mfm"
-expect_refused "describe /dev/zero" "/dev/zero: not a regular file" "$MF" describe /dev/zero
-expect_refused "train --urdf /dev/zero" "/dev/zero: not a regular file" "$MF" train "$FX/train.csv" -o "$W/u.mfm" --urdf /dev/zero
+expect_refused "inspect /dev/zero" "/dev/zero: is a character device, not a regular file" "$MF" inspect /dev/zero
+expect_refused "train /dev/urandom" "/dev/urandom: is a character device, not a regular file" "$MF" train /dev/urandom -o "$W/m.mfm"
+expect_refused "describe /dev/zero" "/dev/zero: is a character device, not a regular file" "$MF" describe /dev/zero
+expect_refused "train --urdf /dev/zero" "/dev/zero: is a character device, not a regular file" "$MF" train "$FX/train.csv" -o "$W/u.mfm" --urdf /dev/zero
 mkfifo "$W/fifo" || exit 1  # no writer: opening it must not wait for one either
-expect_refused "train FIFO" "not a regular file" "$MF" train "$W/fifo" -o "$W/f.mfm"
-expect_refused "describe FIFO" "not a regular file" "$MF" describe "$W/fifo"
+expect_refused "train FIFO" "is a FIFO, not a regular file" "$MF" train "$W/fifo" -o "$W/f.mfm"
+expect_refused "describe FIFO" "is a FIFO, not a regular file" "$MF" describe "$W/fifo"
 expect_refused "recognize, model a FIFO" "not a regular file" "$MF" recognize "$W/fifo" "$FX/test.csv"
 [ ! -e "$W/m.mfm" ] && [ ! -e "$W/u.mfm" ] && [ ! -e "$W/f.mfm" ] || { echo "FAIL: an output was written"; fail=1; }
 exit $fail

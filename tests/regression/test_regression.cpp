@@ -186,3 +186,29 @@ TEST_CASE("regression: four-mode training clusters the modes and recognizes them
   CHECK(acc[4].accuracy() >= 0.9);  // whole demos
   CHECK(acc[3].accuracy() >= 0.8);  // 80% observed
 }
+
+TEST_CASE("recognition CSV: ids and labels with a comma or a quote are quoted and read back", "[regression][csv]") {
+  mf::apps::RecognitionRow r;
+  r.demo = "d,1";
+  r.label = "center,handover \"x\"";
+  r.ratio = 0.2;
+  r.samples = 6;
+  r.most_likely = 1;
+  r.cluster_label = "left \"swipe\"";
+  r.confidence = 0.75;
+  r.p = {0.25, 0.75};
+  const std::string row = mf::apps::format_recognition_row(r);
+  CHECK(row == "\"d,1\",\"center,handover \"\"x\"\"\",0.2,6,1,\"left \"\"swipe\"\"\",0.75,0.25,0.75");
+  const auto back =
+      mf::apps::parse_recognition_csv(mf::apps::recognition_csv_header(2) + "\n" + row + "\n", "quoted.csv");
+  REQUIRE(back.size() == 1);
+  CHECK(back[0].demo == r.demo);
+  CHECK(back[0].label == r.label);
+  CHECK(back[0].cluster_label == r.cluster_label);
+  CHECK(back[0].p == r.p);
+  // Plain labels are written as they are (the goldens' bytes).
+  r.demo = "d1";
+  r.label = "center_handover";
+  r.cluster_label = "center_handover";
+  CHECK(mf::apps::format_recognition_row(r) == "d1,center_handover,0.2,6,1,center_handover,0.75,0.25,0.75");
+}

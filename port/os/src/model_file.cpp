@@ -9,6 +9,7 @@
 #include <cstring>
 
 #include "motionflow/config.hpp"
+#include "motionflow/port/output_file.hpp"
 
 namespace mf::port {
 
@@ -42,8 +43,11 @@ bool ModelFile::open(const std::string& path, std::string* error) {
     return false;
   }
   struct stat st;
-  if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
-    if (error) *error = path + ": not a regular file";
+  const bool stat_ok = fstat(fd, &st) == 0;
+  if (!stat_ok || !S_ISREG(st.st_mode)) {
+    if (error)
+      *error = path + (stat_ok ? ": is " + std::string(file_type_name(st.st_mode)) + ", not a regular file"
+                               : ": cannot stat: " + std::string(std::strerror(errno)));
     ::close(fd);
     return false;
   }
