@@ -12,7 +12,8 @@
 // directory, FIFO, device or socket (nothing is opened or replaced). On any failure PATH is
 // untouched and the temporary file removed. The lstat check and the rename are two steps: a
 // non-regular file put at PATH between them is replaced by the new file, never written through
-// (rename does not follow links), so no file outside PATH's directory entry is ever changed.
+// (rename does not follow links), so no file outside PATH's directory entry is ever changed. A
+// process killed between the create and the rename leaves its temporary file (never PATH) behind.
 //
 // open_stream_output(): a file written for a long time (a recording, a log). PATH must be absent
 // or a regular file: a symlink is refused (lstat, then O_NOFOLLOW), and so is any other
