@@ -31,6 +31,17 @@ target_include_directories(motionflow_dds PUBLIC
   ${CMAKE_CURRENT_BINARY_DIR})  # the idlc-generated headers
 target_link_libraries(motionflow_dds PUBLIC CycloneDDS::ddsc)
 target_compile_features(motionflow_dds PUBLIC cxx_std_17)
+# DDS Security (security.cpp): the plugins of the Cyclone DDS found, by absolute path (Debian
+# keeps them outside the loader's search path, in libddsc0debian/).
+if(TARGET CycloneDDS::dds_security_auth AND TARGET CycloneDDS::dds_security_ac AND TARGET CycloneDDS::dds_security_crypto)
+  target_compile_definitions(motionflow_dds PRIVATE
+    MF_DDS_SECURITY_AUTH_LIB="$<TARGET_FILE:CycloneDDS::dds_security_auth>"
+    MF_DDS_SECURITY_AC_LIB="$<TARGET_FILE:CycloneDDS::dds_security_ac>"
+    MF_DDS_SECURITY_CRYPTO_LIB="$<TARGET_FILE:CycloneDDS::dds_security_crypto>")
+  set(MF_DDS_HAS_SECURITY ON CACHE INTERNAL "")
+else()
+  set(MF_DDS_HAS_SECURITY OFF CACHE INTERNAL "")
+endif()
 # Strict warnings on our C++; the idlc-generated C is compiled as it comes (the target's
 # warnings are for C++ sources only).
 target_link_libraries(motionflow_dds PRIVATE motionflow_build_options)

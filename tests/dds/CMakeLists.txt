@@ -1,6 +1,6 @@
 # Tests of motionflow::dds. They really go over Cyclone DDS, on loopback only: each test case
 # uses its own domain id (test_dds_local 101-119, test_dds_wire 121-139, test_dds_alloc
-# 141-149, test_dds_ros2 161-164) and forces the loopback configuration in code; ctest
+# 141-149, test_dds_ros2 161-164, test_dds_security 171-179) and forces the loopback configuration in code; ctest
 # additionally sets CYCLONEDDS_URI to port/dds/cyclonedds-loopback.xml for every test process.
 if(NOT MF_BUILD_DDS OR NOT TARGET motionflow_dds)
   return()
@@ -80,3 +80,12 @@ mf_add_dds_test(test_dds_ros2 SOURCES test_dds_ros2.cpp)
 target_compile_definitions(test_dds_ros2 PRIVATE MF_DDS_ROS2_PEER="$<TARGET_FILE:mf_dds_ros2_peer>"
   MF_DDS_ROS2_PEER_NO_TYPEINFO="$<TARGET_FILE:mf_dds_ros2_peer_no_typeinfo>")
 add_dependencies(test_dds_ros2 mf_dds_ros2_peer mf_dds_ros2_peer_no_typeinfo)
+
+# ---- DDS Security (the secure profile): domain ids 171-179 ---------------------------------
+# Certificates from toolchains/make-security.sh into the build dir; the encryption case captures
+# lo with an AF_PACKET socket (root or CAP_NET_RAW, as in CI) and fails, saying so, otherwise.
+if(MF_DDS_HAS_SECURITY)
+  mf_add_dds_test(test_dds_security SOURCES test_dds_security.cpp)
+  target_compile_definitions(test_dds_security PRIVATE MF_DDS_TEST_PEER="$<TARGET_FILE:mf_dds_test_peer>")
+  add_dependencies(test_dds_security mf_dds_test_peer)
+endif()

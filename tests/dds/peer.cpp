@@ -13,6 +13,13 @@
 //       header.stamp.sec = 0..count-1, then waits for the acknowledgements.
 //   publish-status <domain> <topic> <linger_ms>
 //       Publishes three NodeStatus messages (latched QoS), prints "written", lingers.
+//   flood-hand <domain> <topic> <count> <period_us>
+//       Creates a best-effort hand writer, prints "ready" without waiting for a match, writes
+//       count samples (point.x = kFloodMarker, y = index), prints "matched <n>" (readers matched
+//       at the end) and "done". For the security tests: a refused writer never matches.
+// Before the mode, `--security DIR` makes the participant with the secure profile in DIR
+// (mf::dds::tool_config: loopback plus DIR's security files); "refused: <why>" and exit 3 when
+// the writer cannot be created (e.g. its permissions do not allow the topic).
 //   publish-bad-plans <domain> <topic>
 //       Publishes JointTrajectory messages that are valid CDR but break motionflow's bounds or
 //       rules (300 joints, 100-char names, wrong per-point lengths, NaN), then a good one
@@ -84,6 +91,26 @@ int publish_hand(const mfd::Participant& p, const char* topic, const std::string
   }
   if (qos == "reliable")
     if (mfd::Result r = w.wait_for_acks(10 * kSecond); !r) return fail("publish-hand acks", r);
+  say("done");
+  return 0;
+}
+
+int flood_hand(const mfd::Participant& p, const char* topic, int count, int period_us) {
+  mfd::Writer<mfd::msg::PointStamped> w(p, topic, mfd::QosProfile::sensor_data());
+  if (!w) {
+    std::printf("refused: %s\n", w.status().message());
+    std::fflush(stdout);
+    return 3;
+  }
+  say("ready");
+  mfd::PointStampedBuffer b;
+  for (int i = 0; i < count; ++i) {
+    // kFloodMarker: 8 distinctive bytes that the wire test looks for in the captured packets.
+    if (mfd::Result r = b.fill(i + 0.25, 31415.926535897932, i, 1.25, "hand_frame"); !r) return fail("fill", r);
+    if (mfd::Result r = w.write(b.msg()); !r) return fail("flood-hand write", r);
+    if (period_us > 0) usleep(static_cast<useconds_t>(period_us));
+  }
+  std::printf("matched %u\n", w.matched_readers());
   say("done");
   return 0;
 }
@@ -190,12 +217,20 @@ int usage() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  const char* security = nullptr;
+  if (argc >= 3 && std::strcmp(argv[1], "--security") == 0) {
+    security = argv[2];
+    argc -= 2;
+    argv += 2;
+  }
   if (argc < 3) return usage();
   const std::string mode = argv[1];
   const int domain = std::atoi(argv[2]);
   // Loopback only, whatever the environment said.
   if (mfd::Result r = mfd::set_loopback_env(domain); !r) return fail("set_loopback_env", r);
-  const std::string config = mfd::loopback_config(domain);
+  std::string config = mfd::loopback_config(domain);
+  if (security != nullptr)
+    if (mfd::Result r = mfd::tool_config(domain, true, security, &config); !r) return fail("security", r);
   mfd::Participant p(domain, config.c_str());
   if (!p) return fail("participant", p.status());
 
@@ -210,6 +245,7 @@ int main(int argc, char** argv) {
   }
   if (mode == "publish-hand" && argc == 8)
     return publish_hand(p, argv[3], argv[4], std::atoi(argv[5]), std::atoi(argv[6]), std::atoi(argv[7]));
+  if (mode == "flood-hand" && argc == 6) return flood_hand(p, argv[3], std::atoi(argv[4]), std::atoi(argv[5]));
   if (mode == "publish-plans" && argc == 5) return publish_plans(p, argv[3], std::atoi(argv[4]));
   if (mode == "publish-status" && argc == 5) return publish_status(p, argv[3], std::atoi(argv[4]));
   if (mode == "publish-bad-plans" && argc == 4) return publish_bad_plans(p, argv[3]);

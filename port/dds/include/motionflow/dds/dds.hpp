@@ -7,5 +7,6 @@
 #include "motionflow/dds/loopback.hpp"
 #include "motionflow/dds/qos.hpp"
 #include "motionflow/dds/result.hpp"
+#include "motionflow/dds/security.hpp"
 #include "motionflow/dds/topics.hpp"
 #include "motionflow/dds/types.hpp"

@@ -1,0 +1,281 @@
+#include "motionflow/dds/security.hpp"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cctype>
+#include <cerrno>
+#include <climits>
+#include <cstdlib>
+#include <cstring>
+#include <memory>
+
+#include "motionflow/dds/loopback.hpp"
+
+namespace mf::dds {
+
+namespace {
+
+enum class Kind { kPem, kSmime };
+
+struct FileRole {
+  const char* what;  // for messages
+  const char* name;  // in a security directory
+  std::string SecurityFiles::*member;
+  Kind kind;
+};
+
+constexpr FileRole kRoles[] = {
+    {"identity CA", "identity_ca.pem", &SecurityFiles::identity_ca, Kind::kPem},
+    {"identity certificate", "identity.pem", &SecurityFiles::identity_certificate, Kind::kPem},
+    {"private key", "identity_key.pem", &SecurityFiles::private_key, Kind::kPem},
+    {"permissions CA", "permissions_ca.pem", &SecurityFiles::permissions_ca, Kind::kPem},
+    {"governance", "governance.p7s", &SecurityFiles::governance, Kind::kSmime},
+    {"permissions", "permissions.p7s", &SecurityFiles::permissions, Kind::kSmime},
+};
+
+struct Fd {
+  int fd;
+  ~Fd() {
+    if (fd >= 0) ::close(fd);
+  }
+};
+
+// Reads the whole file (bounded) and checks its kind; the message names role and path.
+Result check_file(const FileRole& role, const std::string& path) {
+  if (path.empty()) return Result::error(Errc::kBadParameter, "security %s: no file given", role.what);
+  // O_NONBLOCK: a FIFO planted under the name is refused below instead of blocking the open.
+  Fd f{::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK)};
+  if (f.fd < 0)
+    return Result::error(Errc::kBadParameter, "security %s %s: %s", role.what, path.c_str(), std::strerror(errno));
+  struct stat st{};
+  if (::fstat(f.fd, &st) != 0)
+    return Result::error(Errc::kBadParameter, "security %s %s: %s", role.what, path.c_str(), std::strerror(errno));
+  if (!S_ISREG(st.st_mode))
+    return Result::error(Errc::kBadParameter, "security %s %s: not a regular file", role.what, path.c_str());
+  if (st.st_size == 0) return Result::error(Errc::kBadParameter, "security %s %s: file is empty", role.what, path.c_str());
+  if (static_cast<unsigned long long>(st.st_size) > kMaxSecurityFileBytes)
+    return Result::error(Errc::kCapacityExceeded, "security %s %s: %lld bytes, more than the %zu accepted", role.what,
+                         path.c_str(), static_cast<long long>(st.st_size), kMaxSecurityFileBytes);
+  const std::size_t size = static_cast<std::size_t>(st.st_size);
+  std::unique_ptr<char[]> buf(new char[size + 1]);
+  std::size_t got = 0;
+  while (got < size) {
+    const ssize_t n = ::read(f.fd, buf.get() + got, size - got);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0)
+      return Result::error(Errc::kBadParameter, "security %s %s: %s", role.what, path.c_str(), std::strerror(errno));
+    if (n == 0) break;
+    got += static_cast<std::size_t>(n);
+  }
+  buf[got] = '\0';
+  if (std::strlen(buf.get()) != got)
+    return Result::error(Errc::kBadParameter, "security %s %s: binary file (DER?), PEM or S/MIME text expected", role.what,
+                         path.c_str());
+  const bool looks_right = role.kind == Kind::kPem ? std::strstr(buf.get(), "-----BEGIN ") != nullptr
+                                                   : std::strstr(buf.get(), "multipart/signed") != nullptr;
+  if (!looks_right)
+    return Result::error(Errc::kBadParameter, "security %s %s: not %s", role.what, path.c_str(),
+                         role.kind == Kind::kPem ? "a PEM file (no '-----BEGIN ')"
+                                                 : "an S/MIME signed document (openssl smime -sign -text)");
+  return Result();
+}
+
+std::string absolute(const std::string& path) {
+  char buf[PATH_MAX];
+  if (::realpath(path.c_str(), buf) != nullptr) return buf;
+  return path;  // checked before: exists; keep as given if realpath still fails
+}
+
+// The path as an XML text node (file: URI).
+std::string xml_file_uri(const std::string& path) {
+  std::string out = "file:";
+  for (const char c : absolute(path)) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+Result check_security_files(const SecurityFiles& files) {
+  for (const FileRole& role : kRoles)
+    if (Result r = check_file(role, files.*role.member); !r) return r;
+  return Result();
+}
+
+Result security_files_in(const char* dir, SecurityFiles* out) {
+  if (dir == nullptr || dir[0] == '\0' || out == nullptr)
+    return Result::error(Errc::kBadParameter, "security: no directory given");
+  struct stat st{};
+  if (::stat(dir, &st) != 0) return Result::error(Errc::kBadParameter, "security directory %s: %s", dir, std::strerror(errno));
+  if (!S_ISDIR(st.st_mode)) return Result::error(Errc::kBadParameter, "security directory %s: not a directory", dir);
+  SecurityFiles f;
+  for (const FileRole& role : kRoles) f.*role.member = std::string(dir) + "/" + role.name;
+  if (Result r = check_security_files(f); !r) return r;
+  *out = std::move(f);
+  return Result();
+}
+
+Result security_config(const SecurityFiles& files, std::string* xml) {
+  if (xml == nullptr) return Result::error(Errc::kBadParameter, "security_config: no output");
+#if defined(MF_DDS_SECURITY_AUTH_LIB) && defined(MF_DDS_SECURITY_AC_LIB) && defined(MF_DDS_SECURITY_CRYPTO_LIB)
+  if (Result r = check_security_files(files); !r) return r;
+  std::string x = "<CycloneDDS xmlns=\"https://cdds.io/config\"><Domain Id=\"any\"><Security>";
+  x += "<Authentication><Library path=\"" MF_DDS_SECURITY_AUTH_LIB
+       "\" initFunction=\"init_authentication\" finalizeFunction=\"finalize_authentication\"/>";
+  x += "<IdentityCA>" + xml_file_uri(files.identity_ca) + "</IdentityCA>";
+  x += "<IdentityCertificate>" + xml_file_uri(files.identity_certificate) + "</IdentityCertificate>";
+  x += "<PrivateKey>" + xml_file_uri(files.private_key) + "</PrivateKey>";
+  x += "</Authentication>";
+  x += "<AccessControl><Library path=\"" MF_DDS_SECURITY_AC_LIB
+       "\" initFunction=\"init_access_control\" finalizeFunction=\"finalize_access_control\"/>";
+  x += "<PermissionsCA>" + xml_file_uri(files.permissions_ca) + "</PermissionsCA>";
+  x += "<Governance>" + xml_file_uri(files.governance) + "</Governance>";
+  x += "<Permissions>" + xml_file_uri(files.permissions) + "</Permissions>";
+  x += "</AccessControl>";
+  x += "<Cryptographic><Library path=\"" MF_DDS_SECURITY_CRYPTO_LIB
+       "\" initFunction=\"init_crypto\" finalizeFunction=\"finalize_crypto\"/></Cryptographic>";
+  x += "</Security></Domain></CycloneDDS>";
+  *xml = std::move(x);
+  return Result();
+#else
+  (void)files;
+  return Result::error(Errc::kBadParameter, "security: this build's Cyclone DDS has no DDS Security plugins");
+#endif
+}
+
+namespace {
+
+// Reads a configuration file named in CYCLONEDDS_URI (bounded, like the security files).
+Result read_config_file(const std::string& uri, std::string* text) {
+  const std::string path = uri.rfind("file://", 0) == 0 ? uri.substr(7) : uri;
+  Fd f{::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK)};
+  struct stat st{};
+  if (f.fd < 0 || ::fstat(f.fd, &st) != 0)
+    return Result::error(Errc::kBadParameter, "CYCLONEDDS_URI file %s: %s", path.c_str(), std::strerror(errno));
+  if (!S_ISREG(st.st_mode) || static_cast<unsigned long long>(st.st_size) > kMaxSecurityFileBytes)
+    return Result::error(Errc::kBadParameter, "CYCLONEDDS_URI file %s: not a regular file of at most %zu bytes",
+                         path.c_str(), kMaxSecurityFileBytes);
+  text->resize(static_cast<std::size_t>(st.st_size));
+  std::size_t got = 0;
+  while (got < text->size()) {
+    const ssize_t n = ::read(f.fd, &(*text)[got], text->size() - got);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) return Result::error(Errc::kBadParameter, "CYCLONEDDS_URI file %s: %s", path.c_str(), std::strerror(errno));
+    if (n == 0) break;
+    got += static_cast<std::size_t>(n);
+  }
+  text->resize(got);
+  return Result();
+}
+
+// The text of every part of a CYCLONEDDS_URI value (inline XML as it is, files read), in the
+// way Cyclone splits it: an XML part runs to its </CycloneDDS>, other parts to the next comma.
+Result resolve_config(const std::string& uri, std::string* all) {
+  std::size_t i = 0;
+  while (i < uri.size()) {
+    if (uri[i] == ',' || std::isspace(static_cast<unsigned char>(uri[i]))) {
+      ++i;
+      continue;
+    }
+    if (uri[i] == '<') {
+      const std::size_t end = uri.find("</CycloneDDS>", i);
+      const std::size_t stop = end == std::string::npos ? uri.size() : end + 13;
+      *all += uri.substr(i, stop - i);
+      i = stop;
+    } else {
+      const std::size_t comma = uri.find(',', i);
+      const std::size_t stop = comma == std::string::npos ? uri.size() : comma;
+      std::string text;
+      if (Result r = read_config_file(uri.substr(i, stop - i), &text); !r) return r;
+      *all += text;
+      i = stop;
+    }
+  }
+  return Result();
+}
+
+// Whether the configuration text selects network interfaces, and whether all of them are the
+// loopback one (127.0.0.1 or lo). Cyclone adds the interfaces of every part up (selecting one
+// twice is an error), so --loopback cannot override another part's choice: it must know it.
+struct InterfaceChoice {
+  bool any = false;
+  bool all_loopback = true;
+  std::string first_other;  // the first non-loopback selection, for the message
+};
+
+bool is_loopback_selection(const std::string& s) {
+  for (const char* lo : {"\"127.0.0.1\"", "'127.0.0.1'", "\"lo\"", "'lo'", ">127.0.0.1<", ">lo<"})
+    if (s.find(lo) != std::string::npos) return true;
+  return false;
+}
+
+InterfaceChoice interface_choice(const std::string& text) {
+  InterfaceChoice c;
+  for (const char* tag : {"<NetworkInterface ", "<NetworkInterface>", "<NetworkInterfaceAddress"}) {
+    for (std::size_t at = text.find(tag); at != std::string::npos; at = text.find(tag, at + 1)) {
+      const std::size_t gt = text.find('>', at);
+      std::size_t end = gt == std::string::npos ? text.size() : gt + 1;
+      if (std::strcmp(tag, "<NetworkInterfaceAddress") == 0 && gt != std::string::npos) {
+        const std::size_t close = text.find('<', gt);  // the element's text
+        end = close == std::string::npos ? text.size() : close + 1;
+      }
+      const std::string sel = text.substr(at, end - at);
+      c.any = true;
+      if (!is_loopback_selection(sel)) {
+        if (c.all_loopback) c.first_other = sel;
+        c.all_loopback = false;
+      }
+    }
+  }
+  return c;
+}
+
+}  // namespace
+
+Result tool_config(int domain_id, bool loopback, const char* security_dir, std::string* out) {
+  if (out == nullptr) return Result::error(Errc::kBadParameter, "tool_config: no output");
+  out->clear();
+  const bool secure = security_dir != nullptr && security_dir[0] != '\0';
+  if (!loopback && !secure) return Result();
+  std::string cfg;
+  if (const char* env = std::getenv("CYCLONEDDS_URI"); env != nullptr && env[0] != '\0') cfg = env;
+  if (loopback) {
+    std::string lo = loopback_config(domain_id);
+    if (lo.empty())
+      return Result::error(Errc::kBadParameter, "loopback configuration: domain id %d outside [0, %d]", domain_id,
+                           kMaxDomainId);
+    std::string env_text;
+    if (Result r = resolve_config(cfg, &env_text); !r) return r;
+    const InterfaceChoice ifs = interface_choice(env_text);
+    if (!ifs.all_loopback)
+      return Result::error(Errc::kBadParameter,
+                           "--loopback: CYCLONEDDS_URI selects a network interface other than loopback (%.60s)",
+                           ifs.first_other.c_str());
+    if (ifs.any) {  // already on loopback: selecting it again would be an error in Cyclone
+      const std::size_t a = lo.find("<Interfaces>"), b = lo.find("</Interfaces>");
+      if (a != std::string::npos && b != std::string::npos) lo.erase(a, b + 13 - a);
+    }
+    cfg += (cfg.empty() ? "" : ",") + lo;
+  }
+  if (secure) {
+    SecurityFiles files;
+    if (Result r = security_files_in(security_dir, &files); !r) return r;
+    std::string sec;
+    if (Result r = security_config(files, &sec); !r) return r;
+    cfg += (cfg.empty() ? "" : ",") + sec;
+  }
+  if (::setenv("CYCLONEDDS_URI", cfg.c_str(), 1) != 0)
+    return Result::error(Errc::kBadParameter, "tool_config: setenv CYCLONEDDS_URI: %s", std::strerror(errno));
+  *out = std::move(cfg);
+  return Result();
+}
+
+}  // namespace mf::dds
