@@ -38,6 +38,7 @@ struct Args {
   int rt_priority = 0;
   double duration_s = 0;
   bool loopback = false;
+  std::string security;  // --security DIR ("" = none)
   bool verbose = false;
 };
 
@@ -72,22 +73,20 @@ int run(const Args& a, const mf::Model<Cfg>& model) {
   opt.plan_frame_id = a.plan_frame.c_str();
   opt.wait_timeout_ns = static_cast<std::int64_t>(a.wait_ms * 1e6);
 
-  std::string loop_cfg;
-  if (a.loopback) {
-    if (const mf::dds::Result r = mf::dds::set_loopback_env(a.domain); !r.ok()) {
-      std::fprintf(stderr, "%s: error: loopback configuration: %s\n", kProg, r.message());
-      return 1;
-    }
-    loop_cfg = mf::dds::loopback_config(a.domain);
+  std::string dds_cfg;  // CYCLONEDDS_URI kept, then loopback, then the secure profile
+  if (const mf::dds::Result r = mf::dds::tool_config(a.domain, a.loopback, a.security.c_str(), &dds_cfg); !r.ok()) {
+    std::fprintf(stderr, "%s: error: DDS configuration: %s\n", kProg, r.message());
+    return 1;
   }
   DdsTransportConfig tc;
   tc.domain = a.domain;
-  tc.dds_config = a.loopback ? loop_cfg.c_str() : nullptr;
+  tc.dds_config = dds_cfg.empty() ? nullptr : dds_cfg.c_str();
   tc.topics = topics;
   tc.queue_capacity = opt.queue_capacity;
   auto transport = std::make_unique<DdsTransport>(tc);
   if (!transport->error().empty()) {
-    std::fprintf(stderr, "%s: error: DDS (domain %d): %s\n", kProg, a.domain, transport->error().c_str());
+    std::fprintf(stderr, "%s: error: DDS (domain %d): %s%s\n", kProg, a.domain, transport->error().c_str(),
+                 a.security.empty() ? "" : mf::dds::kSecurityFailureHint);
     return 3;
   }
   mf::port::SystemClock clock;
@@ -223,7 +222,13 @@ int main(int argc, char** argv) {
   app.add_option("--duration", a.duration_s, "exit after this many seconds (0 = until SIGINT/SIGTERM)")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1e9));
-  app.add_flag("--loopback", a.loopback, "force the loopback-only Cyclone DDS configuration (tests, one machine)");
+  app.add_flag("--loopback", a.loopback,
+               "add the loopback-only Cyclone DDS configuration to CYCLONEDDS_URI's (tests, one machine)");
+  app.add_option("--security", a.security,
+                 "DDS Security: authenticate, check permissions and encrypt with the files in DIR (identity_ca.pem, "
+                 "identity.pem, identity_key.pem, permissions_ca.pem, governance.p7s, permissions.p7s; "
+                 "toolchains/make-security.sh makes test ones; docs/transport.md)")
+      ->type_name("DIR");
   app.add_flag("-v,--verbose", a.verbose, "log state changes and plans to stderr");
   try {
     app.parse(argc, argv);

@@ -52,6 +52,7 @@ struct RecordArgs {
   std::string model;
   double flush_s = 0.1;
   bool loopback = false;
+  std::string security;  // --security DIR ("" = none)
 };
 
 [[noreturn]] void fail(const std::string& msg, int code = 2) {
@@ -118,13 +119,14 @@ void run(const RecordArgs& a) {
   if (!a.plan_topic.empty()) topics.plan = dds_topic_name(a.plan_topic, "--plan-topic");
   if (!a.status_topic.empty()) topics.status = dds_topic_name(a.status_topic, "--status-topic");
 
-  std::string cfg;
-  if (a.loopback) {
-    if (const mfd::Result r = mfd::set_loopback_env(a.domain); !r.ok()) fail(r.message());
-    cfg = mfd::loopback_config(a.domain);
-  }
-  mfd::Participant p(a.domain, a.loopback ? cfg.c_str() : nullptr);
-  if (!p) fail(std::string("DDS participant (domain ") + std::to_string(a.domain) + "): " + p.status().message(), 3);
+  std::string cfg;  // CYCLONEDDS_URI kept, then loopback, then the secure profile
+  if (const mfd::Result r = mfd::tool_config(a.domain, a.loopback, a.security.c_str(), &cfg); !r.ok())
+    fail(std::string("DDS configuration: ") + r.message());
+  mfd::Participant p(a.domain, cfg.empty() ? nullptr : cfg.c_str());
+  if (!p)
+    fail(std::string("DDS participant (domain ") + std::to_string(a.domain) + "): " + p.status().message() +
+             (a.security.empty() ? "" : mfd::kSecurityFailureHint),
+         3);
   // Deep histories: the recorder must not lose what the node sends while it writes files.
   mfd::Reader<mfd::msg::Intention> ri(p, topics.intention.c_str(), mfd::QosProfile::reliable_latest(1000), 64);
   mfd::Reader<mfd::msg::JointTrajectory> rp(p, topics.plan.c_str(), mfd::QosProfile::reliable_latest(100), 8);
@@ -269,7 +271,10 @@ void register_record_command(CLI::App& app) {
   sub->add_option("--flush", a->flush_s, "flush the files at least every S s")
       ->capture_default_str()
       ->check(CLI::Range(0.001, 60.0));
-  sub->add_flag("--loopback", a->loopback, "force the loopback-only Cyclone DDS configuration");
+  sub->add_flag("--loopback", a->loopback, "add the loopback-only Cyclone DDS configuration to CYCLONEDDS_URI's");
+  sub->add_option("--security", a->security,
+                  "DDS Security with the files in DIR (as toolchains/make-security.sh writes them; docs/transport.md)")
+      ->type_name("DIR");
   sub->callback([a]() { run(*a); });
 }
 

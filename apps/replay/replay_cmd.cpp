@@ -40,6 +40,7 @@ struct ReplayArgs {
   double settle_s = 0.25;
   std::string log;
   bool loopback = false;
+  std::string security;  // --security DIR ("" = none)
   bool verbose = false;
 };
 
@@ -143,14 +144,15 @@ void run(const ReplayArgs& a) {
   }
 
   // DDS.
-  std::string cfg;
-  if (a.loopback) {
-    if (const mfd::Result r = mfd::set_loopback_env(a.domain); !r.ok()) fail(r.message());
-    cfg = mfd::loopback_config(a.domain);
-  }
+  std::string cfg;  // CYCLONEDDS_URI kept, then loopback, then the secure profile
+  if (const mfd::Result r = mfd::tool_config(a.domain, a.loopback, a.security.c_str(), &cfg); !r.ok())
+    fail(std::string("DDS configuration: ") + r.message());
   const std::string topic = dds_topic_name(a.topic);
-  mfd::Participant p(a.domain, a.loopback ? cfg.c_str() : nullptr);
-  if (!p) fail(std::string("DDS participant (domain ") + std::to_string(a.domain) + "): " + p.status().message(), 3);
+  mfd::Participant p(a.domain, cfg.empty() ? nullptr : cfg.c_str());
+  if (!p)
+    fail(std::string("DDS participant (domain ") + std::to_string(a.domain) + "): " + p.status().message() +
+             (a.security.empty() ? "" : mfd::kSecurityFailureHint),
+         3);
   mfd::Writer<mfd::msg::PointStamped> w(p, topic.c_str(), mfd::hand_qos());
   if (!w) fail("writer on '" + topic + "': " + w.status().message(), 3);
 
@@ -264,7 +266,10 @@ void register_replay_command(CLI::App& app) {
       ->check(CLI::Range(0.0, 60.0));
   sub->add_option("--log", a->log, "write every sent sample to FILE (CSV: pass,kind,demo,label,index,stamp,x,y,z)")
       ->type_name("FILE");
-  sub->add_flag("--loopback", a->loopback, "force the loopback-only Cyclone DDS configuration");
+  sub->add_flag("--loopback", a->loopback, "add the loopback-only Cyclone DDS configuration to CYCLONEDDS_URI's");
+  sub->add_option("--security", a->security,
+                  "DDS Security with the files in DIR (as toolchains/make-security.sh writes them; docs/transport.md)")
+      ->type_name("DIR");
   sub->add_flag("-v,--verbose", a->verbose, "print each demo as it starts");
   sub->callback([a]() { run(*a); });
 }

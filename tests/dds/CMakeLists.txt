@@ -85,7 +85,17 @@ add_dependencies(test_dds_ros2 mf_dds_ros2_peer mf_dds_ros2_peer_no_typeinfo)
 # Certificates from toolchains/make-security.sh into the build dir; the encryption case captures
 # lo with an AF_PACKET socket (root or CAP_NET_RAW, as in CI) and fails, saying so, otherwise.
 if(MF_DDS_HAS_SECURITY)
-  mf_add_dds_test(test_dds_security SOURCES test_dds_security.cpp)
-  target_compile_definitions(test_dds_security PRIVATE MF_DDS_TEST_PEER="$<TARGET_FILE:mf_dds_test_peer>")
+  # The certificates, made once per ctest run before any case needs them (a fixture: cases run
+  # in parallel); run by hand, the test makes them itself when they are missing.
+  add_test(NAME test_dds_security_certs
+    COMMAND bash ${PROJECT_SOURCE_DIR}/toolchains/make-security.sh ${CMAKE_CURRENT_BINARY_DIR}/security)
+  set_tests_properties(test_dds_security_certs PROPERTIES FIXTURES_SETUP mf_dds_security LABELS dds TIMEOUT 60)
+  add_executable(test_dds_security test_dds_security.cpp)
+  target_link_libraries(test_dds_security PRIVATE mf_test_main motionflow::dds)
+  target_link_libraries(test_dds_security PRIVATE motionflow_build_options)
+  target_compile_definitions(test_dds_security PRIVATE MF_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    MF_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}" MF_DDS_TEST_PEER="$<TARGET_FILE:mf_dds_test_peer>")
   add_dependencies(test_dds_security mf_dds_test_peer)
+  catch_discover_tests(test_dds_security TEST_PREFIX "test_dds_security:" DISCOVERY_TIMEOUT 120
+    PROPERTIES ENVIRONMENT "${MF_DDS_TEST_ENV}" TIMEOUT 120 LABELS dds FIXTURES_REQUIRED mf_dds_security)
 endif()

@@ -47,16 +47,19 @@ constexpr const char* kHand = "rt/motionflow/hand";  // what the node's permissi
 // The peer's flood-hand samples carry point.x = this (8 distinctive bytes on the wire).
 constexpr double kFloodMarker = 31415.926535897932;
 
-// The test CA and identities, made once per test process into the build dir.
+// The test CA and identities: made by the ctest fixture test_dds_security_certs, or here (run
+// by hand) when missing.
+std::string make_security(const std::string& dir) {
+  const std::string cmd =
+      "rm -rf '" + dir + "' && bash '" + MF_SOURCE_DIR + "/toolchains/make-security.sh' '" + dir + "' >/dev/null";
+  INFO(cmd);
+  REQUIRE(std::system(cmd.c_str()) == 0);
+  return dir;
+}
 const std::string& security_root() {
   static const std::string dir = [] {
     const std::string d = std::string(MF_TEST_TMP_DIR) + "/security";
-    const std::string cmd = "rm -rf '" + d + "' && bash '" + MF_SOURCE_DIR + "/toolchains/make-security.sh' '" + d +
-                            "' >/dev/null";
-    const int rc = std::system(cmd.c_str());
-    INFO(cmd);
-    REQUIRE(rc == 0);
-    return d;
+    return access((d + "/denied-open/permissions.p7s").c_str(), R_OK) == 0 ? d : make_security(d);
   }();
   return dir;
 }
@@ -325,10 +328,7 @@ TEST_CASE("security: bad security files are a clear error, never an insecure sta
     CHECK_FALSE(p.valid());
   }
   SECTION("a certificate of another CA: the participant is not created") {
-    const std::string other = std::string(MF_TEST_TMP_DIR) + "/security-other";
-    REQUIRE(std::system(("rm -rf '" + other + "' && bash '" + MF_SOURCE_DIR + "/toolchains/make-security.sh' '" + other +
-                         "' >/dev/null")
-                            .c_str()) == 0);
+    const std::string other = make_security(std::string(MF_TEST_TMP_DIR) + "/security-other");
     REQUIRE(std::system(("cp '" + other + "/node/identity.pem' '" + other + "/node/identity_key.pem' '" + bad + "/'")
                             .c_str()) == 0);
     REQUIRE(mfd::security_files_in(bad.c_str(), &files).ok());
@@ -345,7 +345,7 @@ TEST_CASE("security: tool_config keeps CYCLONEDDS_URI and adds loopback and the 
   std::string out;
   SECTION("kept first, loopback without a second interface, security last") {
     const std::string env = "<CycloneDDS><Domain Id=\"any\"><General><Interfaces><NetworkInterface name=\"lo\"/>"
-                            "</Interfaces></General><Tracing><Verbosity>warning</Verbosity></Tracing></Domain></CycloneDDS>";
+                            "</Interfaces></General><Tracing><Verbosity>warning</Verbosity><OutputFile>stderr</OutputFile></Tracing></Domain></CycloneDDS>";
     REQUIRE(::setenv("CYCLONEDDS_URI", env.c_str(), 1) == 0);
     const mfd::Result r = mfd::tool_config(179, true, identity("node").c_str(), &out);
     INFO(r.message());

@@ -26,6 +26,7 @@
 #include "common/demos_csv.hpp"
 #include "e2e_support.hpp"
 #include "motionflow/dds/loopback.hpp"
+#include "motionflow/dds/security.hpp"
 #include "motionflow/port/model_file.hpp"
 #include "motionflow/recognizer.hpp"
 #include "node/node_fixture.hpp"
@@ -106,18 +107,24 @@ Sent read_sent(const std::string& path) {
 // One test case's processes: the node and the recorder (started and seen to talk), replays.
 class Session {
  public:
-  explicit Session(int domain, const std::vector<std::string>& node_args = {}) : domain_(domain) {
+  /// security: a directory made by toolchains/make-security.sh: the node, the recorder and
+  /// replay() then run with --security security/{node,record,replay} ("" = no security).
+  explicit Session(int domain, const std::vector<std::string>& node_args = {}, const std::string& security = "")
+      : domain_(domain), security_(security) {
     REQUIRE(mf::dds::set_loopback_env(domain).ok());  // inherited by every child
     dir_ = std::string(MF_TEST_TMP_DIR) + "/e2e-" + std::to_string(domain);
     make_clean_dir(dir_);
     std::vector<std::string> n = {MF_NODE_EXE, "--model", fixture_model_path(), "--domain", std::to_string(domain),
                                   "--loopback", "--verbose"};
     n.insert(n.end(), node_args.begin(), node_args.end());
+    std::vector<std::string> r = {MF_TOOL_EXE, "record", "--out", dir_ + "/rec", "--domain", std::to_string(domain),
+                                  "--loopback", "--model", fixture_model_path()};
+    if (!security.empty()) {
+      n.insert(n.end(), {"--security", security + "/node"});
+      r.insert(r.end(), {"--security", security + "/record"});
+    }
     node_ = std::make_unique<Proc>(n, dir_ + "/node.log");
-    rec_ = std::make_unique<Proc>(std::vector<std::string>{MF_TOOL_EXE, "record", "--out", dir_ + "/rec", "--domain",
-                                                          std::to_string(domain), "--loopback", "--model",
-                                                          fixture_model_path()},
-                                  dir_ + "/record.log");
+    rec_ = std::make_unique<Proc>(r, dir_ + "/record.log");
     REQUIRE(node_->started());
     REQUIRE(rec_->started());
     // The recorder has the node's (latched) status: both are up and matched.
@@ -137,6 +144,7 @@ class Session {
   std::vector<std::string> replay_args(const std::vector<std::string>& extra, const std::string& sent_log) const {
     std::vector<std::string> a = {MF_TOOL_EXE, "replay", kDemos, "--domain", std::to_string(domain_), "--loopback",
                                   "--log", sent_log, "--wait", "60", "--settle", "1"};
+    if (!security_.empty()) a.insert(a.end(), {"--security", security_ + "/replay"});
     a.insert(a.end(), extra.begin(), extra.end());
     return a;
   }
@@ -174,6 +182,7 @@ class Session {
 
  private:
   int domain_;
+  std::string security_;
   std::string dir_;
   std::unique_ptr<Proc> node_, rec_;
 };
@@ -445,6 +454,69 @@ TEST_CASE("e2e: boot failures give one clear line and exit code 2 - --duration e
     CHECK(log.find("ready") != std::string::npos);
     CHECK(log.find("cycle times over the run") != std::string::npos);
   }
+}
+
+TEST_CASE("e2e security: only a permitted replay drives a secure node", "[e2e][security]") {
+  // The secure profile (docs/transport.md): certificates made into the build dir.
+  const std::string sec = std::string(MF_TEST_TMP_DIR) + "/security";
+  REQUIRE(std::system(("rm -rf '" + sec + "' && bash '" MF_SOURCE_DIR "/toolchains/make-security.sh' '" + sec +
+                       "' >/dev/null").c_str()) == 0);
+  const std::vector<Pick> picks = pick_demos(4);
+  REQUIRE(!picks.empty());
+  Session s(154, {}, sec);  // node and recorder secure: the recorder got the node's status
+  const std::vector<std::string> one = {"--demo", picks[0].id, "--speed", "4"};
+  auto plain_replay = [&](const std::vector<std::string>& security, const std::string& name) {
+    std::vector<std::string> a = {MF_TOOL_EXE, "replay", kDemos, "--domain", "154", "--loopback",
+                                  "--log", s.path(name + ".csv"), "--wait", "3"};
+    a.insert(a.end(), security.begin(), security.end());
+    a.insert(a.end(), one.begin(), one.end());
+    Proc p(a, s.path(name + ".out"));
+    const int rc = p.wait(120);
+    return std::make_pair(rc, p.log());
+  };
+
+  // (1) Unauthenticated: a replay without security publishes (no reader ever matches it).
+  const auto unauth = plain_replay({}, "unauthenticated");
+  INFO("unauthenticated replay:\n" << unauth.second);
+  CHECK(unauth.first == 0);
+  CHECK(unauth.second.find("no reader on 'rt/motionflow/hand'") != std::string::npos);
+  CHECK(read_sent(s.path("unauthenticated.csv")).stamps.size() > 20);
+  // (2) Authenticated without write permission on the hand topic: refused, exit 3, says why.
+  const auto denied = plain_replay({"--security", sec + "/denied"}, "denied");
+  INFO("denied replay:\n" << denied.second);
+  CHECK(denied.first == 3);
+  CHECK(denied.second.find("Not Allowed By Security") != std::string::npos);
+  // The node saw none of their samples: no intention at all.
+  CHECK(csv_rows(s.intentions_csv()) == 0);
+
+  // (3) Permitted, with the secure profile in CYCLONEDDS_URI instead of --security (which
+  // --loopback keeps): every sample gets an intention.
+  mf::dds::SecurityFiles files;
+  REQUIRE(mf::dds::security_files_in((sec + "/replay").c_str(), &files).ok());
+  std::string sec_xml;
+  REQUIRE(mf::dds::security_config(files, &sec_xml).ok());
+  const std::string saved = std::getenv("CYCLONEDDS_URI");
+  REQUIRE(::setenv("CYCLONEDDS_URI", (saved + "," + sec_xml).c_str(), 1) == 0);
+  const std::string sent_path = s.path("sent.csv");
+  std::vector<std::string> a = {MF_TOOL_EXE, "replay", kDemos, "--domain", "154", "--loopback", "--log", sent_path,
+                                "--wait", "60", "--settle", "1"};
+  a.insert(a.end(), one.begin(), one.end());
+  Proc permitted(a, s.path("sent.out"));
+  REQUIRE(::setenv("CYCLONEDDS_URI", saved.c_str(), 1) == 0);
+  const int rc = permitted.wait(120);
+  INFO("permitted replay:\n" << permitted.log());
+  CHECK(rc == 0);
+  CHECK(permitted.log().find("no reader") == std::string::npos);
+  const Sent sent = read_sent(sent_path);
+  REQUIRE(sent.stamps.size() > 20);
+  std::map<std::string, IntentionRow> ints;
+  CHECK(wait_for([&] {
+    ints = intentions_by_stamp(s.intentions_csv());
+    return all_present(ints, sent.stamps);
+  }, 60));
+  CHECK(ints.size() == sent.stamps.size());
+  CHECK(ints[sent.stamps.back()].label == picks[0].label);
+  s.finish();
 }
 
 // Not run by ctest: `test_e2e "[measure]"` (MF_E2E_SPEED, default 1; MF_E2E_NODE_ARGS, e.g.

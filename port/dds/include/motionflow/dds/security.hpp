@@ -18,6 +18,10 @@
 
 namespace mf::dds {
 
+/// What a tool appends to its error when a participant with a secure profile was not created.
+constexpr const char* kSecurityFailureHint =
+    " (secure profile refused: the line Cyclone DDS logged above says which file or check failed)";
+
 /// Largest security document accepted (certificates, keys, signed XML are a few kilobytes).
 constexpr std::size_t kMaxSecurityFileBytes = 1u << 20;
 
@@ -54,6 +58,12 @@ Result security_config(const SecurityFiles& files, std::string* xml);
 ///      deployment's own settings (its <Security> too) are kept, not replaced;
 ///   2. loopback_config(domain_id) if loopback;
 ///   3. security_config(security_files_in(security_dir)) if security_dir is not null or empty.
+/// Cyclone adds up the network interfaces every part selects (selecting one twice is an error),
+/// so with loopback the parts of CYCLONEDDS_URI are read (inline XML, file:// or plain paths):
+/// if they select only the loopback interface, part 2 selects none itself; if they select
+/// another one, Errc::kBadParameter (--loopback cannot override it). An unreadable file named
+/// in CYCLONEDDS_URI is an error naming it. Call it once per process (it prepends the
+/// environment it then replaces).
 /// Without loopback and security_dir, out is empty and the environment untouched (the tool then
 /// uses Cyclone's own configuration, i.e. CYCLONEDDS_URI).
 Result tool_config(int domain_id, bool loopback, const char* security_dir, std::string* out);
