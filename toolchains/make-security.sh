@@ -4,7 +4,7 @@
 #
 # Makes, with openssl, fresh keys on every run (nothing here is secret or committed):
 #   OUT_DIR/ca/              ca.key, ca.pem: one test CA, both identity CA and permissions CA
-#   OUT_DIR/<who>/           for who in node, replay, record, denied, one directory that
+#   OUT_DIR/<who>/           for who in node, replay, record, denied, bench(-peer), one directory that
 #                            `--security OUT_DIR/<who>` takes:
 #       identity_ca.pem      the CA that signs identities (copy of ca/ca.pem)
 #       permissions_ca.pem   the CA that signs governance and permissions (the same CA here)
@@ -18,6 +18,8 @@
 #         replay  publishes rt/*motionflow/hand, subscribes .../intention, plan, status
 #         record  subscribes .../intention, plan, status
 #         denied  authenticated, subscribes everything, publishes nothing (no write on hand)
+#         bench, bench-peer  publish and subscribe rt/motionflow/bench/* (the two sides of
+#                 mf_dds_pingpong --security OUT_DIR)
 #   OUT_DIR/denied-open/     the denied identity with a governance that has write access control
 #                            off, so its process creates a hand writer anyway: stands for a
 #                            tampered-with peer; the node must still refuse its samples.
@@ -139,5 +141,6 @@ identity replay "$HAND" "$OUTPUTS"
 identity record "" "$OUTPUTS"
 identity denied "" "$ALL"
 identity denied-open "" "$ALL" governance-open
+for b in bench bench-peer; do identity $b "$(topics 'rt/motionflow/bench/*')" "$(topics 'rt/motionflow/bench/*')"; done
 chmod -R go-rwx "$OUT"
 echo "make-security: wrote $OUT"

@@ -185,12 +185,14 @@ class LoopbackCapture {
       const std::size_t len = static_cast<std::size_t>(n);
       if (len < 14 + sizeof(iphdr) + sizeof(udphdr)) continue;
       if (buf[12] != 0x08 || buf[13] != 0x00) continue;  // IPv4 (lo frames have an Ethernet header)
-      const auto* ip = reinterpret_cast<const iphdr*>(buf.data() + 14);
-      if (ip->protocol != IPPROTO_UDP) continue;
-      const std::size_t udp_at = 14 + static_cast<std::size_t>(ip->ihl) * 4;
+      iphdr ip;  // copied: the headers are not aligned in the frame
+      std::memcpy(&ip, buf.data() + 14, sizeof ip);
+      if (ip.protocol != IPPROTO_UDP) continue;
+      const std::size_t udp_at = 14 + static_cast<std::size_t>(ip.ihl) * 4;
       if (len < udp_at + sizeof(udphdr)) continue;
-      const auto* udp = reinterpret_cast<const udphdr*>(buf.data() + udp_at);
-      const int port = ntohs(udp->dest);
+      udphdr udp;
+      std::memcpy(&udp, buf.data() + udp_at, sizeof udp);
+      const int port = ntohs(udp.dest);
       if (port < lo_port_ || port > hi_port_) continue;
       ++packets_;
       if (memmem(buf.data() + udp_at, len - udp_at, marker, sizeof marker) != nullptr) ++marker_packets_;

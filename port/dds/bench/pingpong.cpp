@@ -6,7 +6,11 @@
 // handed to the participants).
 //
 //   mf_dds_pingpong [--domain N] [--count N] [--warmup N] [--type point|plan]
-//                   [--qos reliable|best_effort]
+//                   [--qos reliable|best_effort] [--security DIR]
+// --security DIR: DIR is what toolchains/make-security.sh made; the ping side runs with the
+// secure profile DIR/bench, the echo side with DIR/bench-peer (allowed on rt/motionflow/bench/*).
+// The ping side also prints how long its participant took from creation to matching both
+// endpoints (discovery, and with security the authentication handshake).
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -33,6 +37,7 @@ struct Options {
   int warmup = 100;
   std::string type = "point";
   std::string qos = "reliable";
+  std::string security;  // --security DIR ("" = none)
 };
 
 constexpr std::int32_t kStop = -1;  // header.stamp.sec of the message that ends the pong side
@@ -71,6 +76,7 @@ void set_seq(mfd::PointStampedBuffer& b, std::int32_t seq) {
 
 template <typename T, typename Buf>
 int ping(const Options& o, const std::string& config, Buf& buf, void (*set)(Buf&, std::int32_t)) {
+  const auto created = Clock::now();
   mfd::Participant p(o.domain, config.c_str());
   mfd::Writer<T> out(p, "rt/motionflow/bench/ping", profile(o));
   mfd::Reader<T> in(p, "rt/motionflow/bench/pong", profile(o), 16);
@@ -82,6 +88,7 @@ int ping(const Options& o, const std::string& config, Buf& buf, void (*set)(Buf&
     std::fprintf(stderr, "ping: no pong side within 10 s\n");
     return 1;
   }
+  const double match_ms = std::chrono::duration<double, std::milli>(Clock::now() - created).count();
   std::vector<double> rtt_us;
   rtt_us.reserve(static_cast<std::size_t>(o.count));
   int lost = 0;
@@ -120,8 +127,9 @@ int ping(const Options& o, const std::string& config, Buf& buf, void (*set)(Buf&
   };
   double sum = 0;
   for (double v : rtt_us) sum += v;
-  std::printf("mf_dds_pingpong: type=%s qos=%s domain=%d round trips=%zu lost=%d\n", o.type.c_str(), o.qos.c_str(),
-              o.domain, rtt_us.size(), lost);
+  std::printf("mf_dds_pingpong: type=%s qos=%s domain=%d security=%s round trips=%zu lost=%d\n", o.type.c_str(),
+              o.qos.c_str(), o.domain, o.security.empty() ? "off" : o.security.c_str(), rtt_us.size(), lost);
+  std::printf("  participant created -> both endpoints matched: %.1f ms\n", match_ms);
   std::printf("  round trip us: min %.1f  median %.1f  mean %.1f  p90 %.1f  p99 %.1f  max %.1f\n", rtt_us.front(),
               pct(0.5), sum / static_cast<double>(rtt_us.size()), pct(0.9), pct(0.99), rtt_us.back());
   return lost == 0 ? 0 : 4;
@@ -149,7 +157,7 @@ void set_plan_seq(PlanBuf& pb, std::int32_t seq) {
 int usage() {
   std::fprintf(stderr,
                "usage: mf_dds_pingpong [--domain N] [--count N] [--warmup N] [--type point|plan] "
-               "[--qos reliable|best_effort]\n");
+               "[--qos reliable|best_effort] [--security DIR]\n");
   return 2;
 }
 
@@ -165,6 +173,7 @@ int main(int argc, char** argv) {
     else if (a == "--warmup" && has_value) o.warmup = std::atoi(argv[++i]);
     else if (a == "--type" && has_value) o.type = argv[++i];
     else if (a == "--qos" && has_value) o.qos = argv[++i];
+    else if (a == "--security" && has_value) o.security = argv[++i];
     else return usage();
   }
   if (o.domain < 1 || o.domain > mfd::kMaxDomainId || o.count < 1 || o.warmup < 0 ||
@@ -173,7 +182,22 @@ int main(int argc, char** argv) {
 
   // Loopback only, for this process and the child, before anything touches DDS.
   if (!mfd::set_loopback_env(o.domain)) return 1;
-  const std::string config = mfd::loopback_config(o.domain);
+  std::string config = mfd::loopback_config(o.domain), peer_config = config;
+  if (!o.security.empty()) {
+    std::string sec[2];
+    const char* who[2] = {"/bench", "/bench-peer"};
+    for (int k = 0; k < 2; ++k) {
+      mfd::SecurityFiles files;
+      mfd::Result r = mfd::security_files_in((o.security + who[k]).c_str(), &files);
+      if (r) r = mfd::security_config(files, &sec[k]);
+      if (!r) {
+        std::fprintf(stderr, "mf_dds_pingpong: %s\n", r.message());
+        return 1;
+      }
+    }
+    config += "," + sec[0];
+    peer_config += "," + sec[1];
+  }
 
   std::fflush(nullptr);
   const pid_t child = fork();
@@ -182,7 +206,8 @@ int main(int argc, char** argv) {
     return 1;
   }
   if (child == 0) {
-    const int rc = o.type == "plan" ? pong<mfd::msg::JointTrajectory>(o, config) : pong<mfd::msg::PointStamped>(o, config);
+    const int rc = o.type == "plan" ? pong<mfd::msg::JointTrajectory>(o, peer_config)
+                                : pong<mfd::msg::PointStamped>(o, peer_config);
     std::fflush(nullptr);
     _exit(rc);
   }
