@@ -15,13 +15,6 @@
 // Domain ids 171..179 (one per test case).
 #include <catch2/catch.hpp>
 
-#include <arpa/inet.h>
-#include <linux/if_packet.h>
-#include <net/ethernet.h>
-#include <net/if.h>
-#include <netinet/ip.h>
-#include <netinet/udp.h>
-#include <sys/socket.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -35,6 +28,7 @@
 #include <vector>
 
 #include "child_process.hpp"
+#include "loopback_capture.hpp"
 #include "motionflow/dds/dds.hpp"
 
 namespace mfd = mf::dds;
@@ -141,71 +135,6 @@ Heard listen(int domain, const char* reader_who, const std::vector<std::string>&
   return h;
 }
 
-// ---- capture on lo -----------------------------------------------------------------------------
-// Counts, over the UDP packets to the ports of one DDS domain on lo (7400 + 250 * domain ...
-// + 249), the packets and how many contain the 8 bytes of kFloodMarker.
-class LoopbackCapture {
- public:
-  explicit LoopbackCapture(int domain) : lo_port_(7400 + 250 * domain), hi_port_(lo_port_ + 249) {
-    fd_ = ::socket(AF_PACKET, SOCK_RAW, htons(ETH_P_ALL));
-    if (fd_ < 0) {
-      error_ = std::string("AF_PACKET socket: ") + std::strerror(errno) +
-               " (the encryption test captures loopback traffic: run it as root or with CAP_NET_RAW)";
-      return;
-    }
-    sockaddr_ll sll{};
-    sll.sll_family = AF_PACKET;
-    sll.sll_protocol = htons(ETH_P_ALL);
-    sll.sll_ifindex = static_cast<int>(if_nametoindex("lo"));
-    timeval tv{0, 50'000};
-    if (sll.sll_ifindex == 0 || ::bind(fd_, reinterpret_cast<sockaddr*>(&sll), sizeof sll) != 0 ||
-        ::setsockopt(fd_, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv) != 0) {
-      error_ = std::string("AF_PACKET bind to lo: ") + std::strerror(errno);
-      return;
-    }
-    thread_ = std::thread([this] { run(); });
-  }
-  ~LoopbackCapture() {
-    stop_ = true;
-    if (thread_.joinable()) thread_.join();
-    if (fd_ >= 0) ::close(fd_);
-  }
-  const std::string& error() const { return error_; }
-  std::size_t packets() const { return packets_; }
-  std::size_t marker_packets() const { return marker_packets_; }
-
- private:
-  void run() {
-    unsigned char marker[8];
-    std::memcpy(marker, &kFloodMarker, 8);  // little-endian CDR on x86-64, as on the wire
-    std::vector<unsigned char> buf(70000);
-    while (!stop_) {
-      const ssize_t n = ::recv(fd_, buf.data(), buf.size(), 0);
-      if (n <= 0) continue;
-      const std::size_t len = static_cast<std::size_t>(n);
-      if (len < 14 + sizeof(iphdr) + sizeof(udphdr)) continue;
-      if (buf[12] != 0x08 || buf[13] != 0x00) continue;  // IPv4 (lo frames have an Ethernet header)
-      iphdr ip;  // copied: the headers are not aligned in the frame
-      std::memcpy(&ip, buf.data() + 14, sizeof ip);
-      if (ip.protocol != IPPROTO_UDP) continue;
-      const std::size_t udp_at = 14 + static_cast<std::size_t>(ip.ihl) * 4;
-      if (len < udp_at + sizeof(udphdr)) continue;
-      udphdr udp;
-      std::memcpy(&udp, buf.data() + udp_at, sizeof udp);
-      const int port = ntohs(udp.dest);
-      if (port < lo_port_ || port > hi_port_) continue;
-      ++packets_;
-      if (memmem(buf.data() + udp_at, len - udp_at, marker, sizeof marker) != nullptr) ++marker_packets_;
-    }
-  }
-  int lo_port_, hi_port_;
-  int fd_ = -1;
-  std::string error_;
-  std::thread thread_;
-  std::atomic<bool> stop_{false};
-  std::atomic<std::size_t> packets_{0}, marker_packets_{0};
-};
-
 }  // namespace
 
 TEST_CASE("security: a permitted writer reaches a secure reader", "[dds][security]") {
@@ -271,24 +200,24 @@ TEST_CASE("security: a tampered-with peer without write permission is refused by
 
 TEST_CASE("security: the samples are encrypted on the wire", "[dds][security]") {
   SECTION("control: without security the sample's bytes are in the packets") {
-    LoopbackCapture cap(175);
+    mf::test::LoopbackCapture cap(175);
     INFO(cap.error());
     REQUIRE(cap.error().empty());
     const Heard h = listen(175, nullptr, flood(175, nullptr, 100));
     INFO(h.peer_out);
     CHECK(h.samples > 50);
     CHECK(cap.packets() > 50);
-    CHECK(cap.marker_packets() > 50);
+    CHECK(cap.packets_containing(&kFloodMarker, sizeof kFloodMarker) > 50);
   }
   SECTION("secure: heard, and no packet holds the sample's bytes") {
-    LoopbackCapture cap(176);
+    mf::test::LoopbackCapture cap(176);
     INFO(cap.error());
     REQUIRE(cap.error().empty());
     const Heard h = listen(176, "node", flood(176, "replay", 100));
     INFO(h.peer_out);
     CHECK(h.samples > 50);
     CHECK(cap.packets() > 50);
-    CHECK(cap.marker_packets() == 0);
+    CHECK(cap.packets_containing(&kFloodMarker, sizeof kFloodMarker) == 0);
   }
 }
 

@@ -1,5 +1,6 @@
 // End to end over a real Cyclone DDS on loopback only: motionflow-node, `motionflow record` and
-// `motionflow replay` as separate processes, one DDS domain per test case (150-159), every
+// `motionflow replay` as separate processes, one DDS domain per test case (150-159; the secure
+// profile's cases 154-156), every
 // process with CYCLONEDDS_URI = the loopback-only configuration of its domain (and --loopback).
 //
 // Waits are on conditions (files the recorder flushes every 100 ms) with generous deadlines, so
@@ -24,6 +25,7 @@
 #include <vector>
 
 #include "common/demos_csv.hpp"
+#include "dds/loopback_capture.hpp"
 #include "e2e_support.hpp"
 #include "motionflow/dds/loopback.hpp"
 #include "motionflow/dds/security.hpp"
@@ -242,6 +244,17 @@ std::vector<double> plan_stamps(const std::string& path) {
   return out;
 }
 
+// A fresh secure profile (toolchains/make-security.sh) in the build dir's `name`: one per test
+// case (ctest runs them in parallel).
+std::string make_security(const std::string& name) {
+  const std::string dir = std::string(MF_TEST_TMP_DIR) + "/" + name;
+  const std::string cmd =
+      "rm -rf '" + dir + "' && bash '" MF_SOURCE_DIR "/toolchains/make-security.sh' '" + dir + "' >/dev/null";
+  INFO(cmd);
+  REQUIRE(std::system(cmd.c_str()) == 0);
+  return dir;
+}
+
 }  // namespace
 
 TEST_CASE("e2e: an intention for every sample, the demo's mode recognised, a plan within its period", "[e2e]") {
@@ -457,10 +470,7 @@ TEST_CASE("e2e: boot failures give one clear line and exit code 2 - --duration e
 }
 
 TEST_CASE("e2e security: only a permitted replay drives a secure node", "[e2e][security]") {
-  // The secure profile (docs/transport.md): certificates made into the build dir.
-  const std::string sec = std::string(MF_TEST_TMP_DIR) + "/security";
-  REQUIRE(std::system(("rm -rf '" + sec + "' && bash '" MF_SOURCE_DIR "/toolchains/make-security.sh' '" + sec +
-                       "' >/dev/null").c_str()) == 0);
+  const std::string sec = make_security("security-154");
   const std::vector<Pick> picks = pick_demos(4);
   REQUIRE(!picks.empty());
   Session s(154, {}, sec);  // node and recorder secure: the recorder got the node's status
@@ -517,6 +527,50 @@ TEST_CASE("e2e security: only a permitted replay drives a secure node", "[e2e][s
   CHECK(ints.size() == sent.stamps.size());
   CHECK(ints[sent.stamps.back()].label == picks[0].label);
   s.finish();
+}
+
+TEST_CASE("e2e security: the node's traffic is encrypted", "[e2e][security]") {
+  const std::string sec = make_security("security-156");
+  const std::vector<Pick> picks = pick_demos(4);
+  REQUIRE(!picks.empty());
+  for (const bool secure : {false, true}) {
+    const int domain = secure ? 156 : 155;  // 155: the insecure control run
+    INFO((secure ? "secure" : "insecure control") << " run, domain " << domain);
+    mf::test::LoopbackCapture cap(domain);
+    INFO(cap.error());
+    REQUIRE(cap.error().empty());
+    Session s(domain, {}, secure ? sec : "");
+    const std::string sent_path = s.path("sent.csv");
+    s.replay({"--demo", picks[0].id, "--speed", "4"}, sent_path);
+    const Sent sent = read_sent(sent_path);
+    REQUIRE(sent.stamps.size() > 20);
+    std::map<std::string, IntentionRow> ints;
+    CHECK(wait_for([&] {
+      ints = intentions_by_stamp(s.intentions_csv());
+      return all_present(ints, sent.stamps);
+    }, 60));
+    const Csv c = read_csv(s.intentions_csv());
+    const int model_col = c.col("model_id");
+    REQUIRE(model_col >= 0);
+    REQUIRE(!c.rows.empty());
+    const std::string model_id = c.rows.front()[static_cast<std::size_t>(model_col)];
+    s.finish();
+    // The hand samples (the x coordinate of each, 8 bytes as on the wire) and the intentions'
+    // and status' model id: in the packets in the clear, in none of them when secure.
+    std::size_t x_hits = 0;
+    for (const double x : sent.x) x_hits += cap.packets_containing(&x, sizeof x);
+    const std::size_t id_hits = cap.packets_containing(model_id.data(), model_id.size());
+    INFO(cap.packets() << " packets, " << x_hits << " with a hand sample's x, " << id_hits << " with the model id "
+                       << model_id);
+    CHECK(cap.packets() > sent.stamps.size());
+    if (secure) {
+      CHECK(x_hits == 0);
+      CHECK(id_hits == 0);
+    } else {
+      CHECK(x_hits >= sent.stamps.size());
+      CHECK(id_hits >= sent.stamps.size());
+    }
+  }
 }
 
 // Not run by ctest: `test_e2e "[measure]"` (MF_E2E_SPEED, default 1; MF_E2E_NODE_ARGS, e.g.
