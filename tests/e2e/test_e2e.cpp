@@ -244,6 +244,14 @@ std::vector<double> plan_stamps(const std::string& path) {
   return out;
 }
 
+// Waits (up to 60 s) until the recorder has an intention for every sample sent; ints = them.
+bool intentions_for_all(const Session& s, const Sent& sent, std::map<std::string, IntentionRow>* ints) {
+  return wait_for([&] {
+    *ints = intentions_by_stamp(s.intentions_csv());
+    return all_present(*ints, sent.stamps);
+  }, 60);
+}
+
 // A fresh secure profile (toolchains/make-security.sh) in the build dir's `name`: one per test
 // case (ctest runs them in parallel).
 std::string make_security(const std::string& name) {
@@ -520,10 +528,7 @@ TEST_CASE("e2e security: only a permitted replay drives a secure node", "[e2e][s
   const Sent sent = read_sent(sent_path);
   REQUIRE(sent.stamps.size() > 20);
   std::map<std::string, IntentionRow> ints;
-  CHECK(wait_for([&] {
-    ints = intentions_by_stamp(s.intentions_csv());
-    return all_present(ints, sent.stamps);
-  }, 60));
+  CHECK(intentions_for_all(s, sent, &ints));
   CHECK(ints.size() == sent.stamps.size());
   CHECK(ints[sent.stamps.back()].label == picks[0].label);
   s.finish();
@@ -545,10 +550,7 @@ TEST_CASE("e2e security: the node's traffic is encrypted", "[e2e][security]") {
     const Sent sent = read_sent(sent_path);
     REQUIRE(sent.stamps.size() > 20);
     std::map<std::string, IntentionRow> ints;
-    CHECK(wait_for([&] {
-      ints = intentions_by_stamp(s.intentions_csv());
-      return all_present(ints, sent.stamps);
-    }, 60));
+    CHECK(intentions_for_all(s, sent, &ints));
     const Csv c = read_csv(s.intentions_csv());
     const int model_col = c.col("model_id");
     REQUIRE(model_col >= 0);

@@ -128,19 +128,20 @@ Result security_config(const SecurityFiles& files, std::string* xml) {
 #if defined(MF_DDS_SECURITY_AUTH_LIB) && defined(MF_DDS_SECURITY_AC_LIB) && defined(MF_DDS_SECURITY_CRYPTO_LIB)
   if (Result r = check_security_files(files); !r) return r;
   std::string x = "<CycloneDDS xmlns=\"https://cdds.io/config\"><Domain Id=\"any\"><Security>";
+  const auto file = [&x](const char* tag, const std::string& path) {
+    x += std::string("<") + tag + ">" + xml_file_uri(path) + "</" + tag + ">";
+  };
   x += "<Authentication><Library path=\"" MF_DDS_SECURITY_AUTH_LIB
        "\" initFunction=\"init_authentication\" finalizeFunction=\"finalize_authentication\"/>";
-  x += "<IdentityCA>" + xml_file_uri(files.identity_ca) + "</IdentityCA>";
-  x += "<IdentityCertificate>" + xml_file_uri(files.identity_certificate) + "</IdentityCertificate>";
-  x += "<PrivateKey>" + xml_file_uri(files.private_key) + "</PrivateKey>";
-  x += "</Authentication>";
-  x += "<AccessControl><Library path=\"" MF_DDS_SECURITY_AC_LIB
+  file("IdentityCA", files.identity_ca);
+  file("IdentityCertificate", files.identity_certificate);
+  file("PrivateKey", files.private_key);
+  x += "</Authentication><AccessControl><Library path=\"" MF_DDS_SECURITY_AC_LIB
        "\" initFunction=\"init_access_control\" finalizeFunction=\"finalize_access_control\"/>";
-  x += "<PermissionsCA>" + xml_file_uri(files.permissions_ca) + "</PermissionsCA>";
-  x += "<Governance>" + xml_file_uri(files.governance) + "</Governance>";
-  x += "<Permissions>" + xml_file_uri(files.permissions) + "</Permissions>";
-  x += "</AccessControl>";
-  x += "<Cryptographic><Library path=\"" MF_DDS_SECURITY_CRYPTO_LIB
+  file("PermissionsCA", files.permissions_ca);
+  file("Governance", files.governance);
+  file("Permissions", files.permissions);
+  x += "</AccessControl><Cryptographic><Library path=\"" MF_DDS_SECURITY_CRYPTO_LIB
        "\" initFunction=\"init_crypto\" finalizeFunction=\"finalize_crypto\"/></Cryptographic>";
   x += "</Security></Domain></CycloneDDS>";
   *xml = std::move(x);
