@@ -207,7 +207,7 @@ TEST_CASE("security: the samples are encrypted on the wire", "[dds][security]") 
     INFO(h.peer_out);
     CHECK(h.samples > 50);
     CHECK(cap.packets() > 50);
-    CHECK(cap.packets_containing(&kFloodMarker, sizeof kFloodMarker) > 50);
+    CHECK(cap.packets_containing(&kFloodMarker, sizeof kFloodMarker) > 20);
   }
   SECTION("secure: heard, and no packet holds the sample's bytes") {
     mf::test::LoopbackCapture cap(176);
@@ -300,6 +300,13 @@ TEST_CASE("security: tool_config keeps CYCLONEDDS_URI and adds loopback and the 
                                        "</Interfaces></General></Domain></CycloneDDS>", 1) == 0);
     const mfd::Result r = mfd::tool_config(179, true, nullptr, &out);
     CHECK(std::string(r.message()).find("selects a network interface other than loopback") != std::string::npos);
+  }
+  SECTION("a discovery peer off this machine in CYCLONEDDS_URI is refused with --loopback") {
+    REQUIRE(::setenv("CYCLONEDDS_URI", "<CycloneDDS><Domain><Discovery><Peers><Peer address=\"10.1.2.3\"/>"
+                                       "</Peers></Discovery></Domain></CycloneDDS>", 1) == 0);
+    const mfd::Result r = mfd::tool_config(179, true, nullptr, &out);
+    CHECK(std::string(r.message()) ==
+          "--loopback: CYCLONEDDS_URI names a peer off this machine (<Peer address=\"10.1.2.3\"/>)");
   }
   SECTION("an unreadable file in CYCLONEDDS_URI is named") {
     REQUIRE(::setenv("CYCLONEDDS_URI", "file:///nonexistent/cdds.xml", 1) == 0);

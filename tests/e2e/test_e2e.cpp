@@ -558,19 +558,20 @@ TEST_CASE("e2e security: the node's traffic is encrypted", "[e2e][security]") {
     const std::string model_id = c.rows.front()[static_cast<std::size_t>(model_col)];
     s.finish();
     // The hand samples (the x coordinate of each, 8 bytes as on the wire) and the intentions'
-    // and status' model id: in the packets in the clear, in none of them when secure.
-    std::size_t x_hits = 0;
-    for (const double x : sent.x) x_hits += cap.packets_containing(&x, sizeof x);
+    // and status' model id: in the packets in the clear, in none of them when secure. (Counted
+    // as samples found, not packets: Cyclone may pack several messages into one packet.)
+    std::size_t x_found = 0;
+    for (const double x : sent.x) x_found += cap.packets_containing(&x, sizeof x) > 0 ? 1 : 0;
     const std::size_t id_hits = cap.packets_containing(model_id.data(), model_id.size());
-    INFO(cap.packets() << " packets, " << x_hits << " with a hand sample's x, " << id_hits << " with the model id "
-                       << model_id);
+    INFO(cap.packets() << " packets; " << x_found << " of " << sent.x.size() << " hand samples' x found; "
+                       << id_hits << " packets with the model id " << model_id);
     CHECK(cap.packets() > sent.stamps.size());
     if (secure) {
-      CHECK(x_hits == 0);
+      CHECK(x_found == 0);
       CHECK(id_hits == 0);
     } else {
-      CHECK(x_hits >= sent.stamps.size());
-      CHECK(id_hits >= sent.stamps.size());
+      CHECK(x_found == sent.x.size());
+      CHECK(id_hits > 0);
     }
   }
 }

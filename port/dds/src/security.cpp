@@ -239,6 +239,17 @@ InterfaceChoice interface_choice(const std::string& text) {
   return c;
 }
 
+// The first discovery peer of the configuration text that is not 127.0.0.1 / localhost ("" if
+// none): with --loopback, discovery must not be sent elsewhere.
+std::string first_remote_peer(const std::string& text) {
+  for (std::size_t at = text.find("<Peer "); at != std::string::npos; at = text.find("<Peer ", at + 1)) {
+    const std::size_t gt = text.find('>', at);
+    const std::string peer = text.substr(at, (gt == std::string::npos ? text.size() : gt + 1) - at);
+    if (peer.find("127.0.0.1") == std::string::npos && peer.find("localhost") == std::string::npos) return peer;
+  }
+  return std::string();
+}
+
 }  // namespace
 
 Result tool_config(int domain_id, bool loopback, const char* security_dir, std::string* out) {
@@ -260,6 +271,9 @@ Result tool_config(int domain_id, bool loopback, const char* security_dir, std::
       return Result::error(Errc::kBadParameter,
                            "--loopback: CYCLONEDDS_URI selects a network interface other than loopback (%.60s)",
                            ifs.first_other.c_str());
+    if (const std::string peer = first_remote_peer(env_text); !peer.empty())
+      return Result::error(Errc::kBadParameter, "--loopback: CYCLONEDDS_URI names a peer off this machine (%.60s)",
+                           peer.c_str());
     if (ifs.any) {  // already on loopback: selecting it again would be an error in Cyclone
       const std::size_t a = lo.find("<Interfaces>"), b = lo.find("</Interfaces>");
       if (a != std::string::npos && b != std::string::npos) lo.erase(a, b + 13 - a);

@@ -61,7 +61,8 @@ Result security_config(const SecurityFiles& files, std::string* xml);
 /// Cyclone adds up the network interfaces every part selects (selecting one twice is an error),
 /// so with loopback the parts of CYCLONEDDS_URI are read (inline XML, file:// or plain paths):
 /// if they select only the loopback interface, part 2 selects none itself; if they select
-/// another one, Errc::kBadParameter (--loopback cannot override it). An unreadable file named
+/// another one, or name a discovery peer other than 127.0.0.1 / localhost, Errc::kBadParameter
+/// (--loopback cannot override them). An unreadable file named
 /// in CYCLONEDDS_URI is an error naming it. Call it once per process (it prepends the
 /// environment it then replaces).
 /// Without loopback and security_dir, out is empty and the environment untouched (the tool then
