@@ -479,6 +479,17 @@ TEST_CASE("e2e: boot failures give one clear line and exit code 2 - --duration e
 
 TEST_CASE("e2e security: only a permitted replay drives a secure node", "[e2e][security]") {
   const std::string sec = make_security("security-154");
+  {  // A secure profile that cannot be loaded stops the node before DDS, naming the file.
+    REQUIRE(std::system(("cp -r '" + sec + "/node' '" + sec + "/broken' && rm '" + sec + "/broken/identity_key.pem'")
+                            .c_str()) == 0);
+    Proc p({MF_NODE_EXE, "--model", fixture_model_path(), "--domain", "154", "--loopback", "--security", sec + "/broken"},
+           sec + "/broken.log");
+    CHECK(p.wait(60) == 1);
+    const std::string log = p.log();
+    INFO(log);
+    CHECK(log.find("private key " + sec + "/broken/identity_key.pem: No such file or directory") != std::string::npos);
+    CHECK(log.find("ready") == std::string::npos);
+  }
   const std::vector<Pick> picks = pick_demos(4);
   REQUIRE(!picks.empty());
   Session s(154, {}, sec);  // node and recorder secure: the recorder got the node's status
