@@ -1,6 +1,6 @@
 # Tests of motionflow::dds. They really go over Cyclone DDS, on loopback only: each test case
 # uses its own domain id (test_dds_local 101-119, test_dds_wire 121-139, test_dds_alloc
-# 141-149, test_dds_ros2 161-164) and forces the loopback configuration in code; ctest
+# 141-149, test_dds_ros2 161-164, test_dds_security 171-179) and forces the loopback configuration in code; ctest
 # additionally sets CYCLONEDDS_URI to port/dds/cyclonedds-loopback.xml for every test process.
 if(NOT MF_BUILD_DDS OR NOT TARGET motionflow_dds)
   return()
@@ -80,3 +80,22 @@ mf_add_dds_test(test_dds_ros2 SOURCES test_dds_ros2.cpp)
 target_compile_definitions(test_dds_ros2 PRIVATE MF_DDS_ROS2_PEER="$<TARGET_FILE:mf_dds_ros2_peer>"
   MF_DDS_ROS2_PEER_NO_TYPEINFO="$<TARGET_FILE:mf_dds_ros2_peer_no_typeinfo>")
 add_dependencies(test_dds_ros2 mf_dds_ros2_peer mf_dds_ros2_peer_no_typeinfo)
+
+# ---- DDS Security (the secure profile): domain ids 171-179 ---------------------------------
+# Certificates from toolchains/make-security.sh into the build dir; the encryption case captures
+# lo with an AF_PACKET socket (root or CAP_NET_RAW, as in CI) and fails, saying so, otherwise.
+if(MF_DDS_HAS_SECURITY)
+  # The certificates, made once per ctest run before any case needs them (a fixture: cases run
+  # in parallel); run by hand, the test makes them itself when they are missing.
+  add_test(NAME test_dds_security_certs
+    COMMAND bash ${PROJECT_SOURCE_DIR}/toolchains/make-security.sh ${CMAKE_CURRENT_BINARY_DIR}/security)
+  set_tests_properties(test_dds_security_certs PROPERTIES FIXTURES_SETUP mf_dds_security LABELS dds TIMEOUT 60)
+  add_executable(test_dds_security test_dds_security.cpp)
+  target_link_libraries(test_dds_security PRIVATE mf_test_main motionflow::dds)
+  target_link_libraries(test_dds_security PRIVATE motionflow_build_options)
+  target_compile_definitions(test_dds_security PRIVATE MF_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    MF_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}" MF_DDS_TEST_PEER="$<TARGET_FILE:mf_dds_test_peer>")
+  add_dependencies(test_dds_security mf_dds_test_peer)
+  catch_discover_tests(test_dds_security TEST_PREFIX "test_dds_security:" DISCOVERY_TIMEOUT 120
+    PROPERTIES ENVIRONMENT "${MF_DDS_TEST_ENV}" TIMEOUT 120 LABELS dds FIXTURES_REQUIRED mf_dds_security)
+endif()

@@ -1,5 +1,6 @@
 // End to end over a real Cyclone DDS on loopback only: motionflow-node, `motionflow record` and
-// `motionflow replay` as separate processes, one DDS domain per test case (150-159), every
+// `motionflow replay` as separate processes, one DDS domain per test case (150-159; the secure
+// profile's cases 154-156), every
 // process with CYCLONEDDS_URI = the loopback-only configuration of its domain (and --loopback).
 //
 // Waits are on conditions (files the recorder flushes every 100 ms) with generous deadlines, so
@@ -24,8 +25,10 @@
 #include <vector>
 
 #include "common/demos_csv.hpp"
+#include "dds/loopback_capture.hpp"
 #include "e2e_support.hpp"
 #include "motionflow/dds/loopback.hpp"
+#include "motionflow/dds/security.hpp"
 #include "motionflow/port/model_file.hpp"
 #include "motionflow/recognizer.hpp"
 #include "node/node_fixture.hpp"
@@ -106,18 +109,24 @@ Sent read_sent(const std::string& path) {
 // One test case's processes: the node and the recorder (started and seen to talk), replays.
 class Session {
  public:
-  explicit Session(int domain, const std::vector<std::string>& node_args = {}) : domain_(domain) {
+  /// security: a directory made by toolchains/make-security.sh: the node, the recorder and
+  /// replay() then run with --security security/{node,record,replay} ("" = no security).
+  explicit Session(int domain, const std::vector<std::string>& node_args = {}, const std::string& security = "")
+      : domain_(domain), security_(security) {
     REQUIRE(mf::dds::set_loopback_env(domain).ok());  // inherited by every child
     dir_ = std::string(MF_TEST_TMP_DIR) + "/e2e-" + std::to_string(domain);
     make_clean_dir(dir_);
     std::vector<std::string> n = {MF_NODE_EXE, "--model", fixture_model_path(), "--domain", std::to_string(domain),
                                   "--loopback", "--verbose"};
     n.insert(n.end(), node_args.begin(), node_args.end());
+    std::vector<std::string> r = {MF_TOOL_EXE, "record", "--out", dir_ + "/rec", "--domain", std::to_string(domain),
+                                  "--loopback", "--model", fixture_model_path()};
+    if (!security.empty()) {
+      n.insert(n.end(), {"--security", security + "/node"});
+      r.insert(r.end(), {"--security", security + "/record"});
+    }
     node_ = std::make_unique<Proc>(n, dir_ + "/node.log");
-    rec_ = std::make_unique<Proc>(std::vector<std::string>{MF_TOOL_EXE, "record", "--out", dir_ + "/rec", "--domain",
-                                                          std::to_string(domain), "--loopback", "--model",
-                                                          fixture_model_path()},
-                                  dir_ + "/record.log");
+    rec_ = std::make_unique<Proc>(r, dir_ + "/record.log");
     REQUIRE(node_->started());
     REQUIRE(rec_->started());
     // The recorder has the node's (latched) status: both are up and matched.
@@ -137,6 +146,7 @@ class Session {
   std::vector<std::string> replay_args(const std::vector<std::string>& extra, const std::string& sent_log) const {
     std::vector<std::string> a = {MF_TOOL_EXE, "replay", kDemos, "--domain", std::to_string(domain_), "--loopback",
                                   "--log", sent_log, "--wait", "60", "--settle", "1"};
+    if (!security_.empty()) a.insert(a.end(), {"--security", security_ + "/replay"});
     a.insert(a.end(), extra.begin(), extra.end());
     return a;
   }
@@ -174,6 +184,7 @@ class Session {
 
  private:
   int domain_;
+  std::string security_;
   std::string dir_;
   std::unique_ptr<Proc> node_, rec_;
 };
@@ -231,6 +242,25 @@ std::vector<double> plan_stamps(const std::string& path) {
     out.push_back(std::stod(r[1]));
   }
   return out;
+}
+
+// Waits (up to 60 s) until the recorder has an intention for every sample sent; ints = them.
+bool intentions_for_all(const Session& s, const Sent& sent, std::map<std::string, IntentionRow>* ints) {
+  return wait_for([&] {
+    *ints = intentions_by_stamp(s.intentions_csv());
+    return all_present(*ints, sent.stamps);
+  }, 60);
+}
+
+// A fresh secure profile (toolchains/make-security.sh) in the build dir's `name`: one per test
+// case (ctest runs them in parallel).
+std::string make_security(const std::string& name) {
+  const std::string dir = std::string(MF_TEST_TMP_DIR) + "/" + name;
+  const std::string cmd =
+      "rm -rf '" + dir + "' && bash '" MF_SOURCE_DIR "/toolchains/make-security.sh' '" + dir + "' >/dev/null";
+  INFO(cmd);
+  REQUIRE(std::system(cmd.c_str()) == 0);
+  return dir;
 }
 
 }  // namespace
@@ -520,6 +550,116 @@ TEST_CASE("e2e: boot failures give one clear line and exit code 2 - --duration e
     INFO(log);
     CHECK(log.find("ready") != std::string::npos);
     CHECK(log.find("cycle times over the run") != std::string::npos);
+  }
+}
+
+TEST_CASE("e2e security: only a permitted replay drives a secure node", "[e2e][security]") {
+  const std::string sec = make_security("security-154");
+  {  // A secure profile that cannot be loaded stops the node before DDS, naming the file.
+    REQUIRE(std::system(("cp -r '" + sec + "/node' '" + sec + "/broken' && rm '" + sec + "/broken/identity_key.pem'")
+                            .c_str()) == 0);
+    Proc p({MF_NODE_EXE, "--model", fixture_model_path(), "--domain", "154", "--loopback", "--security", sec + "/broken"},
+           sec + "/broken.log");
+    CHECK(p.wait(60) == 1);
+    const std::string log = p.log();
+    INFO(log);
+    CHECK(log.find("private key " + sec + "/broken/identity_key.pem: No such file or directory") != std::string::npos);
+    CHECK(log.find("ready") == std::string::npos);
+  }
+  const std::vector<Pick> picks = pick_demos(4);
+  REQUIRE(!picks.empty());
+  Session s(154, {}, sec);  // node and recorder secure: the recorder got the node's status
+  const std::vector<std::string> one = {"--demo", picks[0].id, "--speed", "4"};
+  auto plain_replay = [&](const std::vector<std::string>& security, const std::string& name) {
+    std::vector<std::string> a = {MF_TOOL_EXE, "replay", kDemos, "--domain", "154", "--loopback",
+                                  "--log", s.path(name + ".csv"), "--wait", "3"};
+    a.insert(a.end(), security.begin(), security.end());
+    a.insert(a.end(), one.begin(), one.end());
+    Proc p(a, s.path(name + ".out"));
+    const int rc = p.wait(120);
+    return std::make_pair(rc, p.log());
+  };
+
+  // (1) Unauthenticated: a replay without security publishes (no reader ever matches it).
+  const auto unauth = plain_replay({}, "unauthenticated");
+  INFO("unauthenticated replay:\n" << unauth.second);
+  CHECK(unauth.first == 0);
+  CHECK(unauth.second.find("no reader on 'rt/motionflow/hand'") != std::string::npos);
+  CHECK(read_sent(s.path("unauthenticated.csv")).stamps.size() > 20);
+  // (2) Authenticated without write permission on the hand topic: refused, exit 3, says why.
+  const auto denied = plain_replay({"--security", sec + "/denied"}, "denied");
+  INFO("denied replay:\n" << denied.second);
+  CHECK(denied.first == 3);
+  CHECK(denied.second.find("Not Allowed By Security") != std::string::npos);
+  // The node saw none of their samples: no intention at all.
+  CHECK(csv_rows(s.intentions_csv()) == 0);
+
+  // (3) Permitted, with the secure profile in CYCLONEDDS_URI instead of --security (which
+  // --loopback keeps): every sample gets an intention.
+  mf::dds::SecurityFiles files;
+  REQUIRE(mf::dds::security_files_in((sec + "/replay").c_str(), &files).ok());
+  std::string sec_xml;
+  REQUIRE(mf::dds::security_config(files, &sec_xml).ok());
+  const std::string saved = std::getenv("CYCLONEDDS_URI");
+  REQUIRE(::setenv("CYCLONEDDS_URI", (saved + "," + sec_xml).c_str(), 1) == 0);
+  const std::string sent_path = s.path("sent.csv");
+  std::vector<std::string> a = {MF_TOOL_EXE, "replay", kDemos, "--domain", "154", "--loopback", "--log", sent_path,
+                                "--wait", "60", "--settle", "1"};
+  a.insert(a.end(), one.begin(), one.end());
+  Proc permitted(a, s.path("sent.out"));
+  REQUIRE(::setenv("CYCLONEDDS_URI", saved.c_str(), 1) == 0);
+  const int rc = permitted.wait(120);
+  INFO("permitted replay:\n" << permitted.log());
+  CHECK(rc == 0);
+  CHECK(permitted.log().find("no reader") == std::string::npos);
+  const Sent sent = read_sent(sent_path);
+  REQUIRE(sent.stamps.size() > 20);
+  std::map<std::string, IntentionRow> ints;
+  CHECK(intentions_for_all(s, sent, &ints));
+  CHECK(ints.size() == sent.stamps.size());
+  CHECK(ints[sent.stamps.back()].label == picks[0].label);
+  s.finish();
+}
+
+TEST_CASE("e2e security: the node's traffic is encrypted", "[e2e][security]") {
+  const std::string sec = make_security("security-156");
+  const std::vector<Pick> picks = pick_demos(4);
+  REQUIRE(!picks.empty());
+  for (const bool secure : {false, true}) {
+    const int domain = secure ? 156 : 155;  // 155: the insecure control run
+    INFO((secure ? "secure" : "insecure control") << " run, domain " << domain);
+    mf::test::LoopbackCapture cap(domain);
+    INFO(cap.error());
+    REQUIRE(cap.error().empty());
+    Session s(domain, {}, secure ? sec : "");
+    const std::string sent_path = s.path("sent.csv");
+    s.replay({"--demo", picks[0].id, "--speed", "4"}, sent_path);
+    const Sent sent = read_sent(sent_path);
+    REQUIRE(sent.stamps.size() > 20);
+    std::map<std::string, IntentionRow> ints;
+    CHECK(intentions_for_all(s, sent, &ints));
+    const Csv c = read_csv(s.intentions_csv());
+    const int model_col = c.col("model_id");
+    REQUIRE(model_col >= 0);
+    REQUIRE(!c.rows.empty());
+    const std::string model_id = c.rows.front()[static_cast<std::size_t>(model_col)];
+    s.finish();
+    // The hand samples (the x coordinate of each, 8 bytes as on the wire) and the intentions'
+    // and status' model id: in the packets in the clear, in none of them when secure. (Counted
+    // as samples found, not packets: Cyclone may pack several messages into one packet.)
+    std::size_t x_found = 0;
+    for (const double x : sent.x) x_found += cap.packets_containing(&x, sizeof x) > 0 ? 1 : 0;
+    const std::size_t id_hits = cap.packets_containing(model_id.data(), model_id.size());
+    INFO(cap.packets() << " packets; " << x_found << " of " << sent.x.size() << " hand samples' x found; "
+                       << id_hits << " packets with the model id " << model_id);
+    CHECK(cap.packets() > sent.stamps.size());
+    if (secure) {
+      CHECK(x_found == 0);
+      CHECK(id_hits == 0);
+    } else {
+      CHECK(x_found == sent.x.size());
+      CHECK(id_hits > 0);
+    }
   }
 }
 
