@@ -303,7 +303,9 @@ TEST_CASE("node: bad samples are rejected per reason and leave the recognition u
   dirty.node->publish_status();
   const RecStatus& st = dirty.tr.statuses.back();
   CHECK(st.s.rejected_samples == static_cast<std::uint64_t>(total));
-  CHECK(std::strstr(st.message, "rejected malformed=") != nullptr);
+  CHECK(std::strstr(st.message, "rejected ") != nullptr);
+  CHECK(std::strstr(st.message, "malformed=") != nullptr);
+  CHECK(std::strlen(st.message) <= 255);
   CHECK(std::strstr(st.message, "other_source=") != nullptr);
   CHECK(std::strstr(st.message, "outside_workspace=") != nullptr);
 }
@@ -439,7 +441,7 @@ TEST_CASE("node: a burst larger than the queue keeps the newest samples and coun
   CHECK(r.tr.intentions.front().stamp == Approx(r.clock.wall_at(at) - 0.2 + 0.068).margin(1e-9));
   r.node->publish_status();
   CHECK(r.tr.statuses.back().s.dropped_samples == 68);
-  CHECK(std::strstr(r.tr.statuses.back().message, "dropped queue=68") != nullptr);
+  CHECK(std::strstr(r.tr.statuses.back().message, "dropped 68 (queue=68)") != nullptr);
 }
 
 // ---- planning --------------------------------------------------------------------------------------

@@ -27,14 +27,27 @@ const char* Node<Cfg>::status_message(const char* note) noexcept {
   } else if (state_ == NodeState::kWaiting) {
     put(std::snprintf(m, left, "waiting for hand samples; "));
   }
-  put(std::snprintf(m, left, "rejected"));
+  // Non-zero parts only: the message must fit NodeStatus.message (255 characters).
+  const auto u = [](std::uint64_t v) { return static_cast<unsigned long long>(v); };
+  put(std::snprintf(m, left, "rejected %llu", u(c_.rejected_total())));
+  const char* sep = " (";
   for (int i = 0; i < kRejectReasons; ++i)
-    put(std::snprintf(m, left, " %s=%llu", reject_name(static_cast<Reject>(i)),
-                      static_cast<unsigned long long>(c_.rejected[i])));
-  put(std::snprintf(m, left, "; dropped queue=%llu reader=%llu transport=%llu kernel=%llu; motions=%llu restarts=%llu",
-                    static_cast<unsigned long long>(c_.dropped_queue), static_cast<unsigned long long>(c_.refused_reader),
-                    static_cast<unsigned long long>(c_.lost_transport), static_cast<unsigned long long>(c_.dropped_kernel),
-                    static_cast<unsigned long long>(c_.motions), static_cast<unsigned long long>(c_.restarts)));
+    if (c_.rejected[i]) {
+      put(std::snprintf(m, left, "%s%s=%llu", sep, reject_name(static_cast<Reject>(i)), u(c_.rejected[i])));
+      sep = " ";
+    }
+  if (c_.rejected_total()) put(std::snprintf(m, left, ")"));
+  put(std::snprintf(m, left, "; dropped %llu", u(c_.dropped_total())));
+  const char* names[4] = {"queue", "reader", "transport", "kernel"};
+  const std::uint64_t drops[4] = {c_.dropped_queue, c_.refused_reader, c_.lost_transport, c_.dropped_kernel};
+  sep = " (";
+  for (int i = 0; i < 4; ++i)
+    if (drops[i]) {
+      put(std::snprintf(m, left, "%s%s=%llu", sep, names[i], u(drops[i])));
+      sep = " ";
+    }
+  if (c_.dropped_total()) put(std::snprintf(m, left, ")"));
+  put(std::snprintf(m, left, "; motions=%llu restarts=%llu", u(c_.motions), u(c_.restarts)));
   if (c_.source_switches)
     put(std::snprintf(m, left, "; source_switches=%llu", static_cast<unsigned long long>(c_.source_switches)));
   if (c_.plan_failures)
