@@ -123,14 +123,10 @@ void run(const RecordArgs& a) {
   if (!a.plan_topic.empty()) topics.plan = dds_topic_name(a.plan_topic, "--plan-topic");
   if (!a.status_topic.empty()) topics.status = dds_topic_name(a.status_topic, "--status-topic");
 
-  std::string cfg;  // CYCLONEDDS_URI kept, then loopback, then the secure profile
-  if (const mfd::Result r = mfd::tool_config(a.domain, a.loopback, a.security.c_str(), &cfg); !r.ok())
-    fail(std::string("DDS configuration: ") + r.message());
-  mfd::Participant p(a.domain, cfg.empty() ? nullptr : cfg.c_str());
-  if (!p)
-    fail(std::string("DDS participant (domain ") + std::to_string(a.domain) + "): " + p.status().message() +
-             (a.security.empty() ? "" : mfd::kSecurityFailureHint),
-         3);
+  mfd::Participant p;  // CYCLONEDDS_URI kept, then loopback, then the secure profile
+  std::string dds_error;
+  if (const int code = mfd::open_tool_participant(a.domain, a.loopback, a.security.c_str(), &p, &dds_error))
+    fail(dds_error, code);
   // Deep histories: the recorder must not lose what the node sends while it writes files.
   mfd::Reader<mfd::msg::Intention> ri(p, topics.intention.c_str(), mfd::QosProfile::reliable_latest(1000), 64);
   mfd::Reader<mfd::msg::JointTrajectory> rp(p, topics.plan.c_str(), mfd::QosProfile::reliable_latest(100), 8);

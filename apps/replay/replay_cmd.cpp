@@ -165,14 +165,10 @@ void run(const ReplayArgs& a) {
   }
 
   // DDS.
-  std::string cfg;  // CYCLONEDDS_URI kept, then loopback, then the secure profile
-  if (const mfd::Result r = mfd::tool_config(a.domain, a.loopback, a.security.c_str(), &cfg); !r.ok())
-    fail(std::string("DDS configuration: ") + r.message());
-  mfd::Participant p(a.domain, cfg.empty() ? nullptr : cfg.c_str());
-  if (!p)
-    fail(std::string("DDS participant (domain ") + std::to_string(a.domain) + "): " + p.status().message() +
-             (a.security.empty() ? "" : mfd::kSecurityFailureHint),
-         3);
+  mfd::Participant p;  // CYCLONEDDS_URI kept, then loopback, then the secure profile
+  std::string dds_error;
+  if (const int code = mfd::open_tool_participant(a.domain, a.loopback, a.security.c_str(), &p, &dds_error))
+    fail(dds_error, code);
   mfd::Writer<mfd::msg::PointStamped> w(p, topic.c_str(), mfd::hand_qos());
   if (!w) fail("writer on '" + topic + "': " + w.status().message(), 3);
 

@@ -1,6 +1,6 @@
 // End to end over a real Cyclone DDS on loopback only: motionflow-node, `motionflow record` and
 // `motionflow replay` as separate processes, one DDS domain per test case (150-159; the secure
-// profile's cases 154-156), every
+// profile's cases 154-156, the burst 157, two writers 158), every
 // process with CYCLONEDDS_URI = the loopback-only configuration of its domain (and --loopback).
 //
 // Waits are on conditions (files the recorder flushes every 100 ms) with generous deadlines, so
@@ -461,8 +461,8 @@ TEST_CASE("e2e: a burst at a known count is accounted for exactly - sent = accep
   // 30,000 samples back to back from a raw best-effort writer (stamps near 1970: all of them stale,
   // which costs the node least, so this measures the transport's accounting, not recognition).
   constexpr int kSent = 30000;
-  Session s(154, {"--queue", "8"});
-  Proc peer({MF_DDS_PEER_EXE, "publish-hand", "154", "rt/motionflow/hand", "best_effort", std::to_string(kSent), "0",
+  Session s(157, {"--queue", "8"});
+  Proc peer({MF_DDS_PEER_EXE, "publish-hand", "157", "rt/motionflow/hand", "best_effort", std::to_string(kSent), "0",
              "0", "3000", "500"},
             s.path("peer.log"));
   CHECK(peer.wait(120) == 0);
@@ -482,18 +482,18 @@ TEST_CASE("e2e: a burst at a known count is accounted for exactly - sent = accep
 }
 
 TEST_CASE("e2e: one hand writer at a time - a second writer's samples are refused and counted", "[e2e]") {
-  Session s(155);
+  Session s(158);
   // Writer A: 500 samples 10 ms apart (5 s). Once the node has taken A's first samples (its
   // status counts them), writer B sends 100 samples 5 ms apart while A is still going. Each
   // writer starts 1 s after its match (the node's side has matched it by then).
-  Proc a({MF_DDS_PEER_EXE, "publish-hand", "155", "rt/motionflow/hand", "best_effort", "500", "0", "10000", "2000", "1000"},
+  Proc a({MF_DDS_PEER_EXE, "publish-hand", "158", "rt/motionflow/hand", "best_effort", "500", "0", "10000", "2000", "1000"},
          s.path("peer_a.log"));
   const bool locked = wait_for([&] {
     const auto st = s.last_status();
     return st.size() > 5 && std::stoull(st[5]) > 0;
   }, 30);
   REQUIRE(locked);
-  Proc b({MF_DDS_PEER_EXE, "publish-hand", "155", "rt/motionflow/hand", "best_effort", "100", "100000", "5000",
+  Proc b({MF_DDS_PEER_EXE, "publish-hand", "158", "rt/motionflow/hand", "best_effort", "100", "100000", "5000",
           "2000", "1000"},
          s.path("peer_b.log"));
   CHECK(b.wait(60) == 0);

@@ -1,5 +1,7 @@
 #include "motionflow/dds/security.hpp"
 
+#include "motionflow/dds/entities.hpp"
+
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -291,6 +293,21 @@ Result tool_config(int domain_id, bool loopback, const char* security_dir, std::
     return Result::error(Errc::kBadParameter, "tool_config: setenv CYCLONEDDS_URI: %s", std::strerror(errno));
   *out = std::move(cfg);
   return Result();
+}
+
+int open_tool_participant(int domain_id, bool loopback, const char* security_dir, Participant* out,
+                          std::string* error) {
+  std::string cfg;
+  if (const Result r = tool_config(domain_id, loopback, security_dir, &cfg); !r.ok()) {
+    *error = std::string("DDS configuration: ") + r.message();
+    return 2;
+  }
+  *out = Participant(domain_id, cfg.empty() ? nullptr : cfg.c_str());
+  if (out->valid()) return 0;
+  const bool secure = security_dir != nullptr && *security_dir != '\0';
+  *error = "DDS participant (domain " + std::to_string(domain_id) + "): " + out->status().message() +
+           (secure ? kSecurityFailureHint : "");
+  return 3;
 }
 
 }  // namespace mf::dds

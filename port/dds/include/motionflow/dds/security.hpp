@@ -69,4 +69,11 @@ Result security_config(const SecurityFiles& files, std::string* xml);
 /// uses Cyclone's own configuration, i.e. CYCLONEDDS_URI).
 Result tool_config(int domain_id, bool loopback, const char* security_dir, std::string* out);
 
+class Participant;
+/// tool_config(), then the participant in *out (the command-line tools' DDS start). 0 on success;
+/// else *error says what failed (with kSecurityFailureHint when security_dir was given) and the
+/// result is the exit code the tools use for it: 2 the configuration, 3 the participant.
+int open_tool_participant(int domain_id, bool loopback, const char* security_dir, Participant* out,
+                          std::string* error);
+
 }  // namespace mf::dds
