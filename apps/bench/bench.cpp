@@ -69,9 +69,22 @@ int run(const std::string& model_path, const mf::apps::DemoSet& demos, int pushe
   rec->bind(*model, worst);
   const bool can_plan = planner->bind(*model) == mf::Status::kOk && predictor->bind(*model) == mf::Status::kOk;
   const char* scalar = sizeof(T) == 8 ? "double" : "float";
-  std::printf("model %s (%s, %zu bytes): %d clusters x %d GP points, %d demos x %d points, window %d, S = %d, T = %d, J = %d\n",
-              model_path.c_str(), scalar, file.size(), model->num_clusters, Cfg::kClusterPoints, model->num_demos,
-              Cfg::kDemoPoints, rec->window(), Cfg::kSamples, Cfg::kSteps, Cfg::kJoints);
+  // The GPs' actual sizes (what the work is proportional to), not the preset's capacities.
+  int cmin = 0, cmax = 0, csum = 0, dmin = 0, dmax = 0, dsum = 0;
+  const auto span = [](const auto* gp, int n, int& lo, int& hi, int& sum) {
+    for (int i = 0; i < n; ++i) {
+      lo = i == 0 ? gp[i].n : std::min(lo, gp[i].n);
+      hi = i == 0 ? gp[i].n : std::max(hi, gp[i].n);
+      sum += gp[i].n;
+    }
+  };
+  span(model->cluster, model->num_clusters, cmin, cmax, csum);
+  span(model->demo, model->num_demos, dmin, dmax, dsum);
+  std::printf("model %s (%s, %zu bytes): %d cluster GPs of %d-%d points (%d in all, capacity %d each), %d demo GPs "
+              "of %d-%d points (%d in all, capacity %d each), window %d, S = %d, T = %d, J = %d\n",
+              model_path.c_str(), scalar, file.size(), model->num_clusters, cmin, cmax, csum, Cfg::kClusterPoints,
+              model->num_demos, dmin, dmax, dsum, Cfg::kDemoPoints, rec->window(), Cfg::kSamples, Cfg::kSteps,
+              Cfg::kJoints);
   std::printf("memory: Model view %zu B, Recognizer %zu B, Predictor %zu B, Prediction %zu B, Planner workspace %zu B, Plan %zu B\n",
               sizeof(mf::Model<Cfg>), sizeof(mf::Recognizer<Cfg>), sizeof(mf::Predictor<Cfg>), sizeof(mf::Prediction<Cfg>),
               sizeof(mf::Planner<Cfg>), sizeof(mf::Plan<Cfg>));
