@@ -6,7 +6,7 @@ target_link_libraries(motionflow_train PRIVATE motionflow_build_options)
 
 if(MF_BUILD_APPS AND TARGET motionflow_robots)
   add_library(mf_cmd_train STATIC train_cmd.cpp)
-  target_link_libraries(mf_cmd_train PUBLIC motionflow_train motionflow_robots CLI11::CLI11)
+  target_link_libraries(mf_cmd_train PUBLIC motionflow_train motionflow_robots motionflow::port CLI11::CLI11)
   target_link_libraries(mf_cmd_train PRIVATE motionflow_build_options)
   add_library(mf_cmd_inspect ALIAS mf_cmd_train)
 endif()

@@ -8,6 +8,7 @@
 #include "common/command.hpp"
 #include "common/demos_csv.hpp"
 #include "motionflow/model.hpp"
+#include "motionflow/port/model_file.hpp"
 #include "robots/robots.hpp"
 #include "common/model_io.hpp"
 #include "train/trainer.hpp"
@@ -32,14 +33,7 @@ void print_model(const std::vector<unsigned char>& bytes, const std::string& pat
   LoadDiagnostics d;
   const Status s = load_model<Cfg>(aligned.data(), bytes.size(), m.get(), &d);
   if (s != Status::kOk) {
-    std::fprintf(stderr, "%s: REJECTED: %s: %s", path.c_str(), status_name(s), status_message(s));
-    if (s == Status::kModelCapacityMismatch && d.capacity_field >= 0)
-      std::fprintf(stderr, " (%s: file %llu, preset %llu)", capacity_name(d.capacity_field),
-                   static_cast<unsigned long long>(d.found), static_cast<unsigned long long>(d.expected));
-    else if (d.section || d.index >= 0)
-      std::fprintf(stderr, " (section %u, index %d, expected %llu, found %llu)", d.section, d.index,
-                   static_cast<unsigned long long>(d.expected), static_cast<unsigned long long>(d.found));
-    std::fprintf(stderr, "\n");
+    std::fprintf(stderr, "%s\n", port::describe_load_error(path + ": REJECTED", s, d).c_str());
     throw CommandExit{2};
   }
   const auto* b = bytes.data();

@@ -176,7 +176,10 @@ Eigen::MatrixXd normalised_path(const Eigen::MatrixXd& grid, int steps) {
 }
 
 std::vector<PreparedDemo> prepare_demos(const DemoSet& set, double rate, int min_samples) {
-  if (!(rate > 0) || !std::isfinite(rate)) throw DataError("model rate must be a positive number of Hz");
+  const format::ParamRange& rr = format::kParamRanges[format::kRate];
+  if (!(rate >= rr.lo && rate <= rr.hi))
+    throw DataError("model rate " + fmt("%g", rate) + " Hz is outside its valid range [" + fmt("%g", rr.lo) + ", " +
+                    fmt("%g", rr.hi) + "] Hz (--rate; docs/model-format.md)");
   const double dt = 1.0 / rate;
   std::vector<PreparedDemo> out;
   for (const Demo& d : set.demos) {

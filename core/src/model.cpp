@@ -4,14 +4,18 @@ namespace mf {
 
 namespace format {
 namespace {
+// Slicing-by-8 tables: v[0] is the classic byte table; v[k][i] is the CRC of byte i followed by
+// k zero bytes, so eight bytes are folded per step (8 KiB of constant tables).
 struct CrcTable {
-  std::uint32_t v[256];
+  std::uint32_t v[8][256];
   constexpr CrcTable() : v() {
     for (std::uint32_t i = 0; i < 256; ++i) {
       std::uint32_t c = i;
       for (int k = 0; k < 8; ++k) c = (c & 1u) ? (0xEDB88320u ^ (c >> 1)) : (c >> 1);
-      v[i] = c;
+      v[0][i] = c;
     }
+    for (std::uint32_t i = 0; i < 256; ++i)
+      for (int k = 1; k < 8; ++k) v[k][i] = (v[k - 1][i] >> 8) ^ v[0][v[k - 1][i] & 0xFFu];
   }
 };
 constexpr CrcTable kCrcTable{};
@@ -20,12 +24,28 @@ constexpr CrcTable kCrcTable{};
 std::uint32_t crc32(const void* data, std::size_t size, std::uint32_t crc) noexcept {
   const auto* p = static_cast<const unsigned char*>(data);
   std::uint32_t c = crc ^ 0xFFFFFFFFu;
-  for (std::size_t i = 0; i < size; ++i) c = kCrcTable.v[(c ^ p[i]) & 0xFFu] ^ (c >> 8);
+  const auto& t = kCrcTable.v;
+  for (; size >= 8; size -= 8, p += 8) {
+    const std::uint32_t lo = c ^ (static_cast<std::uint32_t>(p[0]) | (static_cast<std::uint32_t>(p[1]) << 8) |
+                                  (static_cast<std::uint32_t>(p[2]) << 16) | (static_cast<std::uint32_t>(p[3]) << 24));
+    c = t[7][lo & 0xFFu] ^ t[6][(lo >> 8) & 0xFFu] ^ t[5][(lo >> 16) & 0xFFu] ^ t[4][lo >> 24] ^ t[3][p[4]] ^ t[2][p[5]] ^
+        t[1][p[6]] ^ t[0][p[7]];
+  }
+  for (; size > 0; --size, ++p) c = t[0][(c ^ *p) & 0xFFu] ^ (c >> 8);
   return c ^ 0xFFFFFFFFu;
 }
 }  // namespace format
 
 namespace detail {
+
+const char* section_name(std::uint32_t id) noexcept {
+  static const char* const kNames[format::kSectionIdMax + 1] = {
+      "?",           "counts",        "params",         "velocity_fir",     "cluster_sizes",   "cluster_gp",
+      "demo_sizes",  "demo_gp",       "demo_robot",     "demo_cluster",     "cluster_labels",  "reward_scale",
+      "reward_inducing", "reward_alpha", "grp_mean_weights", "grp_cov_factor", "chain_types",  "chain_data",
+      "joint_names", "demo_human_motion", "demo_robot_motion", "demo_timing"};
+  return id <= static_cast<std::uint32_t>(format::kSectionIdMax) ? kNames[id] : "?";
+}
 
 Status check_container(const unsigned char* b, std::size_t size, std::uint32_t scalar_bytes,
                        const std::uint32_t* capacities, SectionRef* refs, LoadDiagnostics* diag) noexcept {
@@ -47,14 +67,7 @@ Status check_container(const unsigned char* b, std::size_t size, std::uint32_t s
   const std::uint64_t fsize = read_u64(b + kOffFileSize);
   if (fsize != size) return fail(diag, Status::kModelSizeMismatch, 0, -1, fsize, size);
 
-  // CRC over the whole file with the CRC field read as zero.
-  const unsigned char zero[4] = {0, 0, 0, 0};
-  std::uint32_t crc = crc32(b, kOffCrc);
-  crc = crc32(zero, 4, crc);
-  crc = crc32(b + kOffCrc + 4, size - (kOffCrc + 4), crc);
-  const std::uint32_t stored = read_u32(b + kOffCrc);
-  if (crc != stored) return fail(diag, Status::kModelBadCrc, 0, -1, crc, stored);
-
+  // Capacities before the CRC: bytes for another preset are refused without a pass over them.
   for (int i = 0; i < kCapacitySlots; ++i) {
     const std::uint32_t want = i < kCapacityFieldCount ? capacities[i] : 0u;
     const std::uint32_t got = read_u32(b + kOffCapacities + 4 * i);
@@ -63,6 +76,14 @@ Status check_container(const unsigned char* b, std::size_t size, std::uint32_t s
       return fail(diag, Status::kModelCapacityMismatch, 0, i, want, got);
     }
   }
+
+  // CRC over the whole file with the CRC field read as zero.
+  const unsigned char zero[4] = {0, 0, 0, 0};
+  std::uint32_t crc = crc32(b, kOffCrc);
+  crc = crc32(zero, 4, crc);
+  crc = crc32(b + kOffCrc + 4, size - (kOffCrc + 4), crc);
+  const std::uint32_t stored = read_u32(b + kOffCrc);
+  if (crc != stored) return fail(diag, Status::kModelBadCrc, 0, -1, crc, stored);
 
   const std::uint32_t n = read_u32(b + kOffSectionCount);
   if (n == 0 || n > kMaxSections) return fail(diag, Status::kModelBadSectionTable, 0, -1, kMaxSections, n);

@@ -37,6 +37,7 @@ constexpr Entry kTable[] = {
     {Status::kModelBadChain, "kModelBadChain", "model robot chain is malformed"},
     {Status::kModelNoPlanning, "kModelNoPlanning", "model has no planning sections"},
     {Status::kModelUnaligned, "kModelUnaligned", "model bytes are not 8-byte aligned in memory"},
+    {Status::kModelValueOutOfRange, "kModelValueOutOfRange", "a model value is beyond its stated bound"},
     {Status::kInvalidArgument, "kInvalidArgument", "invalid argument"},
     {Status::kNotReady, "kNotReady", "not ready: no model bound or no sample observed yet"},
     {Status::kNonFiniteInput, "kNonFiniteInput", "an input holds a NaN or infinite value"},

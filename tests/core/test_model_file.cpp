@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <cstring>
+#include <fstream>
+#include <iterator>
 #include <limits>
 #include <memory>
 
@@ -258,4 +260,170 @@ TEST_CASE("a failed load leaves an already loaded model untouched", "[model][bad
   CHECK(std::memcmp(static_cast<const void*>(snap.get()), static_cast<const void*>(m.get()), sizeof(*m)) == 0);
   // Unaligned bytes are refused rather than read misaligned.
   CHECK(mf::load_model<Cfg>(a.data() + 4, a.size, m.get()) == mf::Status::kModelUnaligned);
+}
+
+namespace {
+
+// The bundled MCU fixture: a real trainer output, with the planning sections (every params
+// entry is read), for Cfg.
+std::vector<unsigned char> fixture_model_bytes() {
+  std::ifstream f(std::string(MF_SOURCE_DIR) + "/fixtures/models/mcu-float.mfm", std::ios::binary);
+  std::vector<unsigned char> b((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  REQUIRE(b.size() > 1000);
+  return b;
+}
+
+void put_param(std::vector<unsigned char>& b, int field, double v) {
+  std::memcpy(b.data() + offset_of(b, mf::format::SectionId::kParams) + 8 * static_cast<std::size_t>(field), &v, 8);
+  refresh_crc(b);
+}
+
+}  // namespace
+
+TEST_CASE("every params entry out of its stated range is refused, naming it, its value and its range",
+          "[model][bad-input][params]") {
+  using mf::Status;
+  const auto good = fixture_model_bytes();
+  auto m = std::make_unique<mf::Model<Cfg>>();
+  REQUIRE(load(good, m.get()) == Status::kOk);
+  REQUIRE(m->has_planning);  // so that the planning entries are checked too
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  int refused = 0;
+  for (const mf::format::ParamRange& r : mf::format::kParamRanges) {
+    const double width = r.hi - r.lo;
+    const double candidates[] = {1e-300, 1e300, -1e300, -1.0, 0.0, nan, r.lo - 1e-3 * (width > 0 ? width : 1.0),
+                                 r.hi + 1e-3 * (width > 0 ? width : 1.0), r.integer ? r.lo + 0.5 : r.lo};
+    for (double v : candidates) {
+      const bool whole = v == std::floor(v);
+      if (v >= r.lo && v <= r.hi && (!r.integer || whole)) continue;  // inside the range
+      INFO("params[" << r.field << "] " << r.name << " = " << v << ", range [" << r.lo << ", " << r.hi << "]");
+      auto b = good;
+      put_param(b, r.field, v);
+      mf::LoadDiagnostics d;
+      const Status s = load(b, m.get(), &d);
+      CHECK(s == (std::isnan(v) ? Status::kModelNonFinite : Status::kModelBadParameter));
+      CHECK(d.section == static_cast<std::uint32_t>(mf::format::SectionId::kParams));
+      CHECK(d.index == r.field);
+      REQUIRE(d.what != nullptr);
+      CHECK(std::string(d.what) == r.name);
+      CHECK((std::isnan(v) ? std::isnan(d.value) : d.value == v));
+      CHECK(d.lo == r.lo);
+      CHECK(d.hi == r.hi);
+      ++refused;
+    }
+  }
+  CHECK(refused > 5 * mf::format::kParamRangeCount);
+  // The examples of the issue: a rate of 1e-300 or 1e300 Hz, a lengthscale of 1e300.
+  for (double rate : {1e-300, 1e300}) {
+    auto b = good;
+    put_param(b, mf::format::kRate, rate);
+    mf::LoadDiagnostics d;
+    CHECK(load(b, m.get(), &d) == Status::kModelBadParameter);
+    CHECK(std::string(d.what) == "rate");
+  }
+  {
+    auto b = good;
+    put_param(b, mf::format::kGpLengthscale, 1e300);
+    mf::LoadDiagnostics d;
+    CHECK(load(b, m.get(), &d) == Status::kModelBadParameter);
+    CHECK(std::string(d.what) == "gp_lengthscale");
+  }
+}
+
+TEST_CASE("the rules between params entries and the reserved entries are checked", "[model][bad-input][params]") {
+  using mf::Status;
+  const auto good = fixture_model_bytes();
+  auto m = std::make_unique<mf::Model<Cfg>>();
+  mf::LoadDiagnostics d;
+  SECTION("a reserved entry is 0") {
+    auto b = good;
+    put_param(b, 50, 1.0);
+    CHECK(load(b, m.get(), &d) == Status::kModelBadParameter);
+    CHECK(d.index == 50);
+    CHECK(std::string(d.what) == "reserved");
+  }
+  SECTION("the window fits the preset") {
+    auto b = good;
+    put_param(b, mf::format::kWindowDefault, Cfg::kWindow + 1);
+    CHECK(load(b, m.get(), &d) == Status::kModelBadParameter);
+    CHECK(d.hi == Cfg::kWindow);
+  }
+  SECTION("the data-to-robot rotation is orthonormal") {
+    auto b = good;
+    put_param(b, mf::format::kDataToRobotR, 0.5);
+    CHECK(load(b, m.get(), &d) == Status::kModelBadParameter);
+    CHECK(std::string(d.what).find("data_to_robot_R") == 0);
+  }
+}
+
+TEST_CASE("stored values beyond their stated bounds are refused, naming the section and the element",
+          "[model][bad-input][params]") {
+  using mf::Status;
+  using mf::format::SectionId;
+  const auto good = fixture_model_bytes();
+  auto m = std::make_unique<mf::Model<Cfg>>();
+  mf::LoadDiagnostics d;
+  auto put_float = [](std::vector<unsigned char>& b, std::size_t off, float v) {
+    std::memcpy(b.data() + off, &v, 4);
+    refresh_crc(b);
+  };
+  SECTION("a GP weight of 1e38 (the mutated model that made a distance NaN)") {
+    auto b = good;
+    const std::size_t alpha0 = offset_of(b, SectionId::kClusterGp) + 4 * (Cfg::kClusterPoints * 3);
+    put_float(b, alpha0 + 4, 1e38f);
+    CHECK(load(b, m.get(), &d) == Status::kModelValueOutOfRange);
+    CHECK(d.section == static_cast<std::uint32_t>(SectionId::kClusterGp));
+    CHECK(d.index == Cfg::kClusterPoints * 3 + 1);
+    CHECK(std::string(d.what) == "cluster_gp");
+    CHECK(d.value == static_cast<double>(1e38f));
+    CHECK(d.hi == mf::format::kMaxValue);
+    // At the bound itself it is the GP checks' business, not this one's.
+    auto at = good;
+    put_float(at, alpha0 + 4, 1e9f);
+    CHECK(load(at, m.get(), &d) != Status::kModelValueOutOfRange);
+  }
+  SECTION("a demo duration beyond kMaxDuration") {
+    auto b = good;
+    put_float(b, offset_of(b, SectionId::kDemoTiming) + 4 * 1, 1e7f);
+    CHECK(load(b, m.get(), &d) == Status::kModelBadParameter);
+    CHECK(d.section == static_cast<std::uint32_t>(SectionId::kDemoTiming));
+    CHECK(d.index == 0);
+    CHECK(std::string(d.what).find("demo_timing motion duration") == 0);
+    b = good;
+    put_float(b, offset_of(b, SectionId::kDemoTiming), -1.0f);
+    CHECK(load(b, m.get(), &d) == Status::kModelBadParameter);
+    CHECK(std::string(d.what).find("demo_timing onset") == 0);
+  }
+  SECTION("a joint limit beyond kMaxJointLimit") {
+    auto b = good;
+    const auto* types = reinterpret_cast<const std::uint32_t*>(b.data() + offset_of(b, SectionId::kChainTypes));
+    int f = 0;
+    while (types[f] == 0) ++f;  // the first joint
+    put_float(b, offset_of(b, SectionId::kChainData) + 4 * static_cast<std::size_t>(f * mf::format::kChainStride + mf::format::kChainLower),
+              -2e3f);
+    CHECK(load(b, m.get(), &d) == Status::kModelBadChain);
+    CHECK(d.index == f);
+    CHECK(std::string(d.what) == "joint limit");
+  }
+}
+
+TEST_CASE("crc32 is the IEEE CRC-32 at every length and split", "[model]") {
+  const char* check = "123456789";
+  CHECK(mf::format::crc32(check, 9) == 0xCBF43926u);
+  // Against the bitwise definition, for every length 0..40 and every split point.
+  unsigned char buf[40];
+  for (int i = 0; i < 40; ++i) buf[i] = static_cast<unsigned char>(i * 37 + 11);
+  auto bitwise = [](const unsigned char* p, std::size_t n) {
+    std::uint32_t c = 0xFFFFFFFFu;
+    for (std::size_t i = 0; i < n; ++i) {
+      c ^= p[i];
+      for (int k = 0; k < 8; ++k) c = (c & 1u) ? (0xEDB88320u ^ (c >> 1)) : (c >> 1);
+    }
+    return c ^ 0xFFFFFFFFu;
+  };
+  for (std::size_t n = 0; n <= 40; ++n) {
+    const std::uint32_t want = bitwise(buf, n);
+    CHECK(mf::format::crc32(buf, n) == want);
+    for (std::size_t k = 0; k <= n; ++k) CHECK(mf::format::crc32(buf + k, n - k, mf::format::crc32(buf, k)) == want);
+  }
 }

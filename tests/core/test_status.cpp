@@ -26,8 +26,9 @@ TEST_CASE("every status code has a distinct static name and message, unknown val
     CHECK(names.insert(n).second);
     CHECK(messages.insert(m).second);
   }
-  // The enum has 1 + 4 + 21 + 6 codes; a new code without a table entry fails here.
-  CHECK(known == 32);
+  // The enum has 1 + 4 + 22 + 6 codes; a new code without a table entry fails here.
+  CHECK(known == 33);
+  CHECK(std::strcmp(mf::status_name(Status::kModelValueOutOfRange), "kModelValueOutOfRange") == 0);
   CHECK(std::strcmp(mf::status_name(Status::kObstacleNotCleared), "kObstacleNotCleared") == 0);
   CHECK(std::strcmp(mf::status_name(Status::kModelUnaligned), "kModelUnaligned") == 0);
   CHECK(static_cast<int>(Status::kObstacleNotCleared) == 66);  // codes keep their values

@@ -15,6 +15,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <map>
 #include <memory>
@@ -420,6 +421,34 @@ TEST_CASE("e2e: boot failures give one clear line and exit code 2 - --duration e
     std::ofstream(dir + "/truncated.mfm", std::ios::binary).write(bytes.data(), 4096);
     bytes[bytes.size() / 2] = static_cast<char>(bytes[bytes.size() / 2] ^ 0x5a);
     std::ofstream(dir + "/corrupt.mfm", std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  }
+  // A model that passes every structural check but runs at 1e300 Hz (params[kRate], valid CRC):
+  // refused at boot, naming the parameter, its value and its valid range.
+  {
+    std::ifstream in(fixture_model_path(), std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const auto* b = reinterpret_cast<const unsigned char*>(bytes.data());
+    const std::uint32_t n = mf::format::read_u32(b + mf::format::kOffSectionCount);
+    std::uint64_t params = 0;
+    for (std::uint32_t i = 0; i < n; ++i)
+      if (mf::format::read_u32(b + mf::format::kHeaderSize + i * mf::format::kEntrySize) ==
+          static_cast<std::uint32_t>(mf::format::SectionId::kParams))
+        params = mf::format::read_u64(b + mf::format::kHeaderSize + i * mf::format::kEntrySize + 8);
+    REQUIRE(params > 0);
+    const double rate = 1e300;
+    std::memcpy(&bytes[params + 8 * mf::format::kRate], &rate, 8);
+    std::memset(&bytes[mf::format::kOffCrc], 0, 4);
+    const std::uint32_t crc = mf::format::crc32(bytes.data(), bytes.size());
+    for (int i = 0; i < 4; ++i) bytes[mf::format::kOffCrc + static_cast<std::size_t>(i)] = static_cast<char>(crc >> (8 * i));
+    std::ofstream(dir + "/rate.mfm", std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    Proc p({MF_NODE_EXE, "--model", dir + "/rate.mfm", "--domain", "153", "--loopback"}, dir + "/rate.mfm.log");
+    CHECK(p.wait(60) == 2);
+    const std::string log = p.log();
+    INFO(log);
+    CHECK(log.find("rate.mfm: kModelBadParameter") != std::string::npos);
+    CHECK(log.find("rate = 1.0000000000000001e+300") != std::string::npos);
+    CHECK(log.find("valid range [1, 10000]") != std::string::npos);
+    CHECK(std::count(log.begin(), log.end(), '\n') == 1);
   }
   for (const char* name : {"truncated.mfm", "corrupt.mfm"}) {
     Proc p({MF_NODE_EXE, "--model", dir + "/" + name, "--domain", "153", "--loopback"}, dir + "/" + name + ".log");

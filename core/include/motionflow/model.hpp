@@ -5,9 +5,13 @@
 // memory at boot, or an array linked into flash, is used in place. The bytes must stay alive and
 // unchanged while the Model is used, and must be aligned to 8 bytes (64 recommended).
 //
-// Cost: one pass over the file (CRC-32 and a finiteness check of every value) plus a check of
-// every Cholesky diagonal: O(file size). On failure *out is left untouched and the returned
-// status names the first check that failed; LoadDiagnostics (optional) says where.
+// Cost: one pass over the file (CRC-32, and a finiteness and magnitude check of every value:
+// format::kMaxValue) plus a check of every used Cholesky factor: O(file size). The header checks
+// (magic, version, scalar, size, capacities) come before the CRC pass, so bytes for another
+// preset are refused in O(1). Every params entry is checked against its stated range
+// (format::kParamRanges). On failure *out is left untouched and the returned status names the
+// first check that failed; LoadDiagnostics (optional) says where, and for a value out of range
+// which value (`what`), the value found and its valid range.
 #pragma once
 
 #include <cmath>
@@ -29,6 +33,12 @@ struct LoadDiagnostics {
   int index = -1;              ///< element / cluster / demo / frame index where it applies
   std::uint64_t expected = 0;  ///< expected value (size, capacity, ...)
   std::uint64_t found = 0;     ///< value found in the file
+  /// For kModelBadParameter / kModelValueOutOfRange / kModelNonFinite on a value: what it is
+  /// (a params entry's name, e.g. "rate", or a section's value, e.g. "demo_timing onset"), the
+  /// value found and its valid range [lo, hi] (static strings; null when not a value check).
+  const char* what = nullptr;
+  double value = 0, lo = 0, hi = 0;
+  bool integer = false;  ///< the range admits whole numbers only
 };
 
 template <class Cfg>
@@ -127,6 +137,25 @@ inline Status fail(LoadDiagnostics* d, Status s, std::uint32_t section = 0, int 
   return s;
 }
 
+/// A value outside [lo, hi]: fail() plus what / value / range.
+inline Status fail_value(LoadDiagnostics* d, Status s, std::uint32_t section, int index, const char* what, double value,
+                         double lo, double hi, bool integer = false) noexcept {
+  if (d) {
+    fail(d, s, section, index);
+    d->what = what;
+    d->value = value;
+    d->lo = lo;
+    d->hi = hi;
+    d->integer = integer;
+  }
+  return s;
+}
+
+inline bool in_range(double v, double lo, double hi) noexcept { return v >= lo && v <= hi; }
+
+/// Name of a scalar section's values, for messages ("cluster_gp", ...); "?" for others.
+const char* section_name(std::uint32_t id) noexcept;
+
 /// Checks the header, CRC and section table common to every Config; fills the section refs.
 Status check_container(const unsigned char* b, std::size_t size, std::uint32_t scalar_bytes,
                        const std::uint32_t* capacities, SectionRef* refs /* [kSectionIdMax + 1] */,
@@ -211,16 +240,22 @@ Status load_model(const void* bytes, std::size_t size, Model<Cfg>* out, LoadDiag
   auto uptr = [&](SectionId id) { return reinterpret_cast<const std::uint32_t*>(b + ref(id).offset); };
   const auto* params = reinterpret_cast<const double*>(b + ref(SectionId::kParams).offset);
 
-  // Every stored value finite.
+  // Every stored value finite and of magnitude at most kMaxValue (model_format.hpp).
+  const auto ps = static_cast<std::uint32_t>(SectionId::kParams);
   for (int i = 0; i < kParamFields; ++i)
     if (!std::isfinite(params[i]))
-      return detail::fail(diag, Status::kModelNonFinite, static_cast<std::uint32_t>(SectionId::kParams), i);
+      return detail::fail_value(diag, Status::kModelNonFinite, ps, i, i < kParamRangeCount ? kParamRanges[i].name : "reserved",
+                                params[i], i < kParamRangeCount ? kParamRanges[i].lo : 0.0,
+                                i < kParamRangeCount ? kParamRanges[i].hi : 0.0);
   for (const Expect& e : expect) {
-    if (e.elem != sb || !ref(e.id).present) continue;
+    if (e.elem != sb || e.id == SectionId::kParams || !ref(e.id).present) continue;  // params: f64, ranges below
     const T* p = sptr(e.id);
+    const auto sid = static_cast<std::uint32_t>(e.id);
     for (std::uint64_t i = 0; i < e.count; ++i)
-      if (!std::isfinite(p[i]))
-        return detail::fail(diag, Status::kModelNonFinite, static_cast<std::uint32_t>(e.id), static_cast<int>(i));
+      if (!(std::fabs(p[i]) <= static_cast<T>(kMaxValue)))
+        return detail::fail_value(diag, std::isfinite(p[i]) ? Status::kModelValueOutOfRange : Status::kModelNonFinite, sid,
+                                  static_cast<int>(i), detail::section_name(sid), static_cast<double>(p[i]), -kMaxValue,
+                                  kMaxValue);
   }
 
   // Counts within capacity.
@@ -251,23 +286,22 @@ Status load_model(const void* bytes, std::size_t size, Model<Cfg>* out, LoadDiag
     if (labels[k * kLabelBytes + kLabelBytes - 1] != '\0')
       return detail::fail(diag, Status::kModelBadParameter, static_cast<std::uint32_t>(SectionId::kClusterLabels), k);
 
-  // Parameters in range.
-  const auto ps = static_cast<std::uint32_t>(SectionId::kParams);
-  const int positive[] = {kRate, kGpLengthscale, kGpSignalVar, kDemoGpLengthscale, kDemoGpSignalVar, kDcosEps,
-                          kDemoWeightTemp};
-  for (int f : positive)
-    if (!(params[f] > 0.0)) return detail::fail(diag, Status::kModelBadParameter, ps, f);
-  if (params[kGpNoiseVar] < 0.0) return detail::fail(diag, Status::kModelBadParameter, ps, kGpNoiseVar);
-  if (!(params[kWindowDefault] >= 2.0 && params[kWindowDefault] <= static_cast<double>(Cfg::kWindow)) ||
-      params[kWindowDefault] != std::floor(params[kWindowDefault]))
-    return detail::fail(diag, Status::kModelBadParameter, ps, kWindowDefault);
-  if (params[kRestGate] < 0.0) return detail::fail(diag, Status::kModelBadParameter, ps, kRestGate);
-  if (params[kDemoGpNoiseVar] < 0.0) return detail::fail(diag, Status::kModelBadParameter, ps, kDemoGpNoiseVar);
-  if (!(params[kMotionPause] >= 0.0 && params[kMotionPause] <= 1e9) || params[kMotionPause] != std::floor(params[kMotionPause]))
-    return detail::fail(diag, Status::kModelBadParameter, ps, kMotionPause);
-  if (!(params[kSwitchWindow] >= 0.0 && params[kSwitchWindow] < params[kWindowDefault]) ||
-      params[kSwitchWindow] != std::floor(params[kSwitchWindow]))
-    return detail::fail(diag, Status::kModelBadParameter, ps, kSwitchWindow);
+  // Every params entry in its stated range (kParamRanges; planning entries with planning only),
+  // the reserved entries 0; then the rules between entries.
+  for (const ParamRange& r : kParamRanges) {
+    if (r.planning && !planning) continue;
+    const double v = params[r.field];
+    if (!detail::in_range(v, r.lo, r.hi) || (r.integer && v != std::floor(v)))
+      return detail::fail_value(diag, Status::kModelBadParameter, ps, r.field, r.name, v, r.lo, r.hi, r.integer);
+  }
+  for (int i = kParamRangeCount; i < kParamFields; ++i)
+    if (params[i] != 0.0) return detail::fail_value(diag, Status::kModelBadParameter, ps, i, "reserved", params[i], 0.0, 0.0);
+  if (params[kWindowDefault] > static_cast<double>(Cfg::kWindow))
+    return detail::fail_value(diag, Status::kModelBadParameter, ps, kWindowDefault, "window (this preset's kWindow)",
+                              params[kWindowDefault], 2.0, static_cast<double>(Cfg::kWindow), true);
+  if (!(params[kSwitchWindow] < params[kWindowDefault]))
+    return detail::fail_value(diag, Status::kModelBadParameter, ps, kSwitchWindow, "switch_window (below window)",
+                              params[kSwitchWindow], 0.0, params[kWindowDefault] - 1.0, true);
 
   // Every used GP Cholesky factor must be one of K + sw2 I: positive diagonal of at least
   // sqrt(sw2) and every row of squared norm K_ii + sw2 = sf2 + sw2 (to 1e-3). This bounds what
@@ -328,6 +362,10 @@ Status load_model(const void* bytes, std::size_t size, Model<Cfg>* out, LoadDiag
         if (std::fabs(an - T(1)) > T(1e-4) || !(c[kChainLower] < c[kChainUpper]) || c[kChainRest] < c[kChainLower] ||
             c[kChainRest] > c[kChainUpper] || c[kChainGain] < T(0))
           return detail::fail(diag, Status::kModelBadChain, static_cast<std::uint32_t>(SectionId::kChainData), f);
+        const double lim = std::fmax(std::fabs(static_cast<double>(c[kChainLower])), std::fabs(static_cast<double>(c[kChainUpper])));
+        if (!(lim <= kMaxJointLimit))
+          return detail::fail_value(diag, Status::kModelBadChain, static_cast<std::uint32_t>(SectionId::kChainData), f,
+                                    "joint limit", lim, -kMaxJointLimit, kMaxJointLimit);
       }
     }
     if (joints < 1 || joints > Cfg::kJoints || counts[kNumJoints] != static_cast<std::uint32_t>(joints))
@@ -336,26 +374,33 @@ Status load_model(const void* bytes, std::size_t size, Model<Cfg>* out, LoadDiag
       if (counts[kFrameHand + p] >= static_cast<std::uint32_t>(nf))
         return detail::fail(diag, Status::kModelBadChain, cs, kFrameHand + p, static_cast<std::uint64_t>(nf),
                             counts[kFrameHand + p]);
-    const int pos_params[] = {kRewardLenPhi, kRewardLenX, kObsGamma, kObsEpsilon, kEssFraction, kIkDamping,
-                              kDataToRobotScale};
-    for (int f : pos_params)
-      if (!(params[f] > 0.0)) return detail::fail(diag, Status::kModelBadParameter, ps, f);
-    if (!(params[kGrpEps] > 0.0 && params[kGrpEps] < 0.5)) return detail::fail(diag, Status::kModelBadParameter, ps, kGrpEps);
-    if (params[kEssFraction] > 1.0) return detail::fail(diag, Status::kModelBadParameter, ps, kEssFraction);
-    if (!(params[kRewardWeight] >= 0.0 && params[kRewardWeight] <= 1.0))
-      return detail::fail(diag, Status::kModelBadParameter, ps, kRewardWeight);
+    // The data-to-robot rotation is orthonormal (to 1e-6).
+    const double* R = params + kDataToRobotR;
+    for (int r = 0; r < 3; ++r)
+      for (int q = 0; q < 3; ++q) {
+        const double dot = R[3 * r] * R[3 * q] + R[3 * r + 1] * R[3 * q + 1] + R[3 * r + 2] * R[3 * q + 2];
+        if (!(std::fabs(dot - (r == q ? 1.0 : 0.0)) <= 1e-6))
+          return detail::fail_value(diag, Status::kModelBadParameter, ps, kDataToRobotR + 3 * r + q,
+                                    "data_to_robot_R (R R^T, not orthonormal)", dot, r == q ? 1.0 : 0.0, r == q ? 1.0 : 0.0);
+      }
     const char* jn = reinterpret_cast<const char*>(b + ref(SectionId::kJointNames).offset);
     for (int j = 0; j < Cfg::kJoints; ++j)
       if (jn[j * kLabelBytes + kLabelBytes - 1] != '\0')
         return detail::fail(diag, Status::kModelBadParameter, static_cast<std::uint32_t>(SectionId::kJointNames), j);
-    const int positive_prediction[] = {kPredictRidge, kPredictTemp};
-    for (int f : positive_prediction)
-      if (!(params[f] > 0.0)) return detail::fail(diag, Status::kModelBadParameter, ps, f);
-    if (!(params[kPredictShape] >= 0.0)) return detail::fail(diag, Status::kModelBadParameter, ps, kPredictShape);
     const T* timing = sptr(SectionId::kDemoTiming);
-    for (int i = 0; i < nd; ++i)
-      if (!(timing[3 * i] >= T(0)) || !(timing[3 * i + 1] > T(0)) || !(timing[3 * i + 2] >= timing[3 * i]))
-        return detail::fail(diag, Status::kModelBadParameter, static_cast<std::uint32_t>(SectionId::kDemoTiming), i);
+    const auto ts = static_cast<std::uint32_t>(SectionId::kDemoTiming);
+    for (int i = 0; i < nd; ++i) {
+      const double onset = static_cast<double>(timing[3 * i]), motion = static_cast<double>(timing[3 * i + 1]),
+                   rec = static_cast<double>(timing[3 * i + 2]);
+      if (!detail::in_range(onset, 0.0, kMaxDuration))
+        return detail::fail_value(diag, Status::kModelBadParameter, ts, i, "demo_timing onset (s)", onset, 0.0, kMaxDuration);
+      if (!(motion > 0.0 && motion <= kMaxDuration))
+        return detail::fail_value(diag, Status::kModelBadParameter, ts, i, "demo_timing motion duration (s, > 0)", motion,
+                                  0.0, kMaxDuration);
+      if (!detail::in_range(rec, onset, kMaxDuration))
+        return detail::fail_value(diag, Status::kModelBadParameter, ts, i, "demo_timing recording duration (s, >= onset)",
+                                  rec, onset, kMaxDuration);
+    }
     const T* covl = sptr(SectionId::kGrpCovFactor);
     for (int i = 0; i < NT; ++i)
       if (!(covl[packed_index(i, i)] > T(0)))

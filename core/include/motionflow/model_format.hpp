@@ -126,6 +126,92 @@ enum ParamField : int {
   kParamFields = 64,
 };
 
+/// Valid range of one params entry, checked by load_model (kModelBadParameter naming the entry,
+/// its value and this range; LoadDiagnostics::param). Closed ranges [lo, hi]; `integer` entries
+/// must also be whole numbers; `planning` entries are checked only in a model with the planning
+/// sections (a recognition-only model never reads them). Entries 46..63 are reserved and must be
+/// 0. Derivation (docs/model-format.md, "Parameter ranges"): every value the trainer writes from
+/// recordings in metres or millimetres at 1 Hz .. 10 kHz (recorded rates are 29-325 Hz), with at
+/// least a factor 100 of margin on each side of the trainer's own choices; lengths are in data
+/// units (m or mm), speeds in data units/s.
+struct ParamRange {
+  int field;
+  const char* name;  ///< for messages ("rate", "gp_lengthscale", ...)
+  double lo, hi;
+  bool integer;
+  bool planning;
+};
+
+constexpr ParamRange kParamRanges[] = {
+    {kRate, "rate", 1.0, 1e4, false, false},                          // Hz; trainer --rate (default 10)
+    {kGpLengthscale, "gp_lengthscale", 1e-6, 1e6, false, false},      // 0.02..0.5 x the data's RMS radius, or --lengthscale
+    {kGpSignalVar, "gp_signal_var", 1e-3, 1e3, false, false},         // trainer: 1
+    {kGpNoiseVar, "gp_noise_var", 1e-6, 1e3, false, false},           // trainer: 1e-3..0.3
+    {kDemoGpLengthscale, "demo_gp_lengthscale", 1e-6, 1e6, false, false},
+    {kDemoGpSignalVar, "demo_gp_signal_var", 1e-3, 1e3, false, false},
+    {kDemoGpNoiseVar, "demo_gp_noise_var", 1e-6, 1e3, false, false},
+    {kDcosEps, "dcos_eps", 1e-9, 1e9, false, false},                  // 0.25 x the p90 hand speed
+    {kVelLengthscale, "vel_lengthscale", 0.0, 1e6, false, false},     // s, informational
+    {kVelNoiseVar, "vel_noise_var", 0.0, 1e6, false, false},          // informational
+    {kRewardLenPhi, "reward_len_phi", 1e-6, 1e3, false, true},        // on features scaled to [0, 1]
+    {kRewardLenX, "reward_len_x", 1e-6, 1e3, false, true},
+    {kRewardLambda, "reward_lambda", 0.0, 1e6, false, true},          // informational (alpha is precomputed)
+    {kRewardBeta, "reward_beta", 0.0, 1e6, false, true},              // informational
+    {kGrpEps, "grp_eps", 1e-9, 0.499, false, true},                   // trainer: 0.01
+    {kGrpLengthscale, "grp_lengthscale", 0.0, 1e6, false, true},      // informational
+    {kGrpNoiseVar, "grp_noise_var", 0.0, 1e6, false, true},           // informational
+    {kObsAlpha, "obs_alpha", 0.0, 1e6, false, true},                  // mm; the paper's 100
+    {kObsBeta, "obs_beta", -1e6, 1e6, false, true},                   // the paper's -12.8
+    {kObsGamma, "obs_gamma", 1e-30, 1e6, false, true},                // the paper's 5.73e-9
+    {kObsEpsilon, "obs_epsilon", 1e-30, 1e6, false, true},            // the paper's 1e-6
+    {kEssFraction, "ess_fraction", 1e-6, 1.0, false, true},           // trainer --ess-fraction (default 0.1)
+    {kIkDamping, "ik_damping", 1e-9, 1e3, false, true},
+    {kDataToRobotScale, "data_to_robot_scale", 1e-6, 1e6, false, true},  // 1e-3 for data in mm
+    {kDataToRobotR + 0, "data_to_robot_R[0]", -1.0001, 1.0001, false, true},  // a rotation (also checked orthonormal)
+    {kDataToRobotR + 1, "data_to_robot_R[1]", -1.0001, 1.0001, false, true},
+    {kDataToRobotR + 2, "data_to_robot_R[2]", -1.0001, 1.0001, false, true},
+    {kDataToRobotR + 3, "data_to_robot_R[3]", -1.0001, 1.0001, false, true},
+    {kDataToRobotR + 4, "data_to_robot_R[4]", -1.0001, 1.0001, false, true},
+    {kDataToRobotR + 5, "data_to_robot_R[5]", -1.0001, 1.0001, false, true},
+    {kDataToRobotR + 6, "data_to_robot_R[6]", -1.0001, 1.0001, false, true},
+    {kDataToRobotR + 7, "data_to_robot_R[7]", -1.0001, 1.0001, false, true},
+    {kDataToRobotR + 8, "data_to_robot_R[8]", -1.0001, 1.0001, false, true},
+    {kDataToRobotT + 0, "data_to_robot_t[0]", -1e6, 1e6, false, true},  // robot units (m)
+    {kDataToRobotT + 1, "data_to_robot_t[1]", -1e6, 1e6, false, true},
+    {kDataToRobotT + 2, "data_to_robot_t[2]", -1e6, 1e6, false, true},
+    {kMeanDuration, "mean_duration", 0.0, 1e6, false, false},         // s
+    {kDemoWeightTemp, "demo_weight_temp", 1e-6, 1e6, false, false},   // trainer: 1e-3..10
+    {kWindowDefault, "window", 2.0, 4096.0, true, false},             // grid samples, also <= the preset's kWindow
+    {kRestGate, "rest_gate", 0.0, 1e9, false, false},                 // 0 or dcos_eps
+    {kPredictRidge, "predict_ridge", 1e-6, 1e6, false, true},         // trainer: 0.1..100
+    {kPredictTemp, "predict_temp", 1e-6, 1e6, false, true},           // trainer: 1e-3..1
+    {kMotionPause, "motion_pause", 0.0, 1e9, true, false},            // grid samples
+    {kPredictShape, "predict_shape", 0.0, 1e6, false, true},
+    {kRewardWeight, "reward_weight", 0.0, 1.0, false, true},          // trainer: 0 or 1
+    {kSwitchWindow, "switch_window", 0.0, 4095.0, true, false},       // grid samples, also < window
+};
+constexpr int kParamRangeCount = static_cast<int>(sizeof kParamRanges / sizeof kParamRanges[0]);
+constexpr bool param_ranges_in_order() {
+  for (int i = 0; i < kParamRangeCount; ++i)
+    if (kParamRanges[i].field != i || !(kParamRanges[i].lo <= kParamRanges[i].hi)) return false;
+  return true;
+}
+static_assert(param_ranges_in_order(), "kParamRanges: one entry per params field, in field order");
+
+/// Bound on the magnitude of every value of the scalar (S) sections, checked by load_model
+/// (kModelValueOutOfRange naming the section and the element). The trainer's largest values are
+/// GP weights: alpha = (K + sw2 I)^-1 y with |alpha| <= sqrt(n) max|y| / sw2, at most ~4e8 for
+/// hand speeds up to 1e4 data units/s (10 m/s in mm), n <= 1024 and sw2 >= 1e-3 (the trainer's
+/// smallest noise); coordinates (data units, robot metres) are far below. With |value| <= 1e9 a
+/// GP mean of n <= 1024 terms stays below 1e12 and its square below 1e24, finite in float.
+constexpr double kMaxValue = 1e9;
+/// Bound on the durations of the demo timing section (s): onset in [0, kMaxDuration], motion
+/// duration in (0, kMaxDuration], recording duration in [onset, kMaxDuration].
+constexpr double kMaxDuration = 1e6;
+/// Bound on the joint limits of the chain data (rad or m): -kMaxJointLimit <= lower < upper <=
+/// kMaxJointLimit (the bundled arms: within +-pi rad; a URDF's continuous joint: +-pi).
+constexpr double kMaxJointLimit = 1e3;
+
 enum class ArmKind : std::uint32_t { kCartesian = 0, kBaxter = 1, kManipulatorX = 2, kUrdf = 3 };
 
 enum class FrameType : std::uint32_t { kFixed = 0, kRevolute = 1, kPrismatic = 2 };
@@ -144,7 +230,7 @@ constexpr std::size_t gp_block(int n, int d) {
 }
 
 /// CRC-32 (IEEE 802.3, reflected, init and final xor 0xFFFFFFFF) of data, continuing from crc
-/// (pass 0 to start). Table-driven, 1 KiB of constant table.
+/// (pass 0 to start). Slicing-by-8, 8 KiB of constant tables (eight bytes per step).
 std::uint32_t crc32(const void* data, std::size_t size, std::uint32_t crc = 0) noexcept;
 
 /// Little-endian readers (the only supported host byte order; checked at load).

@@ -40,6 +40,7 @@ enum class Status : std::uint16_t {
   kModelBadChain,
   kModelNoPlanning,
   kModelUnaligned,
+  kModelValueOutOfRange,  ///< a stored value beyond its stated bound (model_format.hpp)
 
   // Arguments and planning.
   kInvalidArgument = 60,

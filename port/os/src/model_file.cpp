@@ -69,8 +69,17 @@ bool ModelFile::open(const std::string& path, std::string* error) {
 
 std::string describe_load_error(const std::string& path, Status s, const LoadDiagnostics& d) {
   std::string m = path + ": " + status_name(s) + ": " + status_message(s);
-  char buf[160];
-  if (s == Status::kModelCapacityMismatch && d.capacity_field >= 0) {
+  char buf[256];
+  if (d.what != nullptr) {
+    // A value check: name the value, what was found and the valid range.
+    if (d.section == static_cast<std::uint32_t>(format::SectionId::kParams))
+      std::snprintf(buf, sizeof buf, " (params[%d] %s = %.17g, valid range [%.17g, %.17g]%s)", d.index, d.what, d.value,
+                    d.lo, d.hi, d.integer ? ", whole numbers" : "");
+    else
+      std::snprintf(buf, sizeof buf, " (section %u %s, index %d: %.9g, valid range [%.9g, %.9g])", d.section, d.what,
+                    d.index, d.value, d.lo, d.hi);
+    m += buf;
+  } else if (s == Status::kModelCapacityMismatch && d.capacity_field >= 0) {
     std::snprintf(buf, sizeof buf, " (%s: file %llu, this build %llu)", capacity_name(d.capacity_field),
                   static_cast<unsigned long long>(d.found), static_cast<unsigned long long>(d.expected));
     m += buf;
