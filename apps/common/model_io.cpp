@@ -7,9 +7,10 @@
 namespace mf::apps {
 
 Capacities preset_capacities(const std::string& name) {
-  if (name == "sbc") return Capacities::of<SbcDouble>("sbc");
-  if (name == "mcu") return Capacities::of<McuFloat>("mcu");
-  throw ModelError("unknown preset '" + name + "' (expected sbc or mcu)");
+  Capacities c;
+  if (!with_preset<double>(name, [&](auto cfg) { c = Capacities::of<decltype(cfg)>(name); }))
+    throw ModelError("unknown preset '" + name + "' (expected sbc, mcu or fuzz)");
+  return c;
 }
 
 void write_file(const std::string& path, const std::vector<unsigned char>& bytes) {
@@ -26,7 +27,7 @@ std::vector<unsigned char> read_file(const std::string& path) {
 bool header_preset(const std::vector<unsigned char>& b, std::string* preset, int* scalar_bytes) {
   if (b.size() < format::kHeaderSize) return false;
   *scalar_bytes = static_cast<int>(format::read_u32(b.data() + format::kOffScalarBytes));
-  for (const char* name : {"sbc", "mcu"}) {
+  for (const char* name : kPresetNames) {
     const Capacities c = preset_capacities(name);
     bool same = true;
     for (int i = 0; i < kCapacityFieldCount; ++i)

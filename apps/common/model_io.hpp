@@ -47,8 +47,19 @@ struct Capacities {
   }
 };
 
-/// Presets known to the desktop tools by name: "sbc" (default) and "mcu".
+/// Presets known to the desktop tools by name: "sbc" (default), "mcu" and "fuzz" (the fuzzing
+/// preset of tests/fuzz, FuzzCapacity).
+constexpr const char* kPresetNames[] = {"sbc", "mcu", "fuzz"};
 Capacities preset_capacities(const std::string& name);
+
+/// Calls f(Config<Scalar, Cap>{}) with the capacities of the named preset; false for an unknown name.
+template <typename Scalar, class F>
+bool with_preset(const std::string& preset, F&& f) {
+  if (preset == "sbc") return f(Config<Scalar, SbcCapacity>{}), true;
+  if (preset == "mcu") return f(Config<Scalar, McuCapacity>{}), true;
+  if (preset == "fuzz") return f(Config<Scalar, FuzzCapacity>{}), true;
+  return false;
+}
 
 /// Writes bytes to a file (atomically: temp file + rename). Throws ModelError.
 void write_file(const std::string& path, const std::vector<unsigned char>& bytes);
@@ -56,16 +67,14 @@ void write_file(const std::string& path, const std::vector<unsigned char>& bytes
 /// path and the reason otherwise.
 std::vector<unsigned char> read_file(const std::string& path);
 
-/// Preset name ("sbc" / "mcu") and scalar bytes recorded in a model file header, or false if
+/// Preset name (kPresetNames) and scalar bytes recorded in a model file header, or false if
 /// the header is too short or the capacities match no preset of this build.
 bool header_preset(const std::vector<unsigned char>& bytes, std::string* preset, int* scalar_bytes);
 
 template <class F>
 bool with_model_config(const std::string& preset, int scalar_bytes, F&& f) {
-  if (preset == "sbc" && scalar_bytes == 8) return f(SbcDouble{}), true;
-  if (preset == "sbc" && scalar_bytes == 4) return f(SbcFloat{}), true;
-  if (preset == "mcu" && scalar_bytes == 4) return f(McuFloat{}), true;
-  if (preset == "mcu" && scalar_bytes == 8) return f(McuDouble{}), true;
+  if (scalar_bytes == 8) return with_preset<double>(preset, f);
+  if (scalar_bytes == 4) return with_preset<float>(preset, f);
   return false;
 }
 

@@ -412,11 +412,7 @@ Eigen::MatrixXd reward_pairs(TrainResult& res, const Capacities& caps) {
   const int n = static_cast<int>(demos.size());
   const int nk = static_cast<int>(m.clusters.size());
   std::vector<Eigen::MatrixXd> phis;
-  if (caps.name == "sbc")
-    phis = descriptors_for<Config<double, SbcCapacity>>(m, demos);
-  else if (caps.name == "mcu")
-    phis = descriptors_for<Config<double, McuCapacity>>(m, demos);
-  else
+  if (!with_preset<double>(caps.name, [&](auto cfg) { phis = descriptors_for<decltype(cfg)>(m, demos); }))
     throw ModelError("unknown preset '" + caps.name + "'");
   const int Fd = caps.clusters() + 3;
   std::vector<Eigen::VectorXd> feats;

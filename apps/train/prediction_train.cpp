@@ -248,8 +248,10 @@ std::vector<double> reward_loo(const TrainResult& res, const std::vector<double>
 
 std::vector<PredictionScore> prediction_loo(const TrainResult& res, const Capacities& caps,
                                             const std::vector<PredictionParams>& candidates) {
-  if (caps.name == "mcu") return loo<Config<double, McuCapacity>>(res, candidates);
-  return loo<Config<double, SbcCapacity>>(res, candidates);
+  std::vector<PredictionScore> scores;
+  if (!with_preset<double>(caps.name, [&](auto cfg) { scores = loo<decltype(cfg)>(res, candidates); }))
+    throw ModelError("unknown preset '" + caps.name + "'");
+  return scores;
 }
 
 void train_prediction(TrainResult& res, const TrainOptions& opt, const Capacities& caps) {
@@ -313,8 +315,10 @@ void train_prediction(TrainResult& res, const TrainOptions& opt, const Capacitie
   {
     const int W = static_cast<int>(m.vel_fir.rows());
     auto acc = [&](int recent) {
-      return caps.name == "mcu" ? recognition_loo<Config<double, McuCapacity>>(res, recent)
-                                : recognition_loo<Config<double, SbcCapacity>>(res, recent);
+      double a = 0;
+      if (!with_preset<double>(caps.name, [&](auto cfg) { a = recognition_loo<decltype(cfg)>(res, recent); }))
+        throw ModelError("unknown preset '" + caps.name + "'");
+      return a;
     };
     const double off = acc(0);
     m.switch_window = 0;
@@ -374,8 +378,9 @@ void train_prediction(TrainResult& res, const TrainOptions& opt, const Capacitie
   if (!res.reward_demo_sum.empty()) {
     // With the ESS temperature a scaled reward gives the same weights: 0 (the prior mean) or 1.
     const std::vector<double> weights = {0.0, 1.0};
-    const std::vector<double> err = caps.name == "mcu" ? reward_loo<Config<double, McuCapacity>>(res, weights)
-                                                        : reward_loo<Config<double, SbcCapacity>>(res, weights);
+    std::vector<double> err;
+    if (!with_preset<double>(caps.name, [&](auto cfg) { err = reward_loo<decltype(cfg)>(res, weights); }))
+      throw ModelError("unknown preset '" + caps.name + "'");
     // The reward is used only if it improves the plan by more than 1 % (else the prior mean: the
     // simpler plan, and no sampling without obstacles).
     m.reward_weight = err[1] < 0.99 * err[0] ? weights[1] : weights[0];

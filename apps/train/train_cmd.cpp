@@ -77,7 +77,7 @@ void print_model(const std::vector<unsigned char>& bytes, const std::string& pat
 
 void run_train(const TrainArgs& a) {
   const Capacities caps = preset_capacities(a.preset);
-  const std::string scalar = a.scalar.empty() ? (a.preset == "mcu" ? "float" : "double") : a.scalar;
+  const std::string scalar = a.scalar.empty() ? (a.preset == "sbc" ? "double" : "float") : a.scalar;
   if (scalar != "float" && scalar != "double") throw DataError("--scalar must be float or double");
   const int sb = scalar == "float" ? 4 : 8;
   TrainOptions opt;
@@ -155,10 +155,10 @@ void register_train_command(CLI::App& app) {
       ->capture_default_str();
   c->add_option("--urdf", a->urdf, "URDF of another serial arm (chain from the root to its longest leaf)");
   c->add_option("--seed", a->seed, "Seed of the clustering")->capture_default_str();
-  c->add_option("--preset", a->preset, "Compile-time preset the controller runs: sbc | mcu")
-      ->check(CLI::IsMember({"sbc", "mcu"}))
+  c->add_option("--preset", a->preset, "Compile-time preset the controller runs: sbc | mcu | fuzz (tests/fuzz)")
+      ->check(CLI::IsMember({"sbc", "mcu", "fuzz"}))
       ->capture_default_str();
-  c->add_option("--scalar", a->scalar, "Scalar type: float | double (default: double for sbc, float for mcu)");
+  c->add_option("--scalar", a->scalar, "Scalar type: float | double (default: double for sbc, float for mcu and fuzz)");
   c->add_option("--rate", a->rate, "Model rate in Hz (demos are resampled to it)")->capture_default_str();
   c->add_option("--lengthscale", a->lengthscale, "Flow GP lengthscale (default: maximum marginal likelihood)");
   c->add_option("--ess-fraction", a->ess, "Target effective sample size of the plan softmax, as a fraction of S")

@@ -10,6 +10,8 @@
 // Presets:
 //   SbcCapacity  - a Linux single-board computer next to the arm (default).
 //   McuCapacity  - a Cortex-M7 class microcontroller (float, a few hundred KB of RAM).
+//   FuzzCapacity - the smallest useful model (a few KiB), for fuzzing the loader, recognizer and
+//                  planner quickly (tests/fuzz); not meant for a controller.
 // A user preset is any struct with the same static members; Config<> checks it at compile time.
 #pragma once
 
@@ -51,6 +53,24 @@ struct McuCapacity {
   static constexpr int kFrames = 12;
   static constexpr int kInducing = 48;
   static constexpr int kObstacles = 2;
+};
+
+/// Capacities of the fuzzing preset: a model of 2 clusters and 4 demos on the 7-joint Baxter arm
+/// is about 7 KiB (float), so a fuzzer executes it thousands of times a second.
+struct FuzzCapacity {
+  static constexpr int kDim = 3;
+  static constexpr int kWindow = 16;
+  static constexpr int kClusters = 2;
+  static constexpr int kClusterPoints = 8;
+  static constexpr int kDemos = 4;
+  static constexpr int kDemoPoints = 8;
+  static constexpr int kVelWindow = 3;
+  static constexpr int kSteps = 5;
+  static constexpr int kSamples = 8;
+  static constexpr int kJoints = 7;
+  static constexpr int kFrames = 10;  ///< Baxter's chain (the MCU preset's 12 would repeat its Chain type)
+  static constexpr int kInducing = 8;
+  static constexpr int kObstacles = 1;
 };
 
 /// Number of capacity fields a model file records (order of Config::capacities()).
@@ -105,6 +125,8 @@ using SbcDouble = Config<double, SbcCapacity>;  ///< default preset
 using SbcFloat = Config<float, SbcCapacity>;
 using McuFloat = Config<float, McuCapacity>;
 using McuDouble = Config<double, McuCapacity>;
+using FuzzFloat = Config<float, FuzzCapacity>;
+using FuzzDouble = Config<double, FuzzCapacity>;
 
 /// Names of the capacity fields, for messages (index as in Config::capacity).
 inline const char* capacity_name(int i) {
