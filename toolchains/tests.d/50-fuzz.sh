@@ -1,16 +1,20 @@
 #!/usr/bin/env bash
 # CI stage: libFuzzer targets (tests/fuzz, docs/fixtures.md "Fuzzing") for a bounded time.
 #
-#   toolchains/tests.d/50-fuzz.sh [NATIVE_BUILD_DIR]     (the argument is not used)
+#   toolchains/tests.d/50-fuzz.sh [NATIVE_BUILD_DIR]
 #
 # Configures a clang build in build-fuzz/ (ASan + UBSan + libFuzzer coverage on the core and the
-# CSV reader), builds fuzz_model_load and fuzz_csv, makes seed corpora from fixtures/ (nothing is
-# committed: build-fuzz/seeds/), runs
-#   fuzz_model_load  MCU-sized seeds (<= 64 KiB)          2/3 of MF_FUZZ_SECONDS
-#   fuzz_model_load  the sbc fixture models (1.6-3.3 MB)  1/3 of MF_FUZZ_SECONDS
-#   fuzz_csv         CSV seeds                            MF_FUZZ_SECONDS
-# prints the executions of each run and exits non-zero on any finding (crash, sanitizer report,
-# leak, timeout, non-finite output), leaving the input in build-fuzz/artifacts/.
+# CSV reader), builds fuzz_model_load, fuzz_model_patch and fuzz_csv, makes seed corpora
+# (nothing is committed: build-fuzz/seeds/): models of the fuzzing preset (FuzzCapacity, ~6 KiB)
+# trained by `motionflow train --preset fuzz` (NATIVE_BUILD_DIR/apps/motionflow/motionflow, else
+# built natively in build-fuzz/tools/), the MCU fixture and pieces of these, CSV pieces of
+# fixtures/demos; then runs, with the dictionaries tests/fuzz/model.dict and csv.dict,
+#   model-small  fuzz_model_load   fuzzing-preset and MCU seeds (<= 64 KiB)     2/3 of MF_FUZZ_SECONDS
+#   model-sbc    fuzz_model_patch  edits of the sbc fixture models (2-4 MB)     1/3 of MF_FUZZ_SECONDS
+#   csv          fuzz_csv          CSV seeds                                    MF_FUZZ_SECONDS
+# prints the executions and executions per second of each run and exits non-zero on any finding
+# (crash, sanitizer report, leak, timeout, non-finite output), leaving the input in
+# build-fuzz/artifacts/. Stage time: the build, ~5 s of seeds, then 2 x MF_FUZZ_SECONDS of runs.
 # Environment: MF_FUZZ_SECONDS (default 60), MF_JOBS (default 2), MF_FUZZ_BUILD_DIR.
 set -uo pipefail
 
@@ -36,19 +40,33 @@ if ! CC=clang CXX=clang++ cmake -S "$ROOT" -B "$BUILD" -G Ninja -DCMAKE_BUILD_TY
   echo "50-fuzz: configure failed" >&2
   exit 1
 fi
-echo "== build fuzz_model_load fuzz_csv"
-if ! cmake --build "$BUILD" -j "$JOBS" --target fuzz_model_load fuzz_csv; then
+echo "== build fuzz_model_load fuzz_model_patch fuzz_csv"
+if ! cmake --build "$BUILD" -j "$JOBS" --target fuzz_model_load fuzz_model_patch fuzz_csv; then
   echo "50-fuzz: build failed" >&2
   exit 1
 fi
+# The trainer makes the fuzzing-preset seeds: the native build's tool, else one built here.
+MF=""
+[ -n "${1:-}" ] && [ -x "$1/apps/motionflow/motionflow" ] && MF="$1/apps/motionflow/motionflow"
+if [ -z "$MF" ]; then
+  echo "== build the motionflow tool (native, for the seeds) in $BUILD/tools"
+  if ! cmake -S "$ROOT" -B "$BUILD/tools" -G Ninja -DCMAKE_BUILD_TYPE=Release -DMF_BUILD_TESTS=OFF -DMF_BUILD_DDS=OFF \
+    >"$BUILD/tools-configure.log" 2>&1 || ! cmake --build "$BUILD/tools" -j "$JOBS" --target motionflow; then
+    cat "$BUILD/tools-configure.log"
+    echo "50-fuzz: cannot build the motionflow tool for the seeds" >&2
+    exit 1
+  fi
+  MF="$BUILD/tools/apps/motionflow/motionflow"
+fi
 T_BUILD=$((SECONDS - T0))
 FZ="$BUILD/tests/fuzz"
+DICTS="$ROOT/tests/fuzz"
 
 # ---- seed corpora, made fresh each run --------------------------------------------------------
 SEEDS="$BUILD/seeds"
 ART="$BUILD/artifacts"
 rm -rf "$SEEDS" "$BUILD/work" "$ART"
-mkdir -p "$SEEDS/model-small" "$SEEDS/model-sbc" "$SEEDS/csv" "$ART"
+mkdir -p "$SEEDS/model-small" "$SEEDS/model-sbc" "$SEEDS/csv" "$SEEDS/trained" "$ART"
 flip() {  # flip FILE OFFSET BYTE_VALUE -> writes one byte (the CRC is fixed up by the fuzzer)
   printf "$(printf '\\%03o' "$3")" | dd of="$1" bs=1 seek="$2" conv=notrunc status=none
 }
@@ -67,15 +85,47 @@ small_from() {  # small_from MODEL PREFIX: truncations and single-field mutation
   fi
 }
 MODELS="$ROOT/fixtures/models"
-[ -f "$MODELS/mcu-float.mfm" ] && small_from "$MODELS/mcu-float.mfm" mcu
-for m in baxter-sbc-float baxter-sbc-double; do
-  if [ -f "$MODELS/$m.mfm" ]; then
-    small_from "$MODELS/$m.mfm" "$m"
-    cp "$MODELS/$m.mfm" "$SEEDS/model-sbc/$m"
-  fi
-done
-[ -n "$(ls -A "$SEEDS/model-small")" ] || printf 'MFLOWMDL' >"$SEEDS/model-small/magic"
 DEMOS="$ROOT/fixtures/demos"
+# Fuzzing-preset models (FuzzCapacity holds 4 demos, 2 clusters): the first 2 demos of two modes
+# of train.csv, trained for each bundled arm, float and double, with and without planning.
+echo "== fuzzing-preset seeds (motionflow train --preset fuzz)"
+SUB="$SEEDS/trained/train-fuzz-subset.csv"
+awk -F, 'NR == 1 { print; next }
+         $1 != prev { prev = $1; keep = ($2 ~ /^(center_handover|right_swipe)$/ && ++seen[$2] <= 2) }
+         keep { print }' "$DEMOS/train.csv" >"$SUB"
+train_seed() {  # train_seed NAME ARGS...: a fuzzing-preset model into the small corpus
+  local name="$1"
+  shift
+  if ! "$MF" train "$SUB" -o "$SEEDS/trained/$name.mfm" --clusters 2 --preset fuzz -q "$@" >"$SEEDS/trained/$name.log" 2>&1; then
+    cat "$SEEDS/trained/$name.log"
+    echo "50-fuzz: motionflow train --preset fuzz $* failed" >&2
+    exit 1
+  fi
+  small_from "$SEEDS/trained/$name.mfm" "$name"
+}
+train_seed fuzz-baxter-float --arm baxter --scalar float
+train_seed fuzz-baxter-double --arm baxter --scalar double
+train_seed fuzz-cartesian-float --arm cartesian --scalar float
+train_seed fuzz-mx-float --arm manipulator-x --scalar float
+train_seed fuzz-recognition-float --no-planning --no-rest-gate --scalar float
+ls -l "$SEEDS"/trained/*.mfm | awk '{ print "   " $5 " bytes  " $NF }'
+[ -f "$MODELS/mcu-float.mfm" ] && small_from "$MODELS/mcu-float.mfm" mcu
+# The sbc fixture models are fuzz_model_patch's bases (MF_FUZZ_BASE_MODELS); its seeds are edits:
+# none (the base as is), and one each in the header, the section table, the counts, the params
+# (rate: 1e300) and a cluster GP weight (alpha[0] of cluster 0: 1e38 as float).
+SBC_BASES=""
+for m in baxter-sbc-float baxter-sbc-double; do
+  [ -f "$MODELS/$m.mfm" ] && SBC_BASES="$SBC_BASES${SBC_BASES:+:}$MODELS/$m.mfm"
+  [ -f "$MODELS/$m.mfm" ] && small_from "$MODELS/$m.mfm" "$m"
+done
+printf '\x00' >"$SEEDS/model-sbc/float-as-is"
+printf '\x01' >"$SEEDS/model-sbc/double-as-is"
+printf '\x00\x00\x14\x00\x00\x00\x03\x15\x00\x00\x00' >"$SEEDS/model-sbc/float-section-count"
+printf '\x01\x00\xa0\x00\x00\x00\x07\x00\x00\x00\x00\x00\x00\x00\x00' >"$SEEDS/model-sbc/double-table-offset"
+printf '\x00\x01\x00\x00\x00\x00\x03\x11\x00\x00\x00' >"$SEEDS/model-sbc/float-clusters"
+printf '\x01\x02\x00\x00\x00\x00\x07\x9c\x75\x00\x88\x3c\xe4\x37\x7e' >"$SEEDS/model-sbc/double-rate-1e300"
+printf '\x00\x05\x00\x06\x00\x00\x03\x99\x76\x96\x7e' >"$SEEDS/model-sbc/float-gp-1e38"
+[ -n "$(ls -A "$SEEDS/model-small")" ] || printf 'MFLOWMDL' >"$SEEDS/model-small/magic"
 if [ -f "$DEMOS/test.csv" ]; then
   head -n 40 "$DEMOS/test.csv" >"$SEEDS/csv/head40.csv"
   awk -F, 'NR == 1 || $1 ~ /_11$/' "$DEMOS/test.csv" >"$SEEDS/csv/one-per-mode.csv"
@@ -89,8 +139,8 @@ printf 't,hz,hy,hx,demo,extra\n0,1,2,3,d,\n1,1,2,3,d,z\n' >"$SEEDS/csv/reordered
 # Do the seed models validate with this build's loader? (Stale fixtures after a format change
 # still fuzz the checks, but no longer reach the recognizer and planner: regenerate them.)
 echo "== seed models"
-VALID=$(MF_FUZZ_VERBOSE=1 "$FZ/fuzz_model_load" "$SEEDS"/model-small/*-full "$SEEDS"/model-sbc/* 2>&1 |
-  awk '/^fuzz_model_load: seed/ { print "   " $0; if ($NF == "kOk") n++ } END { print "   " n + 0 " (seed, preset) pairs load" }')
+VALID=$(MF_FUZZ_VERBOSE=1 "$FZ/fuzz_model_load" "$SEEDS"/model-small/*-full "$MODELS"/baxter-sbc-*.mfm 2>&1 |
+  awk '/^fuzz_model: seed/ { print "   " $0; if ($NF == "kOk") n++ } END { print "   " n + 0 " (seed, preset) pairs load" }')
 echo "$VALID"
 case "$VALID" in *" 0 (seed, preset) pairs load"*)
   echo "50-fuzz: no seed model validates (stale fixtures? run toolchains/regenerate-fixtures.sh):" \
@@ -115,27 +165,32 @@ run_fuzzer() {  # run_fuzzer LABEL BINARY SECONDS SEED_DIR [libFuzzer options...
   execs=$(awk '/stat::number_of_executed_units:/ { print $2 }' "$log" | tail -n 1)
   [ -n "$execs" ] || execs=$(sed -n 's/^Done \([0-9]*\) runs.*/\1/p' "$log" | tail -n 1)
   [ -n "$execs" ] || execs=0
+  local rate
+  rate=$(awk '/stat::average_exec_per_sec:/ { print $2 }' "$log" | tail -n 1)
+  [ -n "$rate" ] || rate=$((execs / (secs > 0 ? secs : 1)))
   TOTAL_EXECS=$((TOTAL_EXECS + execs))
   if [ "$rc" -ne 0 ] || ls "$ART/$label-"* >/dev/null 2>&1; then
     FAILED=1
-    SUMMARY+=("$(printf '%-22s FINDING  %10s execs  exit %d  (see %s)' "$label" "$execs" "$rc" "${log#"$ROOT"/}")")
+    SUMMARY+=("$(printf '%-12s FINDING  %10s execs %7s exec/s  exit %d  (see %s)' "$label" "$execs" "$rate" "$rc" "${log#"$ROOT"/}")")
     echo "---- $label: the finding (full log: $log)"
     grep -E '^fuzz_(model_load|csv):|ERROR:|SUMMARY:|runtime error|Test unit written' "$log" | head -n 20
     grep -E '^    #[0-9]+ .*\.(cpp|hpp):[0-9]+' "$log" | head -n 12
   else
     local cov
     cov=$(grep -o 'cov: [0-9]*' "$log" | tail -n 1)
-    SUMMARY+=("$(printf '%-22s ok       %10s execs  %s, corpus %s inputs' "$label" "$execs" "$cov" "$(ls "$work" | wc -l)")")
+    SUMMARY+=("$(printf '%-12s ok       %10s execs %7s exec/s  %s, corpus %s inputs' "$label" "$execs" "$rate" "$cov" "$(ls "$work" | wc -l)")")
   fi
 }
 
 SECS_SBC=$((SECS / 3))
 SECS_SMALL=$((SECS - SECS_SBC))
-run_fuzzer model-small "$FZ/fuzz_model_load" "$SECS_SMALL" "$SEEDS/model-small" -max_len=65536
-if [ -n "$(ls -A "$SEEDS/model-sbc")" ] && [ "$SECS_SBC" -gt 0 ]; then
-  run_fuzzer model-sbc "$FZ/fuzz_model_load" "$SECS_SBC" "$SEEDS/model-sbc" -max_len=4194304 -len_control=0
+run_fuzzer model-small "$FZ/fuzz_model_load" "$SECS_SMALL" "$SEEDS/model-small" -max_len=65536 -dict="$DICTS/model.dict"
+if [ -n "$SBC_BASES" ] && [ "$SECS_SBC" -gt 0 ]; then
+  export MF_FUZZ_BASE_MODELS="$SBC_BASES"
+  run_fuzzer model-sbc "$FZ/fuzz_model_patch" "$SECS_SBC" "$SEEDS/model-sbc" -max_len=256 \
+    -dict="$DICTS/model.dict"
 fi
-run_fuzzer csv "$FZ/fuzz_csv" "$SECS" "$SEEDS/csv" -max_len=16384
+run_fuzzer csv "$FZ/fuzz_csv" "$SECS" "$SEEDS/csv" -max_len=16384 -dict="$DICTS/csv.dict"
 
 echo
 echo "==================== fuzz summary ===================="
