@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include <Eigen/Dense>
+#include <map>
 #include <memory>
 #include <random>
 
@@ -146,4 +147,45 @@ TEST_CASE("an unreachable target gives kUnreachable and a plan that holds the cu
   for (int t = 0; t < mf::SbcDouble::kSteps; ++t)
     for (int j = 0; j < 7; ++j) CHECK(plan->q[t][j] == rest[j]);
   CHECK(plan->ik_error > 1.0);
+}
+
+TEST_CASE("the trainer refuses a model rate outside the format's valid range before resampling", "[train][params]") {
+  const auto set = mf::apps::read_demos_csv(kDir + "demos/train.csv");
+  mf::apps::TrainOptions opt;
+  opt.robot = mf::apps::bundled_robot("baxter");
+  for (double rate : {1e-300, 0.5, 10000.5, 1e300, -10.0}) {
+    opt.rate = rate;
+    INFO("rate " << rate);
+    try {
+      mf::apps::train_model(set, opt, mf::apps::preset_capacities("sbc"));
+      FAIL("trained at an out-of-range rate");
+    } catch (const mf::apps::DataError& e) {
+      const std::string msg = e.what();
+      CHECK(msg.find("--rate") != std::string::npos);
+      CHECK(msg.find("[1, 10000] Hz") != std::string::npos);
+    }
+  }
+}
+
+TEST_CASE("the fuzzing preset: the trainer makes a model of a few KiB that loads for FuzzFloat", "[train][fuzz]") {
+  // The first 2 demos of two modes (the preset holds 4 demos, 2 clusters), as the fuzz stage does.
+  const auto all = mf::apps::read_demos_csv(kDir + "demos/train.csv");
+  mf::apps::DemoSet set = all;
+  set.demos.clear();
+  std::map<std::string, int> seen;
+  for (const auto& d : all.demos)
+    if ((d.label == "center_handover" || d.label == "right_swipe") && ++seen[d.label] <= 2) set.demos.push_back(d);
+  REQUIRE(set.demos.size() == 4);
+  mf::apps::TrainOptions opt;
+  opt.clusters = 2;
+  opt.robot = mf::apps::bundled_robot("baxter");
+  const auto caps = mf::apps::preset_capacities("fuzz");
+  const auto r = mf::apps::train_model(set, opt, caps);
+  const auto bytes = mf::apps::serialize_model(r.model, caps, 4);
+  CHECK(bytes.size() < 8192);
+  mf::test::AlignedBytes a(bytes);
+  auto m = std::make_unique<mf::Model<mf::FuzzFloat>>();
+  REQUIRE(mf::load_model<mf::FuzzFloat>(a.data(), a.size, m.get()) == mf::Status::kOk);
+  CHECK(m->has_planning);
+  CHECK(m->num_clusters == 2);
 }
