@@ -73,7 +73,7 @@ std::string describe_load_error(const std::string& path, Status s, const LoadDia
   if (d.what != nullptr) {
     // A value check: name the value, what was found and the valid range.
     if (d.section == static_cast<std::uint32_t>(format::SectionId::kParams))
-      std::snprintf(buf, sizeof buf, " (params[%d] %s = %.17g, valid range [%.17g, %.17g]%s)", d.index, d.what, d.value,
+      std::snprintf(buf, sizeof buf, " (params[%d] %s = %.17g, valid range [%.9g, %.9g]%s)", d.index, d.what, d.value,
                     d.lo, d.hi, d.integer ? ", whole numbers" : "");
     else
       std::snprintf(buf, sizeof buf, " (section %u %s, index %d: %.9g, valid range [%.9g, %.9g])", d.section, d.what,
