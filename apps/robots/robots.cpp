@@ -80,6 +80,12 @@ RobotDescription robot_from_urdf(const std::string& xml, const std::string& sour
         throw ModelError(source + ": joint '" + j->name + "' is of a type a serial chain cannot hold (floating/planar)");
     }
     if (f.type != format::FrameType::kFixed) {
+      // The plans name their joints (JointTrajectory.joint_names): a cut name would address no
+      // joint, or another one, of the robot's controller.
+      if (j->name.size() > static_cast<std::size_t>(format::kLabelBytes - 1))
+        throw ModelError(source + ": joint '" + j->name + "' has a name of " + std::to_string(j->name.size()) +
+                         " bytes; a model stores joint names of at most " + std::to_string(format::kLabelBytes - 1) +
+                         " bytes");
       if (f.axis.norm() < 1e-9) throw ModelError(source + ": joint '" + j->name + "' has a zero axis");
       f.axis.normalize();
       if (j->type == urdf::Joint::CONTINUOUS || !j->limits) {

@@ -353,7 +353,9 @@ std::vector<unsigned char> serialize_model(const TrainedModel& m, const Capaciti
       if (f.type != FrameType::kFixed) names.push_back(f.joint_name.empty() ? f.name : f.joint_name);
     for (int j = 0; j < caps.joints(); ++j) {
       std::string s = j < static_cast<int>(names.size()) ? names[static_cast<std::size_t>(j)] : "";
-      if (s.size() > static_cast<std::size_t>(kLabelBytes - 1)) s.resize(kLabelBytes - 1);
+      check_cap(s.size() <= static_cast<std::size_t>(kLabelBytes - 1),
+                "joint name '" + s + "' has " + std::to_string(s.size()) + " bytes, a model stores at most " +
+                    std::to_string(kLabelBytes - 1));
       for (int i = 0; i < kLabelBytes; ++i)
         wr.byte(i < static_cast<int>(s.size()) ? static_cast<unsigned char>(s[static_cast<std::size_t>(i)]) : 0);
     }

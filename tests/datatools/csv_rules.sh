@@ -3,7 +3,8 @@
 # (RFC 4180) by recognize and read back; a data row with more fields than the header is an error
 # naming the file, line and both counts; a label longer than a model stores (31 bytes,
 # format::kLabelBytes - 1) is refused at training with the label, its length and the limit; a
-# directory is reported as one; a file that cannot be opened is reported with the errno text.
+# directory is reported as one; a file that cannot be opened is reported with the errno text; a
+# URDF joint name longer than a model stores is refused too (the plans name their joints).
 # Usage: csv_rules.sh MOTIONFLOW DEMOS_DIR WORK_DIR
 set -u
 source "$(dirname "$0")/lib.sh" "$@"
@@ -74,4 +75,13 @@ else
   cp "$FX/test.csv" "$W/noread.csv" && chmod 000 "$W/noread.csv"
   expect_refused "describe an unreadable file" "$W/noread.csv: cannot open: Permission denied" "$MF" describe "$W/noread.csv"
 fi
+# --- a joint name longer than a model stores (the plans name their joints): refused, not cut.
+longj=joint_of_a_manipulator_with_a_long_name_44  # 42 bytes
+sed "s/<joint name=\"joint4\"/<joint name=\"$longj\"/; s/joint=\"joint4\"/joint=\"$longj\"/g" \
+  "$(dirname "$FX")/robots/manipulator_x_7dof.urdf" >"$W/long_joint.urdf"
+grep -q "$longj" "$W/long_joint.urdf" || { echo "FAIL: could not plant the long joint name"; fail=1; }
+expect_refused "train --urdf, a 42-byte joint name" "joint '$longj' has a name of 42 bytes; a model stores joint names of at most 31 bytes" \
+  "$MF" train "$FX/train.csv" -o "$W/long_joint.mfm" --urdf "$W/long_joint.urdf" -q
+[ ! -e "$W/long_joint.mfm" ] || { echo "FAIL: a model with a cut joint name was written"; fail=1; }
+
 exit $fail
