@@ -46,6 +46,13 @@ if(MF_SANITIZE)
   add_link_options(-fsanitize=address,undefined,float-cast-overflow)
 endif()
 
+# 64-bit file offsets and inode numbers on 32-bit Linux (armhf): without it stat/readdir fail with
+# EOVERFLOW on a file system with large inode numbers (seen under qemu-arm on a 64-bit host), and
+# the output-file checks would refuse to write. No effect on 64-bit targets.
+if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
+  add_compile_definitions(_FILE_OFFSET_BITS=64)
+endif()
+
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 include(GNUInstallDirs)
 
