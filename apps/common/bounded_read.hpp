@@ -1,6 +1,7 @@
 // Reading a whole input file with its work bounded by the file's own size: only regular files
 // (a device or a FIFO has no size: /dev/zero would be read for ever), at most max_bytes, read in
-// one pass of st_size bytes. Desktop code: allocates the result.
+// one pass of st_size bytes (port::read_regular_file; this words its errors for the tools).
+// Desktop code: allocates the result.
 #pragma once
 
 #include <cstddef>

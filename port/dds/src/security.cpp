@@ -1,6 +1,7 @@
 #include "motionflow/dds/security.hpp"
 
 #include "motionflow/dds/entities.hpp"
+#include "motionflow/port/read_file.hpp"
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -37,46 +38,26 @@ constexpr FileRole kRoles[] = {
     {"permissions", "permissions.p7s", &SecurityFiles::permissions, Kind::kSmime},
 };
 
-struct Fd {
-  int fd;
-  ~Fd() {
-    if (fd >= 0) ::close(fd);
-  }
-};
-
 // Reads the whole file (bounded) and checks its kind; the message names role and path.
 Result check_file(const FileRole& role, const std::string& path) {
   if (path.empty()) return Result::error(Errc::kBadParameter, "security %s: no file given", role.what);
-  // O_NONBLOCK: a FIFO planted under the name is refused below instead of blocking the open.
-  Fd f{::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK)};
-  if (f.fd < 0)
-    return Result::error(Errc::kBadParameter, "security %s %s: %s", role.what, path.c_str(), std::strerror(errno));
-  struct stat st{};
-  if (::fstat(f.fd, &st) != 0)
-    return Result::error(Errc::kBadParameter, "security %s %s: %s", role.what, path.c_str(), std::strerror(errno));
-  if (!S_ISREG(st.st_mode))
+  std::string text;
+  using F = mf::port::ReadFailure;
+  const F rf = mf::port::read_regular_file(path, kMaxSecurityFileBytes, &text);
+  if (rf.kind == F::kOpen || rf.kind == F::kStat || rf.kind == F::kRead)
+    return Result::error(Errc::kBadParameter, "security %s %s: %s", role.what, path.c_str(), std::strerror(rf.err));
+  if (rf.kind == F::kNotRegular)
     return Result::error(Errc::kBadParameter, "security %s %s: not a regular file", role.what, path.c_str());
-  if (st.st_size == 0) return Result::error(Errc::kBadParameter, "security %s %s: file is empty", role.what, path.c_str());
-  if (static_cast<unsigned long long>(st.st_size) > kMaxSecurityFileBytes)
-    return Result::error(Errc::kCapacityExceeded, "security %s %s: %lld bytes, more than the %zu accepted", role.what,
-                         path.c_str(), static_cast<long long>(st.st_size), kMaxSecurityFileBytes);
-  const std::size_t size = static_cast<std::size_t>(st.st_size);
-  std::unique_ptr<char[]> buf(new char[size + 1]);
-  std::size_t got = 0;
-  while (got < size) {
-    const ssize_t n = ::read(f.fd, buf.get() + got, size - got);
-    if (n < 0 && errno == EINTR) continue;
-    if (n < 0)
-      return Result::error(Errc::kBadParameter, "security %s %s: %s", role.what, path.c_str(), std::strerror(errno));
-    if (n == 0) break;
-    got += static_cast<std::size_t>(n);
-  }
-  buf[got] = '\0';
-  if (std::strlen(buf.get()) != got)
+  if (rf.kind == F::kTooLarge)
+    return Result::error(Errc::kCapacityExceeded, "security %s %s: %llu bytes, more than the %zu accepted", role.what,
+                         path.c_str(), rf.size, kMaxSecurityFileBytes);
+  if (text.empty()) return Result::error(Errc::kBadParameter, "security %s %s: file is empty", role.what, path.c_str());
+  const std::size_t got = text.size();
+  if (std::strlen(text.c_str()) != got)
     return Result::error(Errc::kBadParameter, "security %s %s: binary file (DER?), PEM or S/MIME text expected", role.what,
                          path.c_str());
-  const bool looks_right = role.kind == Kind::kPem ? std::strstr(buf.get(), "-----BEGIN ") != nullptr
-                                                   : std::strstr(buf.get(), "multipart/signed") != nullptr;
+  const bool looks_right = role.kind == Kind::kPem ? std::strstr(text.c_str(), "-----BEGIN ") != nullptr
+                                                   : std::strstr(text.c_str(), "multipart/signed") != nullptr;
   if (!looks_right)
     return Result::error(Errc::kBadParameter, "security %s %s: not %s", role.what, path.c_str(),
                          role.kind == Kind::kPem ? "a PEM file (no '-----BEGIN ')"
@@ -159,23 +140,13 @@ namespace {
 // Reads a configuration file named in CYCLONEDDS_URI (bounded, like the security files).
 Result read_config_file(const std::string& uri, std::string* text) {
   const std::string path = uri.rfind("file://", 0) == 0 ? uri.substr(7) : uri;
-  Fd f{::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK)};
-  struct stat st{};
-  if (f.fd < 0 || ::fstat(f.fd, &st) != 0)
-    return Result::error(Errc::kBadParameter, "CYCLONEDDS_URI file %s: %s", path.c_str(), std::strerror(errno));
-  if (!S_ISREG(st.st_mode) || static_cast<unsigned long long>(st.st_size) > kMaxSecurityFileBytes)
+  using F = mf::port::ReadFailure;
+  const F rf = mf::port::read_regular_file(path, kMaxSecurityFileBytes, text);
+  if (rf.kind == F::kOpen || rf.kind == F::kStat || rf.kind == F::kRead)
+    return Result::error(Errc::kBadParameter, "CYCLONEDDS_URI file %s: %s", path.c_str(), std::strerror(rf.err));
+  if (rf.kind != F::kNone)
     return Result::error(Errc::kBadParameter, "CYCLONEDDS_URI file %s: not a regular file of at most %zu bytes",
                          path.c_str(), kMaxSecurityFileBytes);
-  text->resize(static_cast<std::size_t>(st.st_size));
-  std::size_t got = 0;
-  while (got < text->size()) {
-    const ssize_t n = ::read(f.fd, &(*text)[got], text->size() - got);
-    if (n < 0 && errno == EINTR) continue;
-    if (n < 0) return Result::error(Errc::kBadParameter, "CYCLONEDDS_URI file %s: %s", path.c_str(), std::strerror(errno));
-    if (n == 0) break;
-    got += static_cast<std::size_t>(n);
-  }
-  text->resize(got);
   return Result();
 }
 
