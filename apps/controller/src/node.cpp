@@ -18,7 +18,7 @@ double us_between(std::int64_t a, std::int64_t b) noexcept { return static_cast<
 
 template <class Cfg>
 Node<Cfg>::Node(const Options& opt, Transport& transport, port::Clock& clock)
-    : opt_(opt), tr_(transport), clock_(clock), queue_(opt.queue_capacity) {
+    : opt_(opt), tr_(transport), clock_(clock), queue_(opt.queue_capacity), source_timeout_ns_(ns_from_s(opt.source_timeout_s)) {
   opt_.queue_capacity = queue_.capacity();
 }
 
@@ -121,7 +121,7 @@ void Node<Cfg>::step_with(std::int64_t timeout_ns) noexcept {
 
 template <class Cfg>
 bool Node<Cfg>::from_locked_source(const HandSample& s, std::int64_t now) noexcept {
-  if (have_source_ && s.source != source_ && now - source_last_ns_ <= ns_from_s(opt_.source_timeout_s)) return false;
+  if (have_source_ && s.source != source_ && now - source_last_ns_ <= source_timeout_ns_) return false;
   if (have_source_ && s.source != source_) {
     ++c_.source_switches;
     source_switched_ = true;  // another writer's motion: its stamps owe nothing to the last one's

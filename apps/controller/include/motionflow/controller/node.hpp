@@ -153,6 +153,7 @@ class Node {
   Transport& tr_;
   port::Clock& clock_;
   SampleQueue queue_;
+  std::int64_t source_timeout_ns_;  // Options::source_timeout_s, once
   const Model<Cfg>* model_ = nullptr;
   Recognizer<Cfg> rec_;
   Planner<Cfg> planner_;
