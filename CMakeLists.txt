@@ -24,6 +24,7 @@ option(MF_BUILD_DDS "Build the Cyclone DDS transport (motionflow::dds) and the n
 option(MF_BUILD_FUZZ "Build libFuzzer targets (clang only)" OFF)
 option(MF_HEADER_CHECK "Compile every core header on its own, -fno-exceptions -fno-rtti, every preset (core/header_check)" ${PROJECT_IS_TOP_LEVEL})
 option(MF_INSTALL "Generate the install rules and the package config" ${PROJECT_IS_TOP_LEVEL})
+option(MF_DETERMINISTIC "The same bits on every target: no FMA contraction, no Eigen SIMD (docs/determinism.md)" OFF)
 
 # motionflow_build_options: what every motionflow target is compiled with, linked PRIVATE
 # (installed targets: PRIVATE $<BUILD_INTERFACE:motionflow_build_options>; it is not installed or
@@ -51,6 +52,15 @@ endif()
 # the output-file checks would refuse to write. No effect on 64-bit targets.
 if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
   add_compile_definitions(_FILE_OFFSET_BITS=64)
+endif()
+
+# The deterministic configuration (docs/determinism.md): every translation unit of the project
+# without multiply-add contraction and with Eigen's explicit SIMD off, so a result depends only on
+# the source's order of operations, not on the target's vector or FMA units. motionflow::core
+# also carries it as a usage requirement for consumers (core/CMakeLists.txt).
+if(MF_DETERMINISTIC)
+  add_compile_options(-ffp-contract=off)
+  add_compile_definitions(MF_DETERMINISTIC=1 EIGEN_DONT_VECTORIZE)
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

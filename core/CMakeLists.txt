@@ -13,6 +13,11 @@ target_compile_definitions(motionflow_core PUBLIC EIGEN_MPL2_ONLY)
 # The core's own sources without exceptions and RTTI; its header templates are checked the same
 # way for every preset by header_check/ (a consumer may build with or without them).
 target_compile_options(motionflow_core PRIVATE -fno-exceptions -fno-rtti)
+# The deterministic configuration reaches a consumer compiling the core's headers too.
+if(MF_DETERMINISTIC)
+  target_compile_options(motionflow_core PUBLIC -ffp-contract=off)
+  target_compile_definitions(motionflow_core PUBLIC MF_DETERMINISTIC=1 EIGEN_DONT_VECTORIZE)
+endif()
 # The random number generator gives the same bits on every platform: no FMA contraction there.
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/rng.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 
