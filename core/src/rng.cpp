@@ -4,6 +4,8 @@
 
 #include <cmath>
 
+#include "motionflow/portable_math.hpp"
+
 namespace mf {
 
 namespace {
@@ -38,27 +40,6 @@ double Rng::uniform() noexcept {
   const std::uint64_t hi = next_u32() >> 5;  // 27 bits
   const std::uint64_t lo = next_u32() >> 6;  // 26 bits
   return static_cast<double>((hi << 26) | lo) * (1.0 / 9007199254740992.0);
-}
-
-double portable_log(double x) noexcept {
-  int e = 0;
-  double m = std::frexp(x, &e);  // x = m 2^e, m in [0.5, 1): exact
-  if (m < 0.70710678118654752440) {
-    m = std::ldexp(m, 1);  // exact
-    e -= 1;
-  }
-  // log(m) = 2 atanh(z), z = (m - 1) / (m + 1), |z| <= 0.1716.
-  const double z = (m - 1.0) / (m + 1.0);
-  const double z2 = z * z;
-  double term = z, sum = 0.0;
-  for (int k = 0; k < 13; ++k) {
-    sum += term / static_cast<double>(2 * k + 1);
-    term *= z2;
-  }
-  // log 2 split into a high part exact in double and a low part.
-  const double ln2_hi = 6.93147180369123816490e-01, ln2_lo = 1.90821492927058770002e-10;
-  const double de = static_cast<double>(e);
-  return (de * ln2_hi) + (2.0 * sum + de * ln2_lo);
 }
 
 double Rng::normal() noexcept {

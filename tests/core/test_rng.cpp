@@ -21,19 +21,6 @@ TEST_CASE("the generator gives the same bits on every platform", "[rng]") {
   for (std::uint32_t g : mf::test::kRngGoldenU32) CHECK(u.next_u32() == g);
 }
 
-TEST_CASE("portable_log agrees with the C library to a few ulp", "[rng]") {
-  double worst = 0;
-  for (double x = 1e-300; x < 1e300; x *= 1.37) {
-    const double a = mf::portable_log(x), b = std::log(x);
-    worst = std::max(worst, std::fabs(a - b) / std::max(std::fabs(b), 1e-300));
-  }
-  for (double x = 0.5; x < 2.0; x += 1e-4) {
-    const double a = mf::portable_log(x), b = std::log(x);
-    CHECK(std::fabs(a - b) <= 4e-16 + 4e-16 * std::fabs(b));
-  }
-  CHECK(worst < 1e-15);
-}
-
 TEST_CASE("normals have the moments of a standard normal", "[rng]") {
   mf::Rng r(99);
   const int n = 200000;

@@ -17,6 +17,7 @@
 #include <cmath>
 
 #include "motionflow/math.hpp"
+#include "motionflow/portable_math.hpp"
 
 namespace mf {
 
@@ -37,7 +38,7 @@ inline void gp_kernel_vector(const GpView<T, D>& g, const T* x, T* k) noexcept {
     const T* xi = g.X + i * D;
     T d2 = T(0);
     for (int c = 0; c < D; ++c) d2 += sqr(x[c] - xi[c]);
-    k[i] = g.sf2 * std::exp(-d2 * g.inv_two_l2);
+    k[i] = g.sf2 * portable_exp(-d2 * g.inv_two_l2);
   }
 }
 

@@ -16,6 +16,7 @@
 #include <cmath>
 
 #include "motionflow/model.hpp"
+#include "motionflow/portable_math.hpp"
 #include "motionflow/status.hpp"
 
 namespace mf {
@@ -207,7 +208,9 @@ class Chain {
   }
 
   static Mat3 axis_rotation(const Vec3& a, T angle) noexcept {
-    const T c = std::cos(angle), s = std::sin(angle), v = T(1) - c;
+    T s, c;
+    portable_sincos(angle, &s, &c);
+    const T v = T(1) - c;
     Mat3 R;
     R << c + a.x() * a.x() * v, a.x() * a.y() * v - a.z() * s, a.x() * a.z() * v + a.y() * s,  //
         a.y() * a.x() * v + a.z() * s, c + a.y() * a.y() * v, a.y() * a.z() * v - a.x() * s,    //

@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <limits>
 
+#include "motionflow/portable_math.hpp"
+
 namespace mf {
 
 template <typename T>
@@ -37,11 +39,11 @@ inline T softmax(const T* logits, int n, T* out) noexcept {
   }
   T s = 0;
   for (int i = 0; i < n; ++i) {
-    out[i] = std::exp(logits[i] - m);
+    out[i] = portable_exp(logits[i] - m);
     s += out[i];
   }
   for (int i = 0; i < n; ++i) out[i] /= s;
-  return m + std::log(s);
+  return m + portable_log(s);
 }
 
 /// Index of the largest element (first on ties); -1 for n <= 0.

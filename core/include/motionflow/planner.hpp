@@ -40,6 +40,7 @@
 #include "motionflow/kinematics.hpp"
 #include "motionflow/math.hpp"
 #include "motionflow/model.hpp"
+#include "motionflow/portable_math.hpp"
 #include "motionflow/rng.hpp"
 #include "motionflow/status.hpp"
 
@@ -287,7 +288,7 @@ class Planner {
       const T* xu = m.reward_u + u * F;
       T d2 = T(0);
       for (int k = 0; k < K; ++k) d2 += sqr(p_scaled[k] - xu[k]);
-      coef_[u] = m.reward_alpha[u] * std::exp(-d2 * m.reward_inv2l2_phi);
+      coef_[u] = m.reward_alpha[u] * portable_exp(-d2 * m.reward_inv2l2_phi);
       coef_sum += std::fabs(coef_[u]);
     }
     // Inducing points whose descriptor factor is negligible (other intentions) are skipped:
@@ -302,7 +303,7 @@ class Planner {
       for (int t = 0; t < NT; ++t)
         for (int j = 0; j < J; ++j) P.q[t][j] = mean_[t][j];
       P.ess = static_cast<T>(S);
-      P.entropy = std::log(static_cast<T>(S));
+      P.entropy = portable_log(static_cast<T>(S));
       P.rounds = 0;
       score_plan(rq, P, true);
       if (rq.num_obstacles == 0 || P.min_clearance > T(0)) return finish(P, Status::kOk);
@@ -359,7 +360,7 @@ class Planner {
       T dp = T(0), dx = T(0);
       for (int k = 0; k < K; ++k) dp += sqr(feat[k] - xu[k]);
       for (int c = 0; c < 3; ++c) dx += sqr(feat[K + c] - xu[K + c]);
-      r += m.reward_alpha[u] * std::exp(-dp * m.reward_inv2l2_phi - dx * m.reward_inv2l2_x);
+      r += m.reward_alpha[u] * portable_exp(-dp * m.reward_inv2l2_phi - dx * m.reward_inv2l2_x);
     }
     return r;
   }
@@ -369,7 +370,7 @@ class Planner {
     const Model<Cfg>& m = *m_;
     const T arg = m.obs_gamma * (dmin_m * T(1000) - m.obs_alpha) + m.obs_epsilon;
     if (!(arg > T(0))) return kInfeasible;
-    return -std::log(arg) + m.obs_beta;
+    return -portable_log(arg) + m.obs_beta;
   }
 
   /// The last round's samples (S x T x J) and weights; the prior mean of the last plan (T joint
@@ -425,7 +426,7 @@ class Planner {
     softmax_scores(P.tau);
     T ent = T(0), w2 = T(0);
     for (int s = 0; s < S; ++s) {
-      if (w_[s] > T(0)) ent -= w_[s] * std::log(w_[s]);
+      if (w_[s] > T(0)) ent -= w_[s] * portable_log(w_[s]);
       w2 += w_[s] * w_[s];
     }
     P.entropy = ent;
@@ -493,7 +494,7 @@ class Planner {
         const int u = active_[a];
         const T* xu = m.reward_u + u * F + K;
         const T d2 = sqr(xs[0] - xu[0]) + sqr(xs[1] - xu[1]) + sqr(xs[2] - xu[2]);
-        r += coef_[u] * std::exp(-d2 * m.reward_inv2l2_x);
+        r += coef_[u] * portable_exp(-d2 * m.reward_inv2l2_x);
       }
       rsum += r;
       for (int a = 0; a < 4; ++a) {
@@ -540,16 +541,16 @@ class Planner {
     }
     const T range = hi_s - lo_s;
     if (first || !(range > T(0))) return T(1);
-    T lo = std::log(range) - T(12), hi = std::log(range) + T(12);
+    T lo = portable_log(range) - T(12), hi = portable_log(range) + T(12);
     for (int it = 0; it < 60; ++it) {
       const T mid = T(0.5) * (lo + hi);
-      if (ess_of(std::exp(mid)) < target) {
+      if (ess_of(portable_exp(mid)) < target) {
         lo = mid;
       } else {
         hi = mid;
       }
     }
-    return std::exp(hi);
+    return portable_exp(hi);
   }
 
   const Model<Cfg>* m_ = nullptr;

@@ -54,6 +54,7 @@
 #include "motionflow/config.hpp"
 #include "motionflow/math.hpp"
 #include "motionflow/model.hpp"
+#include "motionflow/portable_math.hpp"
 #include "motionflow/recognizer.hpp"
 #include "motionflow/status.hpp"
 
@@ -201,7 +202,7 @@ class Predictor {
       } else {
         double ml, sl;
         duration_prior(k, rq.duration_s > 0 ? cap : 0.0, &ml, &sl);
-        mk = std::exp(ml);
+        mk = portable_exp(ml);
         mk = mk < cap ? mk : cap;
         lk = condition(k, mk);
       }
@@ -327,13 +328,13 @@ class Predictor {
     for (int a = 0; a < n; ++a) {
       const T* tm = m_->demo_timing + Model<Cfg>::kDemoTimingStride * list_[k][a];
       const double after = static_cast<double>(tm[2] - tm[0]);
-      const double v = remaining > 0 ? std::log(static_cast<double>(tm[1]) / (after > static_cast<double>(tm[1]) ? after : static_cast<double>(tm[1])))
-                                     : std::log(static_cast<double>(tm[1]));
+      const double t1 = static_cast<double>(tm[1]);
+      const double v = remaining > 0 ? portable_log(t1 / (after > t1 ? after : t1)) : portable_log(t1);
       s += v;
       s2 += v * v;
     }
     const double mu = s / n, var = s2 / n - mu * mu;
-    *mean = mu + (remaining > 0 ? std::log(remaining) : 0.0);
+    *mean = mu + (remaining > 0 ? portable_log(remaining) : 0.0);
     *sd = n > 1 && var > kMinLogSd * kMinLogSd ? std::sqrt(var) : kMinLogSd;
   }
 
@@ -375,9 +376,9 @@ class Predictor {
     *score = -std::numeric_limits<double>::infinity();
     for (int a = 0; a < n; ++a) best_coef_[a] = T(0);
     for (int q = 0; q < kDurations; ++q) {
-      const double mc = lo * std::exp(std::log(hi / lo) * q / (kDurations - 1));
+      const double mc = lo * portable_exp(portable_log(hi / lo) * q / (kDurations - 1));
       const double lk = condition(k, mc);
-      const double total = lk - 0.5 * sqr((std::log(mc) - ml) / sl);
+      const double total = lk - 0.5 * sqr((portable_log(mc) - ml) / sl);
       if (total > best_total) {
         best_total = total;
         best = mc;
@@ -419,7 +420,7 @@ class Predictor {
     if (have_start_) {
       const T s2r = ridge_ * pooled_start_var_ + T(1e-12) * (T(1) + s2);
       const T scale = std::sqrt(s2 / s2r);
-      log_scale = 3.0 * std::log(static_cast<double>(scale));
+      log_scale = 3.0 * portable_log(static_cast<double>(scale));
       T mu[3] = {T(0), T(0), T(0)}, y[3];
       for (int a = 0; a < n; ++a)
         for (int c = 0; c < 3; ++c) mu[c] += start_of(list_[k][a])[c] / static_cast<T>(n);
@@ -447,11 +448,11 @@ class Predictor {
     if (!cholesky_packed(gram_, n)) return -std::numeric_limits<double>::infinity();  // not with s2 > 0
     cholesky_solve_packed(gram_, n, rhs_);
     T bkb = T(0), cbar = T(0);
-    double logdet = static_cast<double>(dims - n) * std::log(static_cast<double>(s2));
+    double logdet = static_cast<double>(dims - n) * portable_log(static_cast<double>(s2));
     for (int a = 0; a < n; ++a) {
       bkb += b_[a] * rhs_[a];
       cbar += rhs_[a];
-      logdet += 2.0 * std::log(static_cast<double>(gram_[packed_index(a, a)]));
+      logdet += 2.0 * portable_log(static_cast<double>(gram_[packed_index(a, a)]));
     }
     cbar *= inv_n;
     for (int a = 0; a < n; ++a) coef_[k][a] = (rhs_[a] - cbar) * isn;

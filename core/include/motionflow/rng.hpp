@@ -1,10 +1,10 @@
 // The project's own random numbers: the same bits on every platform for a given seed.
 //
 // xoshiro128** (32-bit operations, cheap on a Cortex-M7) seeded through splitmix64; normals by
-// the Marsaglia polar method with a logarithm of our own (frexp range reduction + atanh
-// series), compiled without FMA contraction, so only IEEE-754 +, -, *, / and sqrt are involved:
-// results are bit-identical on x86-64, aarch64, armhf and Cortex-M7 (tested against golden
-// values on every target). No std distributions, no allocation, no libm transcendental.
+// the Marsaglia polar method with the core's own logarithm (portable_math.hpp), compiled without
+// FMA contraction, so only IEEE-754 +, -, *, / and sqrt are involved: results are bit-identical
+// on x86-64, aarch64, armhf and Cortex-M7 (tested against golden values on every target). No std
+// distributions, no allocation, no libm transcendental.
 #pragma once
 
 #include <cstdint>
@@ -36,8 +36,5 @@ class Rng {
   double spare_ = 0.0;
   bool has_spare_ = false;
 };
-
-/// Natural logarithm for x > 0 (finite), to ~1 ulp, from +, -, *, /, frexp and ldexp only.
-double portable_log(double x) noexcept;
 
 }  // namespace mf

@@ -1,0 +1,225 @@
+// The core's own exp, log, sin and cos: the same bits on every target.
+//
+// libm is not the same function everywhere: glibc picks FMA variants of exp and sincos on x86-64
+// CPUs that have FMA (so a result depends on the CPU it runs on), and newlib's (Cortex-M7) are
+// other algorithms again. The core calls these instead, in every configuration. Each is built from
+// IEEE-754 +, -, *, / on binary64, conversions between integers and doubles, and exact bit
+// operations only, in a fixed order; compiled without multiply-add contraction (the deterministic
+// configuration, MF_DETERMINISTIC, docs/determinism.md) every result is bit-identical on x86-64,
+// aarch64, armhf and the Cortex-M7. The float overloads compute in double and round once (the
+// Cortex-M7's FPU has double precision); they are deterministic in the same way.
+//
+// Error against the exact value (tests/core/test_portable_math.cpp measures it against the C
+// library's long double functions over 10^5 seeded arguments per range, and fails above 1 ulp):
+//   portable_exp(double)    0.93 ulp   x in [-708, 709.78]; x > 709.78 -> +inf, x < -745.13 -> 0;
+//                                      results below 2^-1022 are subnormal and rounded twice
+//   portable_log(double)    0.78 ulp   x > 0, subnormals included; 0 -> -inf, x < 0 -> NaN, +inf -> +inf
+//   portable_sin/cos(double) 0.76 ulp  |x| <= 2^19 pi/2 (about 8.2e5 rad), next to multiples of
+//                                      pi/2 included; beyond, x is first reduced by fmod(x, 2 pi)
+//                                      (exact, so still deterministic) and the absolute error
+//                                      grows like |x| 2^-53
+//   float overloads                    the double result rounded once (0 of 10^5 seeded arguments
+//                                      differ from the C library's double result rounded to float)
+// Non-finite arguments: NaN in -> NaN out; exp(+inf) = +inf, exp(-inf) = 0; sin/cos(+-inf) = NaN.
+// The polynomials and reductions are fdlibm's (Sun Microsystems, 1993: "Permission to use, copy,
+// modify, and distribute this software is freely granted, provided that this notice is
+// preserved."), exp's is a Taylor polynomial.
+//
+// Cost: no allocation, no state, no table, no branch on data beyond range checks. exp: 13
+// multiply-adds and 8 other operations; log: one division and 11 multiply-adds; sincos: one
+// reduction (2 more steps when x is within 2^-16 relative of a multiple of pi/2) and two
+// polynomials of 6 terms, shared by sin and cos. Instructions per call (callgrind, x86-64 GCC 12
+// -O3, 10^6 calls, loop overhead subtracted) beside glibc 2.36's: exp 46 (54), log 60 (55),
+// sincos 86 (sin + cos 146), float exp 55 (expf 33). Command: docs/determinism.md.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
+
+namespace mf {
+
+namespace portable_detail {
+
+inline double from_bits(std::uint64_t b) noexcept {
+  double d;
+  std::memcpy(&d, &b, sizeof d);
+  return d;
+}
+
+inline int biased_exponent(double v) noexcept {
+  std::uint64_t b;
+  std::memcpy(&b, &v, sizeof b);
+  return static_cast<int>((b >> 52) & 0x7ff);
+}
+
+/// 2^k for -1022 <= k <= 1023, exactly.
+inline double pow2(int k) noexcept { return from_bits(static_cast<std::uint64_t>(k + 1023) << 52); }
+
+/// The integer nearest to x (ties to even) for |x| < 2^51, as a double: x + 1.5 2^52 rounds to
+/// an integer in the default rounding mode.
+inline double round_to_integer(double x) noexcept {
+  const double shifter = 6755399441055744.0;  // 1.5 * 2^52
+  return (x + shifter) - shifter;
+}
+
+// sin and cos of x + y, |x + y| <= pi/4, y the tail of the argument reduction: fdlibm's
+// __kernel_sin and __kernel_cos (the cos in FreeBSD's more accurate form).
+inline double kernel_sin(double x, double y) noexcept {
+  const double S1 = -1.66666666666666324348e-01, S2 = 8.33333333332248946124e-03, S3 = -1.98412698298579493134e-04,
+               S4 = 2.75573137070700676789e-06, S5 = -2.50507602534068634195e-08, S6 = 1.58969099521155010221e-10;
+  const double z = x * x, v = z * x;
+  const double r = S2 + z * (S3 + z * (S4 + z * (S5 + z * S6)));
+  return x - ((z * (0.5 * y - v * r) - y) - v * S1);
+}
+
+inline double kernel_cos(double x, double y) noexcept {
+  const double C1 = 4.16666666666666019037e-02, C2 = -1.38888888888741095749e-03, C3 = 2.48015872894767294178e-05,
+               C4 = -2.75573143513906633035e-07, C5 = 2.08757232129817482790e-09, C6 = -1.13596475577881948265e-11;
+  const double z = x * x;
+  const double r = z * (C1 + z * (C2 + z * (C3 + z * (C4 + z * (C5 + z * C6)))));
+  const double hz = 0.5 * z, w = 1.0 - hz;
+  return w + (((1.0 - w) - hz) + (z * r - x * y));
+}
+
+}  // namespace portable_detail
+
+/// e^x (double). See the top of this file for the error and the special values.
+inline double portable_exp(double x) noexcept {
+  using namespace portable_detail;
+  if (x != x) return x;
+  if (x > 709.782712893383973096) return std::numeric_limits<double>::infinity();
+  if (x < -745.13321910194110842) return 0.0;
+  // x = k ln2 + r, |r| <= ln2 / 2; ln2_hi has 32 significant bits, so k ln2_hi is exact.
+  const double ln2_hi = 6.93147180369123816490e-01, ln2_lo = 1.90821492927058770002e-10;
+  const double kd = round_to_integer(x * 1.44269504088896338700e+00);
+  const double r = (x - kd * ln2_hi) - kd * ln2_lo;
+  // e^r = 1 + (r + r^2 q(r)), q the Taylor polynomial of (e^r - 1 - r) / r^2 to degree 11
+  // (truncation below 2^-57 on |r| <= 0.347), Horner; the 1 is added last.
+  double q = 1.0 / 6227020800.0;  // 1/13!
+  q = q * r + 1.0 / 479001600.0;
+  q = q * r + 1.0 / 39916800.0;
+  q = q * r + 1.0 / 3628800.0;
+  q = q * r + 1.0 / 362880.0;
+  q = q * r + 1.0 / 40320.0;
+  q = q * r + 1.0 / 5040.0;
+  q = q * r + 1.0 / 720.0;
+  q = q * r + 1.0 / 120.0;
+  q = q * r + 1.0 / 24.0;
+  q = q * r + 1.0 / 6.0;
+  q = q * r + 0.5;
+  const double p = 1.0 + (r + (r * r) * q);
+  const int k = static_cast<int>(kd);
+  if (k > 1023) return p * pow2(k - 1) * 2.0;
+  if (k < -1021) return p * pow2(k + 600) * pow2(-600);  // subnormal or near it: rounded twice
+  return p * pow2(k);
+}
+
+/// Natural logarithm (double). See the top of this file for the error and the special values.
+inline double portable_log(double x) noexcept {
+  if (x != x || x < 0.0) return std::numeric_limits<double>::quiet_NaN();
+  if (x == 0.0) return -std::numeric_limits<double>::infinity();
+  if (x == std::numeric_limits<double>::infinity()) return x;
+  // x = m 2^e with m in [sqrt(1/2), sqrt(2)), from the bits (exact; what frexp does, inline).
+  using namespace portable_detail;
+  int e = 0;
+  if (x < 2.2250738585072014e-308) {  // subnormal: scale into the normal range first
+    x *= 18014398509481984.0;          // 2^54, exact
+    e = -54;
+  }
+  std::uint64_t b;
+  std::memcpy(&b, &x, sizeof b);
+  e += static_cast<int>((b >> 52) & 0x7ff) - 1022;
+  double m = from_bits((b & 0x000fffffffffffffull) | 0x3fe0000000000000ull);  // in [0.5, 1)
+  if (m < 0.70710678118654752440) {
+    m = m * 2.0;  // exact
+    e -= 1;
+  }
+  // log(m) = log(1 + f) = 2 atanh(s), s = f / (2 + f): fdlibm's e_log.c, a
+  // minimax polynomial R in s^2 and the rounding kept to the last addition.
+  const double Lg1 = 6.666666666666735130e-01, Lg2 = 3.999999999940941908e-01, Lg3 = 2.857142874366239149e-01,
+               Lg4 = 2.222219843214978396e-01, Lg5 = 1.818357216161805012e-01, Lg6 = 1.531383769920937332e-01,
+               Lg7 = 1.479819860511658591e-01;
+  const double f = m - 1.0;  // exact
+  const double sr = f / (2.0 + f), z = sr * sr, w = z * z;
+  const double t1 = w * (Lg2 + w * (Lg4 + w * Lg6)), t2 = z * (Lg1 + w * (Lg3 + w * (Lg5 + w * Lg7)));
+  const double R = t2 + t1, hfsq = 0.5 * f * f;
+  // log 2 split into a high part (e ln2_hi exact) and a low part.
+  const double ln2_hi = 6.93147180369123816490e-01, ln2_lo = 1.90821492927058770002e-10;
+  const double de = static_cast<double>(e);
+  return de * ln2_hi - ((hfsq - (sr * (hfsq + R) + de * ln2_lo)) - f);
+}
+
+/// sin x and cos x together (double). See the top of this file for the error.
+inline void portable_sincos(double x, double* s, double* c) noexcept {
+  using namespace portable_detail;
+  if (!(x - x == 0.0)) {  // NaN or +-inf
+    *s = *c = std::numeric_limits<double>::quiet_NaN();
+    return;
+  }
+  const double two_pi = 6.28318530717958623200e+00;
+  if (std::fabs(x) > 823549.6654) x = std::fmod(x, two_pi);  // exact; beyond 2^19 pi/2
+  // x = n pi/2 + (y + y_tail): fdlibm's __ieee754_rem_pio2 for |x| < 2^19 pi/2. pi/2 is split
+  // into parts of 33 significant bits (n pio2_k exact for |n| < 2^20) and tails; a second and a
+  // third part are taken only when the first ones cancel most of x (x near a multiple of pi/2),
+  // which keeps y accurate to ~2^-100 relative even there.
+  const double pio2_1 = 1.57079632673412561417e+00, pio2_1t = 6.07710050650619224932e-11;
+  const double pio2_2 = 6.07710050630396597660e-11, pio2_2t = 2.02226624879595063154e-21;
+  const double pio2_3 = 2.02226624871116645580e-21, pio2_3t = 8.47842766036889956997e-32;
+  const double nd = round_to_integer(x * 6.36619772367581382433e-01);
+  double r = x - nd * pio2_1, w = nd * pio2_1t, y = r - w;
+  const int ex = biased_exponent(x);
+  if (ex - biased_exponent(y) > 16) {
+    double t = r;
+    w = nd * pio2_2;
+    r = t - w;
+    w = nd * pio2_2t - ((t - r) - w);
+    y = r - w;
+    if (ex - biased_exponent(y) > 49) {
+      t = r;
+      w = nd * pio2_3;
+      r = t - w;
+      w = nd * pio2_3t - ((t - r) - w);
+      y = r - w;
+    }
+  }
+  const double y_tail = (r - y) - w;
+  const double ks = kernel_sin(y, y_tail), kc = kernel_cos(y, y_tail);
+  switch (static_cast<int>(static_cast<std::int64_t>(nd) & 3)) {
+    case 0: *s = ks; *c = kc; break;
+    case 1: *s = kc; *c = -ks; break;
+    case 2: *s = -ks; *c = -kc; break;
+    default: *s = -kc; *c = ks; break;
+  }
+}
+
+inline double portable_sin(double x) noexcept {
+  double s, c;
+  portable_sincos(x, &s, &c);
+  return s;
+}
+
+inline double portable_cos(double x) noexcept {
+  double s, c;
+  portable_sincos(x, &s, &c);
+  return c;
+}
+
+// float: computed in double, rounded once. exp's result is clamped first: a double above
+// FLT_MAX converted to float is undefined behaviour in C++.
+inline float portable_exp(float x) noexcept {
+  if (x > 88.72283935546875f) return std::numeric_limits<float>::infinity();
+  return static_cast<float>(portable_exp(static_cast<double>(x)));
+}
+inline float portable_log(float x) noexcept { return static_cast<float>(portable_log(static_cast<double>(x))); }
+inline void portable_sincos(float x, float* s, float* c) noexcept {
+  double sd, cd;
+  portable_sincos(static_cast<double>(x), &sd, &cd);
+  *s = static_cast<float>(sd);
+  *c = static_cast<float>(cd);
+}
+inline float portable_sin(float x) noexcept { return static_cast<float>(portable_sin(static_cast<double>(x))); }
+inline float portable_cos(float x) noexcept { return static_cast<float>(portable_cos(static_cast<double>(x))); }
+
+}  // namespace mf
