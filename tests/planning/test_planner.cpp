@@ -9,6 +9,7 @@
 #include <random>
 #include <vector>
 
+#include "common/worst_case.hpp"
 #include "planning_fixture.hpp"
 
 using Cfg = mf::SbcDouble;
@@ -285,6 +286,40 @@ TEST_CASE("a plan never passes through an obstacle: fallback to the best clearin
     CHECK(fallbacks > 0);
     CHECK(cleared > held);
   }
+}
+
+TEST_CASE("every_inducing evaluates every inducing point (the exact reward) and the worst-case request takes every round",
+          "[planner][worst]") {
+  mf::test::PlanningFixture<> fx;
+  const auto& m = *fx.model;
+  auto plan = std::make_unique<mf::Plan<Cfg>>();
+  int fewer = 0;
+  for (std::size_t i = 0; i < fx.test.demos.size(); i += 7) {
+    auto rq = fx.observe(i, 0.6);
+    REQUIRE(fx.planner->plan(rq, plan.get()) == mf::Status::kOk);
+    const int active = fx.planner->num_active();
+    CHECK(active >= 1);
+    CHECK(active <= m.num_inducing);
+    fewer += active < m.num_inducing;
+    rq.every_inducing = true;
+    REQUIRE(fx.planner->plan(rq, plan.get()) == mf::Status::kOk);
+    CHECK(fx.planner->num_active() == m.num_inducing);
+    // The plan's reward is the mean over its hand path of the dense reward r(p, x).
+    double ref = 0;
+    for (int t = 0; t < NT; ++t) ref += fx.planner->reward_at(rq.descriptor, plan->ee[t]);
+    CHECK(plan->reward == Approx(ref / NT).epsilon(1e-12));
+
+    mf::apps::make_worst_case(rq);
+    for (int rounds : {3, 5}) {
+      rq.max_rounds = rounds;
+      CHECK(fx.planner->plan(rq, plan.get()) == mf::Status::kObstacleNotCleared);
+      CHECK(plan->rounds == rounds);
+      CHECK(fx.planner->num_active() == m.num_inducing);
+      CHECK(holds(*plan, *fx.planner, rq.q_now));
+      CHECK(finite_and_within_limits(*plan, *fx.planner));
+    }
+  }
+  CHECK(fewer > 0);  // the default skips negligible inducing points (so every_inducing is a different case)
 }
 
 TEST_CASE("the predicted path's end is the plan's target", "[planner]") {

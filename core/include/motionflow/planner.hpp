@@ -23,7 +23,10 @@
 // Cost of plan(): T IK solves (kPredicted, kDemo) + R rounds of S * T * (FK + 4 * obstacles
 // distances + N_U exponentials) + S * J * T^2 / 2 multiply-adds, R = 1 without obstacles and at
 // most PlanRequest::max_rounds (3) with them (a further round only while the plan touches one);
-// R = 0 with w_R = 0 while the prior mean clears every obstacle.
+// R = 0 with w_R = 0 while the prior mean clears every obstacle. N_U counts the inducing points
+// whose descriptor factor is not negligible (num_active(); all with PlanRequest::every_inducing).
+// The worst case (every inducing point, max_rounds rounds, kObstacles obstacles) and its
+// measured instruction bound: docs/architecture.md "Cost", `motionflow-bench --bound`.
 // If the last round's weighted plan still touches an obstacle, the plan is that round's
 // best-scoring sample that clears them all (Plan::chosen_sample); if no sample clears,
 // kObstacleNotCleared and hold q_now: a plan never passes through an obstacle. Memory:
@@ -74,6 +77,8 @@ struct PlanRequest {
   T tau = T(1);                        ///< used with Temperature::kFixed
   T reward_weight = T(-1);             ///< weight of R in the scores; < 0: the model's (trained); the paper's is 1
   int max_rounds = 3;                  ///< sampling rounds while the plan still touches an obstacle
+  bool every_inducing = false;         ///< evaluate every inducing point (the exact reward, no skipping of
+                                       ///< negligible ones): the worst case of the cost, and the reference
 };
 
 /// Step 1, also for callers that only report the goal (the node's intention): the final robot
@@ -294,7 +299,7 @@ class Planner {
     // the reward changes by at most 1e-12 of its scale; the worst case still visits all of them.
     num_active_ = 0;
     for (int u = 0; u < nu; ++u)
-      if (std::fabs(coef_[u]) > T(1e-12) * coef_sum) active_[num_active_++] = u;
+      if (rq.every_inducing || std::fabs(coef_[u]) > T(1e-12) * coef_sum) active_[num_active_++] = u;
 
     // Without a reward to weigh, the plan is the prior mean itself unless it touches an
     // obstacle (then the sampling rounds below, scored by the barrier, find a clearing plan).
@@ -377,6 +382,8 @@ class Planner {
   const T (*samples() const noexcept)[NT][J] { return samples_; }
   const JointVec* prior_mean() const noexcept { return mean_; }
   const T* weights() const noexcept { return w_; }
+  /// Inducing points the last plan evaluated per step (all with PlanRequest::every_inducing).
+  int num_active() const noexcept { return num_active_; }
   static constexpr T kInfeasible = T(1e6);
 
  private:
