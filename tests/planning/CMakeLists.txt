@@ -12,3 +12,17 @@ if(TARGET motionflow_robots)
   mf_add_test(test_planning_train SOURCES test_planning_train.cpp LIBS motionflow_robots)
   target_include_directories(test_planning_train PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 endif()
+
+# The worst-case instruction bound (docs/architecture.md "Cost"): motionflow-bench --bound on the
+# MCU model, counted by callgrind (about 2 s). Native unsanitized builds only: valgrind cannot run
+# qemu-emulated or ASan binaries. Skipped, with the reason printed, where valgrind is missing.
+if(MF_BUILD_APPS AND NOT CMAKE_CROSSCOMPILING AND NOT MF_SANITIZE)
+  set(_mf_bound $<TARGET_FILE:motionflow-bench> --mcu --bound --plans 3 --pushes 20 --check)
+  add_test(NAME bench:worst_case_bound COMMAND ${_mf_bound})
+  set_tests_properties(bench:worst_case_bound PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+  # The check can fail: with the bound 5 % below the formula, both measured worst cases exceed it.
+  add_test(NAME bench:worst_case_bound_can_fail COMMAND ${_mf_bound} --margin -0.05)
+  set_tests_properties(bench:worst_case_bound_can_fail PROPERTIES
+    PASS_REGULAR_EXPRESSION "worst-case update exceeds its bound.*worst-case replan exceeds its bound"
+    SKIP_REGULAR_EXPRESSION "cannot start valgrind" TIMEOUT 300)
+endif()
