@@ -312,9 +312,9 @@ int bound(const std::string& model_path, const mf::apps::DemoSet& demos, int pus
   long sum_c2 = 0, sum_d2 = 0;
   for (int k = 0; k < m.num_clusters; ++k) sum_c2 += static_cast<long>(m.cluster[k].n) * m.cluster[k].n;
   for (int i = 0; i < m.num_demos; ++i) sum_d2 += static_cast<long>(m.demo[i].n) * m.demo[i].n;
-  std::printf("model %s (%s): window L = %d, K = %d clusters (sum of n^2 %ld), M = %d demos (sum of n^2 %ld), "
+  std::printf("model %s (%s): window %d of kWindow %d, K = %d clusters (sum of n^2 %ld), M = %d demos (sum of n^2 %ld), "
               "N_U = %d inducing points, S = %d, T = %d, J = %d, %d obstacle slots\n",
-              model_path.c_str(), sizeof(T) == 8 ? "double" : "float", rec->window(), m.num_clusters, sum_c2, m.num_demos,
+              model_path.c_str(), sizeof(T) == 8 ? "double" : "float", rec->window(), Cfg::kWindow, m.num_clusters, sum_c2, m.num_demos,
               sum_d2, m.num_inducing, S, NT, planner->chain().joints(), NO);
 
   // ---- One recognizer update = push + demo weights; a push emits n grid samples (n <= L). ----
