@@ -38,6 +38,7 @@
 #include <string>
 #include <vector>
 
+#include <dirent.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -68,21 +69,61 @@ Stats stats(std::vector<double> v) {
   return Stats{at(0.5), at(0.99), v.back(), s / static_cast<double>(v.size())};
 }
 
+// The run-time objects over one model file (large: on the heap).
+template <class Cfg>
+struct Runtime {
+  mf::port::ModelFile file;
+  std::unique_ptr<mf::Model<Cfg>> model = std::make_unique<mf::Model<Cfg>>();
+  std::unique_ptr<mf::Recognizer<Cfg>> rec = std::make_unique<mf::Recognizer<Cfg>>();
+  std::unique_ptr<mf::Planner<Cfg>> planner = std::make_unique<mf::Planner<Cfg>>();
+  std::unique_ptr<mf::Plan<Cfg>> plan = std::make_unique<mf::Plan<Cfg>>();
+  std::unique_ptr<mf::Predictor<Cfg>> predictor = std::make_unique<mf::Predictor<Cfg>>();
+  std::unique_ptr<mf::Prediction<Cfg>> prediction = std::make_unique<mf::Prediction<Cfg>>();
+
+  /// Loads the model file (objects not bound yet); false with the reason on stderr.
+  bool load(const std::string& path) {
+    std::string err;
+    if (mf::port::load_model_file<Cfg>(path, &file, model.get(), &err)) return true;
+    std::fprintf(stderr, "motionflow-bench: %s\n", err.c_str());
+    return false;
+  }
+};
+
+// The observation of request k: the first 60 % of test demo k (mid-motion, as when the node
+// replans).
+template <class Cfg>
+void observe_demo(mf::Recognizer<Cfg>& rec, const mf::apps::DemoSet& demos, std::size_t k) {
+  const auto& d = demos.demos[k % demos.demos.size()];
+  rec.reset();
+  for (std::size_t i = 0; i < d.t.size() && d.t[i] - d.t.front() <= 0.6 * d.duration(); ++i) rec.push_vec(d.t[i], d.h[i]);
+}
+
+// Request k: that observation, its demo weights (into w) and partner prediction, from the rest
+// posture, seed k + 1. The request points into rec, w and prediction.
+template <class Cfg>
+mf::PlanRequest<Cfg> replan_request(mf::Recognizer<Cfg>& rec, mf::Predictor<Cfg>& predictor, mf::Prediction<Cfg>& prediction,
+                                    const mf::Planner<Cfg>& planner, const mf::apps::DemoSet& demos, std::size_t k,
+                                    typename Cfg::Scalar* w) {
+  observe_demo(rec, demos, k);
+  rec.demo_weights(w);
+  predictor.predict(rec, mf::PredictRequest{}, &prediction);
+  mf::PlanRequest<Cfg> rq;
+  rq.descriptor = rec.descriptor();
+  rq.demo_weights = w;
+  rq.prior_path = prediction.path;
+  rq.prior_velocity_end = prediction.velocity_end;
+  rq.seed = k + 1;
+  const auto rest = planner.chain().rest_posture();
+  for (int j = 0; j < Cfg::kJoints; ++j) rq.q_now[j] = rest[j];
+  return rq;
+}
+
 template <class Cfg>
 int run(const std::string& model_path, const mf::apps::DemoSet& demos, int pushes, int plans, bool callgrind) {
   using T = typename Cfg::Scalar;
-  mf::port::ModelFile file;
-  auto model = std::make_unique<mf::Model<Cfg>>();
-  std::string err;
-  if (!mf::port::load_model_file<Cfg>(model_path, &file, model.get(), &err)) {
-    std::fprintf(stderr, "motionflow-bench: %s\n", err.c_str());
-    return 2;
-  }
-  auto rec = std::make_unique<mf::Recognizer<Cfg>>();
-  auto planner = std::make_unique<mf::Planner<Cfg>>();
-  auto plan = std::make_unique<mf::Plan<Cfg>>();
-  auto predictor = std::make_unique<mf::Predictor<Cfg>>();
-  auto prediction = std::make_unique<mf::Prediction<Cfg>>();
+  Runtime<Cfg> rt;
+  if (!rt.load(model_path)) return 2;
+  auto& [file, model, rec, planner, plan, predictor, prediction] = rt;
   // Worst case per sample: the rest gate off, so every grid sample costs its K + M GP predictions
   // (with the gate, samples at rest cost almost nothing; the gated stream is timed too).
   mf::RecognizerOptions worst;
@@ -157,27 +198,8 @@ int run(const std::string& model_path, const mf::apps::DemoSet& demos, int pushe
               gs.median, gs.p99, gs.mean);
   if (!can_plan || plans <= 0) return 0;
 
-  // The observation of request k: the first 60 % of test demo k (mid-motion, as when the node
-  // replans).
-  auto observe = [&](std::size_t k) {
-    const auto& d = demos.demos[k % demos.demos.size()];
-    rec->reset();
-    for (std::size_t i = 0; i < d.t.size() && d.t[i] - d.t.front() <= 0.6 * d.duration(); ++i) rec->push_vec(d.t[i], d.h[i]);
-  };
-  auto request = [&](std::size_t k) {
-    observe(k);
-    rec->demo_weights(w);
-    predictor->predict(*rec, mf::PredictRequest{}, prediction.get());
-    mf::PlanRequest<Cfg> rq;
-    rq.descriptor = rec->descriptor();
-    rq.demo_weights = w;
-    rq.prior_path = prediction->path;
-    rq.prior_velocity_end = prediction->velocity_end;
-    rq.seed = k + 1;
-    const auto rest = planner->chain().rest_posture();
-    for (int j = 0; j < Cfg::kJoints; ++j) rq.q_now[j] = rest[j];
-    return rq;
-  };
+  auto observe = [&](std::size_t k) { observe_demo(*rec, demos, k); };
+  auto request = [&](std::size_t k) { return replan_request(*rec, *predictor, *prediction, *planner, demos, k, w); };
   if (callgrind) {
     auto rq = request(0);
     CALLGRIND_TOGGLE_COLLECT;
@@ -282,18 +304,9 @@ template <class Cfg>
 int bound(const std::string& model_path, const mf::apps::DemoSet& demos, int pushes, int plans, const BoundOptions& opt) {
   using T = typename Cfg::Scalar;
   constexpr int S = Cfg::kSamples, NT = Cfg::kSteps, NO = Cfg::kObstacles;
-  mf::port::ModelFile file;
-  auto model = std::make_unique<mf::Model<Cfg>>();
-  std::string err;
-  if (!mf::port::load_model_file<Cfg>(model_path, &file, model.get(), &err)) {
-    std::fprintf(stderr, "motionflow-bench: %s\n", err.c_str());
-    return 2;
-  }
-  auto rec = std::make_unique<mf::Recognizer<Cfg>>();
-  auto planner = std::make_unique<mf::Planner<Cfg>>();
-  auto plan = std::make_unique<mf::Plan<Cfg>>();
-  auto predictor = std::make_unique<mf::Predictor<Cfg>>();
-  auto prediction = std::make_unique<mf::Prediction<Cfg>>();
+  Runtime<Cfg> rt;
+  if (!rt.load(model_path)) return 2;
+  auto& [file, model, rec, planner, plan, predictor, prediction] = rt;
   mf::RecognizerOptions worst;  // every grid sample computed (the rest gate off)
   worst.rest_gate = mf::RestGate::kOff;
   if (rec->bind(*model, worst) != mf::Status::kOk || planner->bind(*model) != mf::Status::kOk ||
@@ -371,25 +384,7 @@ int bound(const std::string& model_path, const mf::apps::DemoSet& demos, int pus
 
   if (plans <= 0) return ok || !opt.check ? 0 : 1;
   // ---- One replan: F + R V + E T (u N_A + o O), E = [w_R = 0] + R (S + 1) + [O > 0]. ----
-  auto observe = [&](std::size_t k) {
-    const auto& d = demos.demos[k % demos.demos.size()];
-    rec->reset();
-    for (std::size_t i = 0; i < d.t.size() && d.t[i] - d.t.front() <= 0.6 * d.duration(); ++i) rec->push_vec(d.t[i], d.h[i]);
-  };
-  auto request = [&](std::size_t k) {
-    observe(k);
-    rec->demo_weights(w);
-    predictor->predict(*rec, mf::PredictRequest{}, prediction.get());
-    mf::PlanRequest<Cfg> rq;
-    rq.descriptor = rec->descriptor();
-    rq.demo_weights = w;
-    rq.prior_path = prediction->path;
-    rq.prior_velocity_end = prediction->velocity_end;
-    rq.seed = k + 1;
-    const auto rest = planner->chain().rest_posture();
-    for (int j = 0; j < Cfg::kJoints; ++j) rq.q_now[j] = rest[j];
-    return rq;
-  };
+  auto request = [&](std::size_t k) { return replan_request(*rec, *predictor, *prediction, *planner, demos, k, w); };
   const auto count_plan = [&](const mf::PlanRequest<Cfg>& rq) {
     return static_cast<double>(counter.count([&] { planner->plan(rq, plan.get()); }));
   };
@@ -508,7 +503,12 @@ int rerun_under_callgrind(int argc, char** argv) {
     // valgrind itself missing from a wrapper script, or the tool missing: also a skip.
     if (code == 127 || code == 126) code = 77;
   }
-  std::remove(base.c_str());
+  // The final dump, and any region dump a failed run left behind.
+  if (DIR* d = opendir(dir)) {
+    while (const dirent* e = readdir(d))
+      if (std::strncmp(e->d_name, "cg", 2) == 0) std::remove((std::string(dir) + "/" + e->d_name).c_str());
+    closedir(d);
+  }
   rmdir(dir);
   return code;
 }
