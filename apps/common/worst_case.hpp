@@ -7,7 +7,8 @@
 // then scored before the rounds, one path evaluation more than with a positive weight (the
 // samples' scores cost the same either way). The costs that remain data-dependent are
 // small (the barrier's log for feasible samples, the fallback's path write, the argument
-// ranges of exp and LDLT pivoting); docs/architecture.md "Cost" states them and the margin.
+// ranges of exp, LDLT pivoting, the normal draws' rejections); docs/architecture.md "Cost"
+// states them and the margin.
 // Header only, no allocation, O(kObstacles).
 #pragma once
 
