@@ -30,7 +30,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cerrno>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <memory>
@@ -533,16 +535,32 @@ int main(int argc, char** argv) {
       }
       return argv[++i];
     };
+    // A whole number (or, for --margin, a decimal): anything else names the option and exits 2.
+    auto number = [&](bool decimal) {
+      const std::string v = next();
+      char* end = nullptr;
+      errno = 0;
+      const double x = decimal ? std::strtod(v.c_str(), &end) : static_cast<double>(std::strtol(v.c_str(), &end, 10));
+      if (v.empty() || *end != '\0' || errno != 0 || !std::isfinite(x)) {
+        std::fprintf(stderr, "motionflow-bench: %s: not a %s: '%s'\n", a.c_str(), decimal ? "number" : "whole number", v.c_str());
+        std::exit(2);
+      }
+      if (!decimal && (x < 0 || x > 1e9)) {
+        std::fprintf(stderr, "motionflow-bench: %s: %s is outside 0 to 1000000000\n", a.c_str(), v.c_str());
+        std::exit(2);
+      }
+      return x;
+    };
     if (a == "--model") model = next();
     else if (a == "--demos") demos_path = next();
-    else if (a == "--pushes") pushes = std::atoi(next().c_str());
-    else if (a == "--plans") plans = std::atoi(next().c_str());
+    else if (a == "--pushes") pushes = static_cast<int>(number(false));
+    else if (a == "--plans") plans = static_cast<int>(number(false));
     else if (a == "--callgrind") callgrind = true;
     else if (a == "--float") fl = true;
     else if (a == "--mcu") mcu = true;
     else if (a == "--bound") bound_mode = true;
     else if (a == "--check") bopt.check = true;
-    else if (a == "--margin") bopt.margin = std::atof(next().c_str());
+    else if (a == "--margin") bopt.margin = number(true);
     else if (a == "--callgrind-base") bopt.callgrind_base = next();  // internal: set by the --bound rerun
     else {
       std::fprintf(stderr, "%s", usage);

@@ -13,6 +13,14 @@ if(TARGET motionflow_robots)
   target_include_directories(test_planning_train PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 endif()
 
+# motionflow-bench's numeric options: a value that is not a number, or out of range, is named.
+if(MF_BUILD_APPS)
+  add_test(NAME bench:bad_margin COMMAND motionflow-bench --bound --margin abc)
+  set_tests_properties(bench:bad_margin PROPERTIES PASS_REGULAR_EXPRESSION "--margin: not a number: 'abc'")
+  add_test(NAME bench:bad_pushes COMMAND motionflow-bench --pushes 99999999999)
+  set_tests_properties(bench:bad_pushes PROPERTIES PASS_REGULAR_EXPRESSION "--pushes: 99999999999 is outside 0 to 1000000000")
+endif()
+
 # The worst-case instruction bound (docs/architecture.md "Cost"): motionflow-bench --bound on the
 # MCU model, counted by callgrind (about 2 s). Native unsanitized builds only: valgrind cannot run
 # qemu-emulated or ASan binaries. Skipped, with the reason printed, where valgrind is missing.
