@@ -355,7 +355,12 @@ int bound(const std::string& model_path, const mf::apps::DemoSet& demos, int pus
     return static_cast<int>(rec->grid_samples() - before);
   };
   rec->push_vec(0.0, pos[next++]);
-  while (rec->window_count() < rec->window()) push_steps(1);
+  for (int i = 0; rec->window_count() < rec->window(); ++i)
+    if (push_steps(1) != 1 || i > 100 * L) {
+      std::fprintf(stderr, "motionflow-bench: the demos' hand samples do not fill the recognition window (%d of %d)\n",
+                   rec->window_count(), rec->window());
+      return 2;
+    }
   std::vector<double> typical;
   int emitted = 0;
   for (int i = 0; i < pushes; ++i) {
