@@ -13,6 +13,7 @@
 #include "motionflow/observed_motion.hpp"
 #include "motionflow/recognizer.hpp"
 #include "support/synthetic_model.hpp"
+#include "support/test_presets.hpp"
 
 namespace {
 
@@ -379,7 +380,7 @@ TEST_CASE("observed motion: copies are independent values", "[observed-motion]")
 
 namespace {
 
-using RecCfg = mf::SbcDouble;
+using RecCfg = mf::test::TestDouble;
 
 // The synthetic model (three families, switch_window as given) in its bytes.
 struct SwitchModel {

@@ -17,6 +17,7 @@
 #include "motionflow/predictor.hpp"
 #include "motionflow/recognizer.hpp"
 #include "support/synthetic_planning.hpp"
+#include "support/test_presets.hpp"
 
 namespace {
 
@@ -125,7 +126,7 @@ Eigen::Vector3d stored_partner(const mf::Model<Cfg>& m, int i, double phi) {
 
 TEST_CASE("predictor statuses: not bound, no planning, bad arguments, empty observation, status always written",
           "[predictor][bad-input]") {
-  using Cfg = mf::SbcDouble;
+  using Cfg = mf::test::TestDouble;
   Rig<Cfg> rig;
   const auto& sp = rig.sp;
   auto& P = *rig.out;
@@ -220,7 +221,7 @@ TEST_CASE("predictor statuses: not bound, no planning, bad arguments, empty obse
 
 TEST_CASE("predictor span: whole motion over [0, D], the remaining motion from now, at least max(2 dt, M / 10)",
           "[predictor]") {
-  using Cfg = mf::SbcDouble;
+  using Cfg = mf::test::TestDouble;
   Rig<Cfg> rig;
   const auto& sp = rig.sp;
   const double dt = rig.model().dt;
@@ -283,7 +284,7 @@ TEST_CASE("predictor span: whole motion over [0, D], the remaining motion from n
 
 TEST_CASE("predictor output: responsibilities a distribution over the clusters, finite paths, the end velocity",
           "[predictor]") {
-  using Cfg = mf::SbcDouble;
+  using Cfg = mf::test::TestDouble;
   using T = double;
   constexpr int S = Cfg::kSteps;
   Rig<Cfg> rig;
@@ -330,7 +331,7 @@ TEST_CASE("predictor output: responsibilities a distribution over the clusters, 
 
 TEST_CASE("predictor before the onset: the onset is predicted later than now from the members' onsets",
           "[predictor]") {
-  using Cfg = mf::SbcDouble;
+  using Cfg = mf::test::TestDouble;
   Rig<Cfg> rig;
   const auto& sp = rig.sp;
   const auto& m = rig.model();
@@ -371,7 +372,7 @@ TEST_CASE("predictor before the onset: the onset is predicted later than now fro
 
 TEST_CASE("predictor: with a huge ridge the path is the responsibility-weighted mix of the clusters' mean partner paths",
           "[predictor]") {
-  using Cfg = mf::SbcDouble;
+  using Cfg = mf::test::TestDouble;
   constexpr int S = Cfg::kSteps;
   Rig<Cfg> rig;
   const auto& sp = rig.sp;
@@ -426,7 +427,7 @@ TEST_CASE("predictor: with a huge ridge the path is the responsibility-weighted 
 
 TEST_CASE("predictor: conditioning on the observed human finds the partner path better than the cluster mean",
           "[predictor]") {
-  using Cfg = mf::SbcDouble;
+  using Cfg = mf::test::TestDouble;
   Rig<Cfg> rig(4);
   const auto& sp = rig.sp;
   const double dt = rig.model().dt;
@@ -467,7 +468,7 @@ TEST_CASE("predictor: conditioning on the observed human finds the partner path 
 
 TEST_CASE("predictor: a demo left out is never used (its stored paths and timing changed: the same prediction)",
           "[predictor][exclude]") {
-  using Cfg = mf::SbcDouble;
+  using Cfg = mf::test::TestDouble;
   Rig<Cfg> a;
   const auto& sp = a.sp;
   const int nd = a.model().num_demos;
@@ -505,7 +506,7 @@ TEST_CASE("predictor: a demo left out is never used (its stored paths and timing
 
 TEST_CASE("predictor: the same input gives bit-identical output, an earlier call leaves nothing behind",
           "[predictor][determinism]") {
-  using Cfg = mf::SbcDouble;
+  using Cfg = mf::test::TestDouble;
   Rig<Cfg> rig;
   const auto& sp = rig.sp;
   auto rec2 = std::make_unique<mf::Recognizer<Cfg>>();
@@ -538,9 +539,9 @@ TEST_CASE("predictor: the same input gives bit-identical output, an earlier call
 }
 
 TEST_CASE("predictor: float and double models agree", "[predictor][float]") {
-  Rig<mf::SbcDouble> d;
+  Rig<mf::test::TestDouble> d;
   const auto& sp = d.sp;
-  Rig<mf::SbcFloat> f(sp.syn.model);
+  Rig<mf::test::TestFloat> f(sp.syn.model);
   for (std::size_t i = 0; i < sp.streams.size(); i += 2)
     for (double ratio : {0.1, 0.5, 1.0}) {
       d.observe(sp.streams[i], upto(sp.streams[i], ratio));
@@ -558,9 +559,9 @@ TEST_CASE("predictor: float and double models agree", "[predictor][float]") {
         CHECK(P.motion_s == Approx(Q.motion_s).epsilon(1e-3));
         CHECK(P.span_s == Approx(Q.span_s).epsilon(1e-3));
         double worst = 0, resp = 0;
-        for (int t = 0; t < mf::SbcDouble::kSteps; ++t)
+        for (int t = 0; t < mf::test::TestDouble::kSteps; ++t)
           for (int c = 0; c < 3; ++c) worst = std::max(worst, std::fabs(P.path[t][c] - static_cast<double>(Q.path[t][c])));
-        for (int k = 0; k < mf::SbcDouble::kClusters; ++k)
+        for (int k = 0; k < mf::test::TestDouble::kClusters; ++k)
           resp = std::max(resp, std::fabs(P.responsibility[k] - static_cast<double>(Q.responsibility[k])));
         CHECK(worst < 1e-3);
         CHECK(resp < 1e-3);
@@ -570,7 +571,7 @@ TEST_CASE("predictor: float and double models agree", "[predictor][float]") {
 
 TEST_CASE("predictor: the recognizer's onset is the trainer's rule and its track holds the stream's grid positions",
           "[predictor][onset]") {
-  using Cfg = mf::SbcDouble;
+  using Cfg = mf::test::TestDouble;
   Rig<Cfg> rig;
   const auto& sp = rig.sp;
   for (std::size_t i = 0; i < sp.streams.size(); ++i) {
@@ -630,7 +631,7 @@ Tally small_ridge_predictions(std::initializer_list<double> ridges, std::initial
 }  // namespace
 
 TEST_CASE("predictor: a tiny ridge still gives a finite prediction (double)", "[predictor][ridge]") {
-  const auto r = small_ridge_predictions<mf::SbcDouble>({1e-9, 1e-20, 1e-30}, {0.0, 1.0});
+  const auto r = small_ridge_predictions<mf::test::TestDouble>({1e-9, 1e-20, 1e-30}, {0.0, 1.0});
   INFO(r.first_bad);
   CHECK(r.good == r.calls);
 }
@@ -640,13 +641,13 @@ TEST_CASE("predictor: a tiny ridge still gives a finite prediction (double)", "[
 // condition() returns -inf and, with shape weight 0, predict() forms 0 * -inf = NaN in the
 // logits: kNonFiniteInput instead of a prediction.
 TEST_CASE("predictor: a small ridge still gives a finite prediction (float)", "[predictor][ridge]") {
-  const auto r = small_ridge_predictions<mf::SbcFloat>({1e-6, 1e-9, 1e-30}, {0.0});
+  const auto r = small_ridge_predictions<mf::test::TestFloat>({1e-6, 1e-9, 1e-30}, {0.0});
   INFO(r.good << " of " << r.calls << " finite, the first not: " << r.first_bad);
   CHECK(r.good == r.calls);
 }
 
 TEST_CASE("predictor: the trainer's ridges and somewhat smaller give a finite prediction (float)", "[predictor][ridge]") {
-  const auto r = small_ridge_predictions<mf::SbcFloat>({1e-1, 1e-2, 1e-3, 1e-4}, {0.0, 1.0});
+  const auto r = small_ridge_predictions<mf::test::TestFloat>({1e-1, 1e-2, 1e-3, 1e-4}, {0.0, 1.0});
   INFO(r.first_bad);
   CHECK(r.good == r.calls);
 }
@@ -657,7 +658,7 @@ TEST_CASE("predictor: the trainer's ridges and somewhat smaller give a finite pr
 // motion flow and the observation match it.
 TEST_CASE("predictor: the shape likelihood does not rule out a matching cluster of one demo",
           "[predictor][shape]") {
-  using Cfg = mf::SbcDouble;
+  using Cfg = mf::test::TestDouble;
   auto sp = planning<Cfg>(3);
   // Demos 1 and 2 (family 0) removed: cluster 0 keeps demo 0 only.
   mf::apps::TrainedModel& m = sp.syn.model;

@@ -13,6 +13,7 @@
 #include "motionflow/recognizer.hpp"
 #include "motionflow/similarity.hpp"
 #include "support/synthetic_model.hpp"
+#include "support/test_presets.hpp"
 
 using Eigen::MatrixXd;
 using Eigen::Vector3d;
@@ -100,14 +101,14 @@ VectorXd ref_descriptor(const VectorXd& d) {
   return p / p.sum();
 }
 
-struct SmallWindowCap : mf::SbcCapacity {
+struct SmallWindowCap : mf::test::TestCapacity {
   static constexpr int kWindow = 16;
 };
 
 }  // namespace
 
 TEMPLATE_TEST_CASE("GP predictive mean and variance match a dense reference", "[gp]", double, float) {
-  using Cfg = mf::Config<TestType, mf::SbcCapacity>;
+  using Cfg = mf::test::TestConfig<TestType>;
   Loaded<Cfg> L;
   const double tol = std::is_same<TestType, double>::value ? 1e-12 : 2e-4;  // float: stated tolerance
   std::mt19937 rng(7);
@@ -169,7 +170,7 @@ TEMPLATE_TEST_CASE("streaming d_k and p equal the batch formula at every prefix,
 }
 
 TEST_CASE("recognizer resamples a faster, irregular stream onto the model grid like the trainer", "[recognizer]") {
-  using Cfg = mf::SbcDouble;
+  using Cfg = mf::test::TestDouble;
   Loaded<Cfg> L;
   auto a = std::make_unique<mf::Recognizer<Cfg>>();
   auto b = std::make_unique<mf::Recognizer<Cfg>>();
@@ -188,7 +189,7 @@ TEST_CASE("recognizer resamples a faster, irregular stream onto the model grid l
 }
 
 TEST_CASE("motion-flow similarity: self near zero, reversal near 2, alignment-free under time warping", "[similarity]") {
-  using Cfg = mf::SbcDouble;
+  using Cfg = mf::test::TestDouble;
   Loaded<Cfg> L;
   const double eps = L.syn.model.dcos_eps;
   double scratch[Cfg::kClusterPoints];
@@ -258,7 +259,7 @@ TEST_CASE("motion-flow similarity: self near zero, reversal near 2, alignment-fr
 }
 
 TEST_CASE("invalid samples are rejected with a code and leave the state exactly as it was", "[recognizer]") {
-  using Cfg = mf::SbcDouble;
+  using Cfg = mf::test::TestDouble;
   Loaded<Cfg> L;
   auto rec = std::make_unique<mf::Recognizer<Cfg>>();
   auto snap = std::make_unique<mf::Recognizer<Cfg>>();
@@ -293,7 +294,7 @@ TEST_CASE("invalid samples are rejected with a code and leave the state exactly 
 }
 
 TEST_CASE("a long gap starts a new motion, reset forgets the motion", "[recognizer]") {
-  using Cfg = mf::SbcDouble;
+  using Cfg = mf::test::TestDouble;
   Loaded<Cfg> L;
   auto rec = std::make_unique<mf::Recognizer<Cfg>>();
   REQUIRE(rec->bind(L.model) == mf::Status::kOk);
@@ -311,7 +312,7 @@ TEST_CASE("a long gap starts a new motion, reset forgets the motion", "[recogniz
 
 TEST_CASE("rest gate: samples at rest leave the window as it is, streaming equals the gated batch formula",
           "[recognizer][rest-gate]") {
-  using Cfg = mf::SbcDouble;
+  using Cfg = mf::test::TestDouble;
   Loaded<Cfg> L;
   auto rec = std::make_unique<mf::Recognizer<Cfg>>();
   mf::RecognizerOptions ro;
