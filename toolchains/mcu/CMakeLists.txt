@@ -2,10 +2,13 @@
 #
 #   mf_mcu_demo.elf             startup.c + mcu_main.cpp + motionflow::core, semihosting stdio
 #   mf_mcu_exit_status_check.elf   exits 3 on purpose (guards the test harness, see below)
+#   mf_mcu_core_tests.elf, mf_mcu_stack.elf   the core's unit tests and the stack figures
+#                               (core_tests.cmake, included at the end)
 #
 # Tests (ctest in the build dir):
 #   mcu_demo                    runs mf_mcu_demo.elf under qemu-system-arm; passes on exit 0
 #   mcu_exit_status_propagates  passes only if QEMU exits with exactly the image's status 3
+#   mcu_core_tests, mcu_stack_use   see core_tests.cmake
 if(NOT MF_BARE_METAL)
   message(FATAL_ERROR "toolchains/mcu is only for the bare-metal (Cortex-M7) build")
 endif()
@@ -72,3 +75,6 @@ add_test(NAME mcu_exit_status_propagates
   COMMAND sh -c "\"$0\" \"$@\"; rc=$?; echo \"qemu exit status: $rc (expected 3)\"; test $rc -eq 3"
           ${MF_MCU_QEMU} -kernel $<TARGET_FILE:mf_mcu_exit_status_check>)
 set_tests_properties(mcu_exit_status_propagates PROPERTIES TIMEOUT ${MF_MCU_QEMU_TIMEOUT})
+
+# The core's unit tests and the stack figures on the M7 (images mf_mcu_core_tests, mf_mcu_stack).
+include(${CMAKE_CURRENT_SOURCE_DIR}/core_tests.cmake)

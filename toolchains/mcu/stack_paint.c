@@ -1,0 +1,32 @@
+/* Stack painting for the Cortex-M7 image: see stack_paint.h. */
+#include "stack_paint.h"
+
+#include <stdint.h>
+
+extern uint32_t __stack_limit__, __stack_top__;
+
+#define MF_STACK_PATTERN 0xC5A3E10Fu
+/* Left unpainted below the stack pointer: the frames of the painting loop itself. */
+#define MF_STACK_MARGIN 64u
+
+static uintptr_t current_sp(void) {
+  uintptr_t sp;
+  __asm volatile("mov %0, sp" : "=r"(sp));
+  return sp;
+}
+
+size_t mf_stack_size(void) { return (size_t)((uintptr_t)&__stack_top__ - (uintptr_t)&__stack_limit__); }
+
+size_t mf_stack_free(void) { return (size_t)(current_sp() - (uintptr_t)&__stack_limit__); }
+
+__attribute__((noinline)) size_t mf_stack_measure(mf_stack_fn fn, void* arg) {
+  const uintptr_t sp = current_sp();
+  volatile uint32_t* const lo = &__stack_limit__;
+  volatile uint32_t* const hi = (volatile uint32_t*)((sp & ~(uintptr_t)7u) - MF_STACK_MARGIN);
+  /* A volatile loop: no memset call (whose frame would sit below the stack pointer). */
+  for (volatile uint32_t* p = lo; p < hi; ++p) *p = MF_STACK_PATTERN;
+  fn(arg);
+  volatile uint32_t* p = lo;
+  while (p < hi && *p == MF_STACK_PATTERN) ++p;
+  return (size_t)(sp - (uintptr_t)p);
+}
