@@ -34,6 +34,20 @@ void Text::appendf(const char* fmt, ...) {
   if (n > 0) len_ = (len_ + n < kTextSize - 1) ? len_ + n : kTextSize - 1;
 }
 
+void Text::append_int(unsigned long long magnitude, bool negative) {
+  char d[24];
+  int n = 0;
+  do {
+    d[n++] = static_cast<char>('0' + magnitude % 10u);
+    magnitude /= 10u;
+  } while (magnitude != 0u);
+  if (negative) d[n++] = '-';
+  char out[24];
+  for (int i = 0; i < n; ++i) out[i] = d[n - 1 - i];
+  out[n] = '\0';
+  append(out);
+}
+
 void Text::append_double(double v, int digits) {
   if (std::isnan(v)) {
     append("nan");
