@@ -14,9 +14,10 @@
 # exceptions, no RTTI, no heap. Only the test code uses the heap (newlib's malloc).
 
 set(MF_MCU_TEST_TIMEOUT 120 CACHE STRING "Seconds before a hung Cortex-M7 test image fails its test")
-# A larger stack than the demo's 32 KiB: the test sources keep models and 7-KiB Model views on the
-# stack (the peak is measured and printed at the end of the run).
-set(MF_MCU_TEST_STACK 0x40000 CACHE STRING "Stack size of the Cortex-M7 test image (bytes)")
+# The test image's stack: the demo's 32 KiB (the linker script's default). The peak of the test
+# code is measured by painting and printed at the end of each run, which fails if it comes within
+# 1 KiB of the end (core_tests_stack.c); measured: under 11 KiB.
+set(MF_MCU_TEST_STACK 0x8000 CACHE STRING "Stack size of the Cortex-M7 test image (bytes)")
 
 set(_mf_src ${PROJECT_SOURCE_DIR})
 
@@ -44,8 +45,9 @@ target_link_libraries(mf_mcu_test_support PUBLIC motionflow::core mf_mcu_test_fl
 set(MF_MCU_TEST_LINK -Wl,-u,_printf_float)
 
 file(GLOB MF_MCU_CORE_TEST_SOURCES CONFIGURE_DEPENDS ${_mf_src}/tests/core/*.cpp)
-mf_mcu_image(mf_mcu_core_tests ${MF_MCU_CORE_TEST_SOURCES})
+mf_mcu_image(mf_mcu_core_tests ${MF_MCU_CORE_TEST_SOURCES} core_tests_stack.c stack_paint.c)
 target_link_libraries(mf_mcu_core_tests PRIVATE mf_mcu_catch mf_mcu_test_support motionflow_build_options)
+target_include_directories(mf_mcu_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_options(mf_mcu_core_tests PRIVATE ${MF_MCU_TEST_LINK} -Wl,--defsym=STACK_SIZE=${MF_MCU_TEST_STACK})
 
 mf_mcu_image(mf_mcu_stack stack_use.cpp stack_paint.c)

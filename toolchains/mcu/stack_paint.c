@@ -19,14 +19,31 @@ size_t mf_stack_size(void) { return (size_t)((uintptr_t)&__stack_top__ - (uintpt
 
 size_t mf_stack_free(void) { return (size_t)(current_sp() - (uintptr_t)&__stack_limit__); }
 
-__attribute__((noinline)) size_t mf_stack_measure(mf_stack_fn fn, void* arg) {
+/* The painted region: from the stack's limit up to MF_STACK_MARGIN below `sp`, 8-aligned. */
+static volatile uint32_t* paint_top(uintptr_t sp) {
+  return (volatile uint32_t*)((sp & ~(uintptr_t)7u) - MF_STACK_MARGIN);
+}
+
+__attribute__((noinline)) size_t mf_stack_paint(void) {
   const uintptr_t sp = current_sp();
-  volatile uint32_t* const lo = &__stack_limit__;
-  volatile uint32_t* const hi = (volatile uint32_t*)((sp & ~(uintptr_t)7u) - MF_STACK_MARGIN);
+  volatile uint32_t* const hi = paint_top(sp);
   /* A volatile loop: no memset call (whose frame would sit below the stack pointer). */
-  for (volatile uint32_t* p = lo; p < hi; ++p) *p = MF_STACK_PATTERN;
-  fn(arg);
-  volatile uint32_t* p = lo;
+  for (volatile uint32_t* p = &__stack_limit__; p < hi; ++p) *p = MF_STACK_PATTERN;
+  return (size_t)sp;
+}
+
+size_t mf_stack_used_since(size_t ref) {
+  volatile uint32_t* const hi = paint_top((uintptr_t)ref);
+  volatile uint32_t* p = &__stack_limit__;
   while (p < hi && *p == MF_STACK_PATTERN) ++p;
-  return (size_t)(sp - (uintptr_t)p);
+  return (size_t)((uintptr_t)ref - (uintptr_t)p);
+}
+
+__attribute__((noinline)) size_t mf_stack_measure(mf_stack_fn fn, void* arg) {
+  /* fn's frames start at this frame's stack pointer; mf_stack_paint's own frame (a few words
+   * below it) is gone when fn runs, and fn writes further down than that. */
+  const uintptr_t sp = current_sp();
+  (void)mf_stack_paint();
+  fn(arg);
+  return mf_stack_used_since((size_t)sp);
 }

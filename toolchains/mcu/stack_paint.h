@@ -23,6 +23,12 @@ typedef void (*mf_stack_fn)(void* arg);
 /** Bytes of stack fn(arg) used below the caller's stack pointer (see above). */
 size_t mf_stack_measure(mf_stack_fn fn, void* arg);
 
+/** The two halves of mf_stack_measure, for a measurement that spans calls: paints the free
+ *  stack below the caller and returns the reference stack pointer for mf_stack_used_since. */
+size_t mf_stack_paint(void);
+/** Bytes below `ref` (from mf_stack_paint) written since it painted. */
+size_t mf_stack_used_since(size_t ref);
+
 /** Stack size the linker script gives (__stack_top__ - __stack_limit__), bytes. */
 size_t mf_stack_size(void);
 

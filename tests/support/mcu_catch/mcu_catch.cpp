@@ -318,11 +318,17 @@ bool parse_shards(int* count, int* index) {
 
 }  // namespace
 
+// Optional hooks of an image (weak: absent unless linked): called before the first and after the
+// last test case; a non-zero return of the second fails the run.
+extern "C" void mcu_catch_image_begin(void) __attribute__((weak));
+extern "C" int mcu_catch_image_end(void) __attribute__((weak));
+
 int main() {
   using namespace mcu_catch;
   std::set_terminate(&on_terminate);
   int shards = 1, shard = 0;
   if (!parse_shards(&shards, &shard)) return 1;
+  if (mcu_catch_image_begin != nullptr) mcu_catch_image_begin();
   int cases = 0, failed_cases = 0, position = 0;
   for (const TestCase* tc = g_first; tc != nullptr; tc = tc->next, ++position) {
     if (position % shards != shard) continue;
@@ -332,7 +338,8 @@ int main() {
   std::printf("mcu_catch: shard %d of %d: %d test cases: %d passed, %d failed; %ld assertions: %ld passed, %ld failed\n",
               shard, shards, cases, cases - failed_cases, failed_cases, g_asserts_passed + g_asserts_failed,
               g_asserts_passed, g_asserts_failed);
-  if (failed_cases == 0 && cases > 0) {
+  const int image = mcu_catch_image_end != nullptr ? mcu_catch_image_end() : 0;
+  if (failed_cases == 0 && cases > 0 && image == 0) {
     std::printf("mcu_catch: PASS\n");
     return 0;
   }
