@@ -7,6 +7,7 @@
 #   mf_mcu_stack.elf        stack use of load_model, Recognizer::push, Predictor::predict and
 #                           Planner::plan (McuFloat, the linked-in MCU model), measured by painting
 #                           (stack_paint.c), with the linker script's default stack
+#   mf_mcu_catch_selftest.elf  the runner's own test (a CHECK and a REQUIRE fail on purpose)
 #
 # The test sources build their models with the trainer's writer and preprocessing (apps/train,
 # which allocates and throws): mf_mcu_test_support compiles those sources for the M7 with
