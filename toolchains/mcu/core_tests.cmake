@@ -7,7 +7,7 @@
 #   mf_mcu_stack.elf        stack use of load_model, Recognizer::push, Predictor::predict and
 #                           Planner::plan (McuFloat, the linked-in MCU model), measured by painting
 #                           (stack_paint.c), with the linker script's default stack
-#   mf_mcu_catch_selftest.elf  the runner's own test (a CHECK and a REQUIRE fail on purpose)
+#   mf_mcu_catch_selftest.elf  the runner's own test (a CHECK, a REQUIRE, a REQUIRE in a section fail on purpose)
 #
 # The test sources build their models with the trainer's writer and preprocessing (apps/train,
 # which allocates and throws): mf_mcu_test_support compiles those sources for the M7 with
@@ -57,7 +57,7 @@ target_include_directories(mf_mcu_stack PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/gen 
 target_link_libraries(mf_mcu_stack PRIVATE mf_mcu_catch motionflow::core mf_mcu_test_flags motionflow_build_options)
 target_link_options(mf_mcu_stack PRIVATE ${MF_MCU_TEST_LINK})
 
-# The runner's own test: two cases fail on purpose.
+# The runner's own test: three cases fail on purpose.
 mf_mcu_image(mf_mcu_catch_selftest ${_mf_src}/tests/support/mcu_catch/selftest.cpp)
 target_link_libraries(mf_mcu_catch_selftest PRIVATE mf_mcu_catch motionflow_build_options)
 target_link_options(mf_mcu_catch_selftest PRIVATE ${MF_MCU_TEST_LINK})
@@ -79,10 +79,10 @@ if(MF_QEMU_SYSTEM_ARM)
               -kernel $<TARGET_FILE:mf_mcu_core_tests>)
     set_tests_properties(mcu_core_tests_${i} PROPERTIES TIMEOUT ${MF_MCU_TEST_TIMEOUT})
   endforeach()
-  # A failing CHECK and a failing REQUIRE must make the image exit 1 with this summary (and the
+  # A failing CHECK, REQUIRE and REQUIRE in a section must make the image exit 1 with this summary (and the
   # other cases of the self-test pass): else a broken runner could pass every test.
   add_test(NAME mcu_catch_selftest
-    COMMAND sh -c "out=$(\"$0\" \"$@\" 2>&1); rc=$?; printf '%s\\n' \"$out\"; echo \"qemu exit status: $rc (expected 1)\"; test $rc -eq 1 && printf '%s\\n' \"$out\" | grep -q 'mcu_catch: shard 0 of 1: 6 test cases: 4 passed, 2 failed; 21 assertions: 19 passed, 2 failed' && printf '%s\\n' \"$out\" | grep -q 'with expansion: 1 == 2'"
+    COMMAND sh -c "out=$(\"$0\" \"$@\" 2>&1); rc=$?; printf '%s\\n' \"$out\"; echo \"qemu exit status: $rc (expected 1)\"; test $rc -eq 1 && printf '%s\\n' \"$out\" | grep -q 'mcu_catch: shard 0 of 1: 7 test cases: 4 passed, 3 failed; 24 assertions: 21 passed, 3 failed' && printf '%s\\n' \"$out\" | grep -q 'with expansion: 1 == 2'"
             ${MF_MCU_QEMU} -kernel $<TARGET_FILE:mf_mcu_catch_selftest>)
   set_tests_properties(mcu_catch_selftest PROPERTIES TIMEOUT ${MF_MCU_QEMU_TIMEOUT})
   add_test(NAME mcu_stack_use COMMAND ${MF_MCU_QEMU} -kernel $<TARGET_FILE:mf_mcu_stack>)

@@ -1,12 +1,12 @@
-// mcu_catch's own test (ctest mcu_catch_selftest): two test cases fail on purpose - a CHECK
-// and a REQUIRE - so the image must exit 1 with exactly the summary the test expects; the other
+// mcu_catch's own test (ctest mcu_catch_selftest): three test cases fail on purpose - a CHECK,
+// a REQUIRE and a REQUIRE in a section - so the image must exit 1 with exactly the summary the test expects; the other
 // cases check SECTION's re-run semantics, REQUIRE's abort, Approx and the expansions.
 #include <catch2/catch.hpp>
 
 #include <cstring>
 
 namespace {
-int g_runs = 0, g_a = 0, g_b = 0, g_b1 = 0, g_b2 = 0, g_after_require = 0;
+int g_runs = 0, g_a = 0, g_b = 0, g_b1 = 0, g_b2 = 0, g_after_require = 0, g_x = 0, g_y = 0;
 }  // namespace
 
 TEST_CASE("sections: one leaf per run, code outside sections every run", "[selftest]") {
@@ -30,7 +30,18 @@ TEST_CASE("a failing REQUIRE ends the run of the case", "[selftest][fails]") {
   ++g_after_require;
 }
 
+TEST_CASE("a REQUIRE failing in a section ends that run only: the next section still runs", "[selftest][fails]") {
+  SECTION("x") {
+    ++g_x;
+    REQUIRE(g_x == 0);  // fails on purpose
+    ++g_x;
+  }
+  SECTION("y") { ++g_y; }
+}
+
 TEST_CASE("what the cases before did", "[selftest]") {
+  CHECK(g_x == 1);
+  CHECK(g_y == 1);
   CHECK(g_runs == 3);  // a, b/b1, b/b2
   CHECK(g_a == 1);
   CHECK(g_b == 2);
