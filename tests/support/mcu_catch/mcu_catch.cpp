@@ -4,7 +4,8 @@
 //   a line per test case (ok / FAILED, its assertions), every failed assertion with its
 //   expansion, INFO messages and section path, and a summary of test cases and assertions;
 // returns 0 only if every assertion passed (the image's exit status becomes QEMU's).
-// No heap, no exceptions: state is static, a fatal failure returns to the runner by longjmp.
+// No allocation of its own, no exceptions: state is static, a fatal failure returns to the
+// runner by longjmp.
 #include <catch2/catch.hpp>
 
 #include <csetjmp>
