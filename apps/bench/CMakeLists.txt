@@ -6,3 +6,7 @@ add_executable(motionflow-bench bench.cpp)
 target_link_libraries(motionflow-bench PRIVATE motionflow_port motionflow_apps_common)
 target_compile_definitions(motionflow-bench PRIVATE MF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(motionflow-bench PRIVATE motionflow_build_options)
+
+# motionflow-bench-math: one call of the portable exp/log/sincos beside libm's (docs/determinism.md).
+add_executable(motionflow-bench-math math_cost.cpp)
+target_link_libraries(motionflow-bench-math PRIVATE motionflow::core motionflow_build_options)

@@ -9,6 +9,7 @@
 // CMakeLists.txt), so the bit pattern test holds in every configuration.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cfloat>
 #include <cmath>
 #include <cstdint>

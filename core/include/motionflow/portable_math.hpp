@@ -29,8 +29,8 @@
 // multiply-adds and 8 other operations; log: one division and 11 multiply-adds; sincos: one
 // reduction (2 more steps when x is within 2^-16 relative of a multiple of pi/2) and two
 // polynomials of 6 terms, shared by sin and cos. Instructions per call (callgrind, x86-64 GCC 12
-// -O3, 10^6 calls, loop overhead subtracted) beside glibc 2.36's: exp 46 (54), log 60 (55),
-// sincos 86 (sin + cos 146), float exp 55 (expf 33). Command: docs/determinism.md.
+// -O3, 10^6 calls, the loop subtracted) beside glibc 2.36's: exp 48 (54), log 63 (55), sincos 85
+// (sin + cos 146), float exp 56 (expf 33). Command: motionflow-bench-math (apps/bench/math_cost.cpp).
 #pragma once
 
 #include <cmath>
