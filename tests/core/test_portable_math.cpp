@@ -192,6 +192,8 @@ TEST_CASE("portable math gives the same bits on every target", "[portable_math]"
     mix(static_cast<double>(mf::portable_exp(static_cast<float>(-80.0 + 160.0 * u))));
     mix(static_cast<double>(mf::portable_sin(static_cast<float>(-4.0 + 8.0 * u))));
   }
-  std::printf("portable math bit hash: 0x%016llx\n", static_cast<unsigned long long>(h));
+  // Two 32-bit halves: newlib-nano's printf (Cortex-M7) has no %llx.
+  std::printf("portable math bit hash: 0x%08lx%08lx\n", static_cast<unsigned long>(h >> 32),
+              static_cast<unsigned long>(h & 0xffffffffu));
   CHECK(h == 0x1c7616e407fd03fdull);
 }
