@@ -1,7 +1,7 @@
 # Links every subcommand library mf_cmd_<name> that exists and generates their registration list.
 set(MF_CMD_DECL "")
 set(MF_CMD_LIBS "")
-foreach(name synth train inspect recognize eval transform split describe replay record)
+foreach(name synth train inspect recognize plan eval transform split describe replay record)
   if(TARGET mf_cmd_${name})
     string(APPEND MF_CMD_DECL "MF_DECLARE(${name})\n")
     list(APPEND MF_CMD_LIBS mf_cmd_${name})

@@ -83,10 +83,14 @@ RecognitionRow recognize_demo(Recognizer<Cfg>& rec, const Model<Cfg>& model, con
   return r;
 }
 
+/// A golden CSV header: the fixed columns, then prefix0 .. prefix{n-1}.
+inline std::string numbered_header(std::string fixed, const char* prefix, int n) {
+  for (int k = 0; k < n; ++k) fixed += "," + std::string(prefix) + std::to_string(k);
+  return fixed;
+}
+
 inline std::string recognition_csv_header(int clusters) {
-  std::string h = "demo,label,ratio,samples,most_likely,cluster_label,confidence";
-  for (int k = 0; k < clusters; ++k) h += ",p" + std::to_string(k);
-  return h;
+  return numbered_header("demo,label,ratio,samples,most_likely,cluster_label,confidence", "p", clusters);
 }
 
 inline std::string format_recognition_row(const RecognitionRow& r) {
@@ -104,6 +108,17 @@ inline std::string format_recognition_row(const RecognitionRow& r) {
   return s;
 }
 
+/// A number field of a golden CSV (strtod: a %.17g / %.9g field reads back to its bits). Throws
+/// DataError "path:line: not a number: 'f'" for anything else (empty, trailing text, out of range).
+inline double golden_number(const std::string& f, const std::string& path, int lineno) {
+  errno = 0;
+  char* end = nullptr;
+  const double v = std::strtod(f.c_str(), &end);
+  if (f.empty() || end != f.c_str() + f.size() || errno == ERANGE)
+    throw DataError(path + ":" + std::to_string(lineno) + ": not a number: '" + f + "'");
+  return v;
+}
+
 /// Parses a recognition CSV as written by format_recognition_row (header first). Throws DataError
 /// naming path:line.
 inline std::vector<RecognitionRow> parse_recognition_csv(const std::string& text, const std::string& path) {
@@ -113,13 +128,7 @@ inline std::vector<RecognitionRow> parse_recognition_csv(const std::string& text
   int lineno = 0;
   int clusters = -1;
   auto fail = [&](const std::string& what) { throw DataError(path + ":" + std::to_string(lineno) + ": " + what); };
-  auto num = [&](const std::string& f) {
-    errno = 0;
-    char* end = nullptr;
-    const double v = std::strtod(f.c_str(), &end);
-    if (f.empty() || end != f.c_str() + f.size() || errno == ERANGE) fail("not a number: '" + f + "'");
-    return v;
-  };
+  auto num = [&](const std::string& f) { return golden_number(f, path, lineno); };
   while (std::getline(in, line)) {
     ++lineno;
     if (!line.empty() && line.back() == '\r') line.pop_back();

@@ -19,6 +19,7 @@
 #include "motionflow/port/model_file.hpp"
 #include "motionflow/recognizer.hpp"
 #include "recognize/early_recognition.hpp"
+#include "recognize/model_config.hpp"
 
 namespace mf::apps {
 namespace {
@@ -32,15 +33,6 @@ struct RecognizeArgs {
 [[noreturn]] void fail(const std::string& msg) {
   std::fprintf(stderr, "motionflow recognize: error: %s\n", msg.c_str());
   throw CommandExit{2};
-}
-
-// Preset and scalar bytes from the file header alone (the controller's loader then validates
-// everything).
-bool header_config(const std::string& path, std::string* preset, int* scalar_bytes) {
-  port::ModelFile f;  // regular files only; the loader reports why another one is refused
-  std::string ignored;
-  if (!f.open(path, &ignored) || f.size() < format::kHeaderSize) return false;
-  return header_preset(std::vector<unsigned char>(f.data(), f.data() + format::kHeaderSize), preset, scalar_bytes);
 }
 
 template <class Cfg>
@@ -66,15 +58,9 @@ void run(const RecognizeArgs& a) {
     if (!(r > 0.0 && r <= 1.0)) fail("--ratios: every ratio must be in (0, 1], got " + std::to_string(r));
   if (a.ratios.empty()) fail("--ratios: give at least one ratio");
   const DemoSet set = read_demos_csv(a.demos, ReadOptions{false, 1});
-  std::string preset;
-  int sb = 0;
   std::vector<RecognitionRow> rows;
   int clusters = 0;
-  const bool known = header_config(a.model, &preset, &sb) && with_model_config(preset, sb, [&](auto cfg) {
-                       rows = run_model<decltype(cfg)>(a, set, preset.c_str());
-                     });
-  // Not one of this build's presets: the default preset's loader names the exact reason.
-  if (!known) rows = run_model<SbcDouble>(a, set, "sbc");
+  with_model_file_config(a.model, [&](auto cfg, const char* preset) { rows = run_model<decltype(cfg)>(a, set, preset); });
   if (!rows.empty()) clusters = static_cast<int>(rows.front().p.size());
 
   std::string csv = recognition_csv_header(clusters) + "\n";
@@ -101,6 +87,13 @@ void run(const RecognizeArgs& a) {
 }
 
 }  // namespace
+
+bool model_file_preset(const std::string& path, std::string* preset, int* scalar_bytes) {
+  port::ModelFile f;  // regular files only; the loader reports why another one is refused
+  std::string ignored;
+  if (!f.open(path, &ignored) || f.size() < format::kHeaderSize) return false;
+  return header_preset(std::vector<unsigned char>(f.data(), f.data() + format::kHeaderSize), preset, scalar_bytes);
+}
 
 void register_recognize_command(CLI::App& app) {
   auto a = std::make_shared<RecognizeArgs>();

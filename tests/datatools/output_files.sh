@@ -2,7 +2,7 @@
 # Outputs are never written through a planted link or into a device, FIFO or directory
 # (port/os/include/motionflow/port/output_file.hpp): a symlink at the old fixed temporary name
 # PATH.tmp is not touched; a symlink, FIFO, directory or /dev/full at an output name is refused
-# with the path and the reason, and stays what it was. transform, train, synth, recognize, eval,
+# with the path and the reason, and stays what it was. transform, train, synth, recognize, plan, eval,
 # record and replay --log. As root (CI) the device is a copy of /dev/full made with mknod.
 # Usage: output_files.sh MOTIONFLOW DEMOS_DIR WORK_DIR
 # record and replay refuse before they start DDS; a build that did not (the old code) would run
@@ -30,11 +30,12 @@ no_temp_left() {  # dir
 # --- per tool with one output file (the option giving it last): a symlink at the old fixed
 # temporary name PATH.tmp is not used and the output is written; a symlink at the output name is
 # refused and stays a link. The link's target is never changed.
-for tool in transform train recognize synth; do
+for tool in transform train recognize plan synth; do
   case $tool in
     transform) cmd=("$MF" transform "$FX/test.csv" -o) ;;
     train) cmd=("$MF" train "$FX/train.csv" -q -o) ;;
     recognize) cmd=("$MF" recognize "$W/train.out" "$FX/test.csv" -q -o) ;;  # the model train wrote
+    plan) cmd=("$MF" plan "$W/train.out" "$FX/test.csv" -q -o) ;;
     synth) cmd=("$MF" synth --per-mode 2 --out-all) ;;
   esac
   reset_victim
