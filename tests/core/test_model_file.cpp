@@ -267,7 +267,7 @@ namespace {
 // The bundled MCU fixture: a real trainer output, with the planning sections (every params
 // entry is read), for Cfg.
 std::vector<unsigned char> fixture_model_bytes() {
-  std::ifstream f(std::string(MF_SOURCE_DIR) + "/fixtures/models/mcu-float.mfm", std::ios::binary);
+  std::ifstream f(std::string(MF_SOURCE_DIR) + "/fixtures/models/manipulator-x-mcu-float.mfm", std::ios::binary);
   std::vector<unsigned char> b((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
   REQUIRE(b.size() > 1000);
   return b;

@@ -23,4 +23,4 @@ cmake -S "$SRC/tests/install/consumer" -B "$W/build" -G Ninja -DCMAKE_PREFIX_PAT
       -DMF_README_EXAMPLE="$W/readme_example.cpp" >"$W/configure.log" 2>&1 || { cat "$W/configure.log"; exit 1; }
 cmake --build "$W/build" >"$W/build.log" 2>&1 || { cat "$W/build.log"; exit 1; }
 "$W/build/consumer"
-"$W/build/readme_example" "$SRC/fixtures/models/baxter-sbc-double.mfm"
+"$W/build/readme_example" "$SRC/fixtures/models/manipulator-x-sbc-double.mfm"

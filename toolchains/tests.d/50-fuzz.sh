@@ -109,7 +109,7 @@ train_seed fuzz-cartesian-float --arm cartesian --scalar float
 train_seed fuzz-mx-float --arm manipulator-x --scalar float
 train_seed fuzz-recognition-float --no-planning --no-rest-gate --scalar float
 ls -l "$SEEDS"/trained/*.mfm | awk '{ print "   " $5 " bytes  " $NF }'
-[ -f "$MODELS/mcu-float.mfm" ] && small_from "$MODELS/mcu-float.mfm" mcu
+[ -f "$MODELS/manipulator-x-mcu-float.mfm" ] && small_from "$MODELS/manipulator-x-mcu-float.mfm" mcu
 # The sbc fixture models are fuzz_model_patch's bases (MF_FUZZ_BASE_MODELS); its seeds are edits:
 # none (the base as is), and one each in the header, the section table, the counts, the params
 # (rate: 1e300) and a cluster GP weight (alpha[0] of cluster 0: 1e38 as float).
