@@ -119,26 +119,34 @@ inline double golden_number(const std::string& f, const std::string& path, int l
   return v;
 }
 
-/// Parses a recognition CSV as written by format_recognition_row (header first). Throws DataError
-/// naming path:line.
-inline std::vector<RecognitionRow> parse_recognition_csv(const std::string& text, const std::string& path) {
-  std::vector<RecognitionRow> rows;
+/// Calls f(lineno, line, fields) for every non-empty line of a golden CSV (header included; a
+/// trailing CR dropped; fields split as RFC 4180 says, DataError naming path:line otherwise).
+template <class F>
+void for_each_golden_line(const std::string& text, const std::string& path, F&& f) {
   std::istringstream in(text);
   std::string line;
   int lineno = 0;
-  int clusters = -1;
-  auto fail = [&](const std::string& what) { throw DataError(path + ":" + std::to_string(lineno) + ": " + what); };
-  auto num = [&](const std::string& f) { return golden_number(f, path, lineno); };
   while (std::getline(in, line)) {
     ++lineno;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty()) continue;
-    const std::vector<std::string> f = split_csv_line(line, path, static_cast<std::size_t>(lineno));
+    f(lineno, line, split_csv_line(line, path, static_cast<std::size_t>(lineno)));
+  }
+}
+
+/// Parses a recognition CSV as written by format_recognition_row (header first). Throws DataError
+/// naming path:line.
+inline std::vector<RecognitionRow> parse_recognition_csv(const std::string& text, const std::string& path) {
+  std::vector<RecognitionRow> rows;
+  int clusters = -1;
+  for_each_golden_line(text, path, [&](int lineno, const std::string& line, const std::vector<std::string>& f) {
+    auto fail = [&](const std::string& what) { throw DataError(path + ":" + std::to_string(lineno) + ": " + what); };
+    auto num = [&](const std::string& v) { return golden_number(v, path, lineno); };
     if (clusters < 0) {
       if (f.size() < 8 || f[0] != "demo" || f[6] != "confidence") fail("expected the header " + recognition_csv_header(1) + ",...");
       clusters = static_cast<int>(f.size()) - 7;
       if (line != recognition_csv_header(clusters)) fail("expected the header " + recognition_csv_header(clusters));
-      continue;
+      return;
     }
     if (static_cast<int>(f.size()) != 7 + clusters) fail("expected " + std::to_string(7 + clusters) + " fields");
     RecognitionRow r;
@@ -151,8 +159,8 @@ inline std::vector<RecognitionRow> parse_recognition_csv(const std::string& text
     r.confidence = num(f[6]);
     for (int k = 0; k < clusters; ++k) r.p.push_back(num(f[static_cast<std::size_t>(7 + k)]));
     rows.push_back(std::move(r));
-  }
-  if (clusters < 0) fail("empty file (no header)");
+  });
+  if (clusters < 0) throw DataError(path + ": empty file (no header)");
   return rows;
 }
 

@@ -23,7 +23,6 @@
 #include <cstdint>
 #include <cstdio>
 #include <memory>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -140,20 +139,14 @@ inline std::string format_plan_rows(const PlanRow& r) {
 /// compare bits). Throws DataError naming path:line.
 inline std::vector<PlanRow> parse_plan_csv(const std::string& text, const std::string& path) {
   std::vector<PlanRow> rows;
-  std::istringstream in(text);
-  std::string line;
-  int lineno = 0, joints = -1;
-  auto fail = [&](const std::string& what) { throw DataError(path + ":" + std::to_string(lineno) + ": " + what); };
-  auto num = [&](const std::string& f) { return golden_number(f, path, lineno); };
-  while (std::getline(in, line)) {
-    ++lineno;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty()) continue;
-    const std::vector<std::string> f = split_csv_line(line, path, static_cast<std::size_t>(lineno));
+  int joints = -1;
+  for_each_golden_line(text, path, [&](int lineno, const std::string& line, const std::vector<std::string>& f) {
+    auto fail = [&](const std::string& what) { throw DataError(path + ":" + std::to_string(lineno) + ": " + what); };
+    auto num = [&](const std::string& v) { return golden_number(v, path, lineno); };
     if (joints < 0) {
       joints = static_cast<int>(f.size()) - 9;
       if (joints < 1 || line != plan_csv_header(joints)) fail("expected the header " + plan_csv_header(joints < 1 ? 1 : joints));
-      continue;
+      return;
     }
     if (static_cast<int>(f.size()) != 9 + joints) fail("expected " + std::to_string(9 + joints) + " fields");
     const int step = static_cast<int>(num(f[8]));
@@ -174,8 +167,8 @@ inline std::vector<PlanRow> parse_plan_csv(const std::string& text, const std::s
     std::vector<double> q;
     for (int j = 0; j < joints; ++j) q.push_back(num(f[static_cast<std::size_t>(9 + j)]));
     rows.back().q.push_back(std::move(q));
-  }
-  if (joints < 0) fail("empty file (no header)");
+  });
+  if (joints < 0) throw DataError(path + ": empty file (no header)");
   return rows;
 }
 
