@@ -15,7 +15,10 @@
 # 4. fixtures/golden/<model>-recognition.csv  motionflow recognize <model> test.csv
 #    (descriptor and most likely cluster of every test demo at 20/40/60/80/100% observation)
 #    fixtures/golden/<model>-plans.csv        motionflow plan <model> test.csv --ratio 0.6 --seed 1
-#    (every test demo observed to 60%, one plan from the rest posture: every q, ESS, statuses)
+#    (every test demo observed to 60%, one plan from the rest posture: every q, ESS, statuses;
+#    the model's trained reward weight, as on the controller)
+#    fixtures/golden/<model>-plans-w1.csv     the same with --reward-weight 1 (the paper's: the
+#    sampled, scored and weighted plan, where a trained weight of 0 gives the prior mean)
 #    for every model above;
 # 5. prints a summary (sha256 of every fixture, accuracy per ratio, plan statuses) and
 #    `git status --short fixtures/`.
@@ -71,13 +74,14 @@ for m in $ALL_MODELS; do
   echo "-- $m"
   "$MF" recognize "$MODELS/$m.mfm" "$DEMOS/test.csv" --ratios 0.2,0.4,0.6,0.8,1.0 -o "$GOLDEN/$m-recognition.csv"
   "$MF" plan "$MODELS/$m.mfm" "$DEMOS/test.csv" --ratio 0.6 --seed 1 -o "$GOLDEN/$m-plans.csv"
+  "$MF" plan "$MODELS/$m.mfm" "$DEMOS/test.csv" --ratio 0.6 --seed 1 --reward-weight 1 -o "$GOLDEN/$m-plans-w1.csv"
 done
 
 echo
 echo "==================== fixtures ===================="
 FILES=("$DEMOS/train.csv" "$DEMOS/test.csv")
 for m in $ALL_MODELS; do FILES+=("$MODELS/$m.mfm"); done
-for m in $ALL_MODELS; do FILES+=("$GOLDEN/$m-recognition.csv" "$GOLDEN/$m-plans.csv"); done
+for m in $ALL_MODELS; do FILES+=("$GOLDEN/$m-recognition.csv" "$GOLDEN/$m-plans.csv" "$GOLDEN/$m-plans-w1.csv"); done
 for f in "${FILES[@]}"; do
   printf '%s  %9d bytes  %s\n' "$(sha256sum "$f" | cut -c1-16)" "$(stat -c %s "$f")" "$f"
 done

@@ -1,8 +1,8 @@
-// `motionflow plan MODEL DEMOS.csv [--ratio 0.6] [--seed 1] [-o OUT.csv] [-q]`: one plan per demo
+// `motionflow plan MODEL DEMOS.csv [--ratio 0.6] [--seed 1] [--reward-weight W] [-o OUT.csv] [-q]`: one plan per demo
 // with the core's Recognizer, Predictor and Planner, the model loaded exactly as the controller
 // loads it (mf::port::load_model_file: mmap + core validation). Each demo is observed up to the
 // ratio, then the partner's motion is predicted and one plan made from the chain's rest posture
-// with the seed (recognize/plan_golden.hpp; the plan goldens under fixtures/golden/ are its
+// with the seed and reward weight (default: the model's) (recognize/plan_golden.hpp; the plan goldens under fixtures/golden/ are its
 // output). Writes every plan value with round-trip precision and prints the plan statuses.
 #include <CLI/CLI.hpp>
 
@@ -30,6 +30,7 @@ struct PlanArgs {
   std::string model, demos, out;
   double ratio = kPlanGoldenRatio;
   std::uint64_t seed = kPlanGoldenSeed;
+  double reward_weight = -1;  // < 0: the model's trained weight
   bool quiet = false;
 };
 
@@ -50,12 +51,15 @@ std::vector<PlanRow> run_model(const PlanArgs& a, const DemoSet& set, const char
   if (!w.bind(*model)) fail(a.model + ": the recognizer, predictor or planner refuses the model");
   *joints = w.planner->chain().joints();
   if (!a.quiet)
-    std::fprintf(stderr, "motionflow plan: %s (preset %s, %s, %d joints, %d steps, id %016llx), %zu demos at ratio %g, seed %llu\n",
+    std::fprintf(stderr, "motionflow plan: %s (preset %s, %s, %d joints, %d steps, id %016llx), %zu demos at ratio %g, seed %llu, "
+                 "reward weight %g%s\n",
                  a.model.c_str(), preset, sizeof(typename Cfg::Scalar) == 8 ? "double" : "float", *joints, Cfg::kSteps,
                  static_cast<unsigned long long>(model->id), set.demos.size(), a.ratio,
-                 static_cast<unsigned long long>(a.seed));
+                 static_cast<unsigned long long>(a.seed),
+                 a.reward_weight < 0 ? static_cast<double>(model->reward_weight) : a.reward_weight,
+                 a.reward_weight < 0 ? " (the model's)" : "");
   std::vector<PlanRow> rows;
-  for (const Demo& d : set.demos) rows.push_back(plan_demo(w, d, a.ratio, a.seed));
+  for (const Demo& d : set.demos) rows.push_back(plan_demo(w, d, a.ratio, a.seed, a.reward_weight));
   return rows;
 }
 
@@ -64,6 +68,11 @@ void run(const PlanArgs& a) {
     char got[32];
     std::snprintf(got, sizeof got, "%g", a.ratio);
     fail(std::string("--ratio: must be in (0, 1], got ") + got);
+  }
+  if (!(std::isfinite(a.reward_weight) && a.reward_weight <= 1.0)) {  // the planner's range
+    char got[32];
+    std::snprintf(got, sizeof got, "%g", a.reward_weight);
+    fail(std::string("--reward-weight: must be in [0, 1] (negative: the model's weight), got ") + got);
   }
   const DemoSet set = read_demos_csv(a.demos, ReadOptions{false, 1});
   std::vector<PlanRow> rows;
@@ -111,6 +120,10 @@ void register_plan_command(CLI::App& app) {
             return fits ? std::string() : "must be an integer in 0 .. " + max + ", got '" + v + "'";
           },
           "UINT64"))
+      ->capture_default_str();
+  c->add_option("--reward-weight", a->reward_weight,
+                 "Weight of the reward in the sample scores (PlanRequest::reward_weight); negative: the model's "
+                 "trained weight (the controller's), 1: the paper's")
       ->capture_default_str();
   c->add_option("-o,--output", a->out, "CSV to write (default: standard output)");
   c->add_flag("-q,--quiet", a->quiet, "No summary");

@@ -8,14 +8,16 @@
 //   2. mf::Predictor::predict with a default PredictRequest (the rest of the partner's motion);
 //   3. mf::Planner::plan with the recognizer's descriptor and final-pose weights, the prediction's
 //      path and end velocity as the prior (PriorMean::kPredicted), q_now = the chain's rest
-//      posture, no obstacles, the given seed; every other field the PlanRequest default.
+//      posture, no obstacles, the given seed and reward weight (PlanRequest::reward_weight: < 0
+//      = the model's trained weight, the controller's; 1 = the paper's); every other field the
+//      PlanRequest default.
 // If the predictor fails, no plan is made: the row's plan status is kNotReady, ESS 0 and q 0.
 //
 // Golden / output CSV, one row per (demo, plan step), T = the preset's kSteps rows per demo:
-//   demo,label,ratio,samples,seed,predict_status,plan_status,ess,step,q0,...,q{J-1}
+//   demo,label,ratio,samples,seed,reward_weight,predict_status,plan_status,ess,step,q0,...,q{J-1}
 // J = the model's joints. Results (ess, q) are printed to round trip: %.17g for a double model,
 // %.9g for a float one (strtod then a cast to the model's scalar gives the same bits). ratio is
-// an input (%.6g); statuses are mf::status_name. demo and label are quoted as RFC 4180 says
+// and reward_weight are inputs (%.6g); statuses are mf::status_name. demo and label are quoted as RFC 4180 says
 // (csv_field).
 // Header only; desktop and test code (allocates, throws DataError).
 #pragma once
@@ -44,6 +46,7 @@ struct PlanRow {
   double ratio = 0;
   int samples = 0;
   std::uint64_t seed = 0;
+  double reward_weight = -1;         ///< PlanRequest::reward_weight (< 0: the model's)
   std::string predict_status, plan_status;
   int scalar_bytes = 8;              ///< 8 or 4: the model's scalar (sets the printed precision)
   double ess = 0;
@@ -69,7 +72,7 @@ struct PlanWorkspace {
 
 /// One demo's plan (steps above). Throws DataError if the recognizer rejects a sample.
 template <class Cfg>
-PlanRow plan_demo(PlanWorkspace<Cfg>& w, const Demo& d, double ratio, std::uint64_t seed) {
+PlanRow plan_demo(PlanWorkspace<Cfg>& w, const Demo& d, double ratio, std::uint64_t seed, double reward_weight) {
   using T = typename Cfg::Scalar;
   PlanRow r;
   r.demo = d.id;
@@ -77,6 +80,7 @@ PlanRow plan_demo(PlanWorkspace<Cfg>& w, const Demo& d, double ratio, std::uint6
   r.ratio = ratio;
   r.samples = observed_samples(ratio, d.t.size());
   r.seed = seed;
+  r.reward_weight = reward_weight;
   r.scalar_bytes = static_cast<int>(sizeof(T));
   push_prefix(*w.rec, d, r.samples);
   const Status ps = w.predictor->predict(*w.rec, PredictRequest{}, w.prediction.get());
@@ -92,6 +96,7 @@ PlanRow plan_demo(PlanWorkspace<Cfg>& w, const Demo& d, double ratio, std::uint6
     rq.prior_path = w.prediction->path;
     rq.prior_velocity_end = w.prediction->velocity_end;
     rq.seed = seed;
+    rq.reward_weight = static_cast<T>(reward_weight);
     const auto rest = w.planner->chain().rest_posture();
     for (int j = 0; j < Cfg::kJoints; ++j) rq.q_now[j] = rest[j];
     w.planner->plan(rq, w.plan.get());  // its status is in the plan
@@ -109,7 +114,7 @@ PlanRow plan_demo(PlanWorkspace<Cfg>& w, const Demo& d, double ratio, std::uint6
 }
 
 inline std::string plan_csv_header(int joints) {
-  return numbered_header("demo,label,ratio,samples,seed,predict_status,plan_status,ess,step", "q", joints);
+  return numbered_header("demo,label,ratio,samples,seed,reward_weight,predict_status,plan_status,ess,step", "q", joints);
 }
 
 /// The demo's rows (one per step), each ending in a newline.
@@ -119,7 +124,10 @@ inline std::string format_plan_rows(const PlanRow& r) {
   std::string head = csv_field(r.demo) + "," + csv_field(r.label) + ",";
   std::snprintf(buf, sizeof buf, "%.6g", r.ratio);  // an input: printed as given
   head += buf;
-  head += "," + std::to_string(r.samples) + "," + std::to_string(r.seed) + "," + r.predict_status + "," + r.plan_status;
+  head += "," + std::to_string(r.samples) + "," + std::to_string(r.seed);
+  std::snprintf(buf, sizeof buf, ",%.6g", r.reward_weight);
+  head += buf;
+  head += "," + r.predict_status + "," + r.plan_status;
   std::snprintf(buf, sizeof buf, fmt, r.ess);
   head += buf;
   std::string s;
@@ -144,12 +152,12 @@ inline std::vector<PlanRow> parse_plan_csv(const std::string& text, const std::s
     auto fail = [&](const std::string& what) { throw DataError(path + ":" + std::to_string(lineno) + ": " + what); };
     auto num = [&](const std::string& v) { return golden_number(v, path, lineno); };
     if (joints < 0) {
-      joints = static_cast<int>(f.size()) - 9;
+      joints = static_cast<int>(f.size()) - 10;
       if (joints < 1 || line != plan_csv_header(joints)) fail("expected the header " + plan_csv_header(joints < 1 ? 1 : joints));
       return;
     }
-    if (static_cast<int>(f.size()) != 9 + joints) fail("expected " + std::to_string(9 + joints) + " fields");
-    const int step = static_cast<int>(num(f[8]));
+    if (static_cast<int>(f.size()) != 10 + joints) fail("expected " + std::to_string(10 + joints) + " fields");
+    const int step = static_cast<int>(num(f[9]));
     if (step == 0) {
       PlanRow r;
       r.demo = f[0];
@@ -157,15 +165,16 @@ inline std::vector<PlanRow> parse_plan_csv(const std::string& text, const std::s
       r.ratio = num(f[2]);
       r.samples = static_cast<int>(num(f[3]));
       r.seed = static_cast<std::uint64_t>(num(f[4]));
-      r.predict_status = f[5];
-      r.plan_status = f[6];
-      r.ess = num(f[7]);
+      r.reward_weight = num(f[5]);
+      r.predict_status = f[6];
+      r.plan_status = f[7];
+      r.ess = num(f[8]);
       rows.push_back(std::move(r));
     } else if (rows.empty() || rows.back().demo != f[0] || static_cast<int>(rows.back().q.size()) != step) {
-      fail("step " + f[8] + " of demo " + f[0] + " out of order (a demo's steps run 0, 1, ... on consecutive rows)");
+      fail("step " + f[9] + " of demo " + f[0] + " out of order (a demo's steps run 0, 1, ... on consecutive rows)");
     }
     std::vector<double> q;
-    for (int j = 0; j < joints; ++j) q.push_back(num(f[static_cast<std::size_t>(9 + j)]));
+    for (int j = 0; j < joints; ++j) q.push_back(num(f[static_cast<std::size_t>(10 + j)]));
     rows.back().q.push_back(std::move(q));
   });
   if (joints < 0) throw DataError(path + ": empty file (no header)");

@@ -7,8 +7,9 @@
 //    fixtures/golden/<model>-recognition.csv: same observed sample count, same most likely
 //    cluster (and its label), same descriptor and confidence.
 // 2. The same models' plans: every test demo observed to the golden's ratio, predicted and planned
-//    from the rest posture with the golden's seed (recognize/plan_golden.hpp), compared with
-//    fixtures/golden/<model>-plans.csv: same statuses, same ESS and every q.
+//    from the rest posture with the golden's seed and reward weight (recognize/plan_golden.hpp),
+//    compared with fixtures/golden/<model>-plans.csv (the model's weight) and -plans-w1.csv
+//    (weight 1: sampled and scored): same statuses, same ESS and every q.
 //    "Same" is bit for bit (==) when the core is built with MF_DETERMINISTIC (the goldens are made
 //    in that configuration), otherwise within the tolerances below. Runs on every target (native,
 //    aarch64 and armhf under qemu-user); prints the max difference and the number of mismatches.
@@ -67,25 +68,26 @@ constexpr bool kDeterministic = false;
 // goldens are made in that configuration, and the test asks for the same bits (==).
 //
 // The default build (FMA contraction where the target has it, Eigen SIMD, libm) against those
-// goldens, measured max |value - golden| over every test demo (2026-12-18):
-//                          x86-64    aarch64 (qemu)
-//   p, double              0         2.9e-13   (GCC contracts a * b + c into FMA on aarch64)
-//   p, float               0         2.2e-4    (float hand positions of ~1 m carry 1e-7 m; the
-//                                               first moving samples' velocities are differences
-//                                               of a few mm, so their directions, and with few
-//                                               samples in the window the descriptor, move by 1e-4)
-//   plan q, double (rad)   1.2e-14   1.7e-14   (Eigen's SIMD sums and FMA in FK / IK)
-//   plan q, float (rad)    6.3e-6    1.2e-5
-//   plan ESS               0         0
-// The tolerances leave >= 4x room on every target: p 1e-9 / 1e-3, q 1e-9 / 1e-4 rad, ESS 1e-9 /
-// 1e-2. The double cases catch any change of behaviour (perturbations move p by 1e-4 .. 1e-1); the
-// float cases catch changes of the float path (serialisation, float instantiation) above them.
+// goldens, measured max |value - golden| over every test demo, both plan goldens (2026-12-18):
+//                          x86-64    aarch64 (qemu)   armhf (qemu)
+//   p, double              0         2.9e-13          1.3e-15   (aarch64: GCC contracts a * b + c
+//   p, float               0         2.2e-4           0          into FMA; armhf: libm's last bits)
+//   plan q, double (rad)   1.4e-14   9.6e-14          1.2e-14   (Eigen's SIMD sums, FMA, libm)
+//   plan q, float (rad)    8.1e-6    6.2e-5           0
+//   plan ESS, double       3.9e-14   5.0e-14          5.3e-14
+//   plan ESS, float        2.5e-5    3.1e-5           0
+// Float p: hand positions of ~1 m carry 1e-7 m; the first moving samples' velocities are
+// differences of a few mm, so their directions, and with few samples in the window the
+// descriptor, move by 1e-4. The tolerances leave >= 4x room on every target: p 1e-9 / 1e-3,
+// q 1e-9 / 3e-4 rad, ESS 1e-9 / 1e-2. The double cases catch any change of behaviour
+// (perturbations move p by 1e-4 .. 1e-1); the float cases catch changes of the float path
+// (serialisation, float instantiation) above them.
 template <class Cfg>
 constexpr bool kIsDouble = sizeof(typename Cfg::Scalar) == 8;
 template <class Cfg>
 constexpr double kTol = kDeterministic ? 0.0 : kIsDouble<Cfg> ? 1e-9 : 1e-3;
 template <class Cfg>
-constexpr double kPlanTolQ = kDeterministic ? 0.0 : kIsDouble<Cfg> ? 1e-9 : 1e-4;
+constexpr double kPlanTolQ = kDeterministic ? 0.0 : kIsDouble<Cfg> ? 1e-9 : 3e-4;
 template <class Cfg>
 constexpr double kPlanTolEss = kDeterministic ? 0.0 : kIsDouble<Cfg> ? 1e-9 : 1e-2;
 
@@ -209,9 +211,11 @@ void check_against_golden(const std::string& model_name) {
   CHECK(dconf.mismatches == 0);
 }
 
+// One plan golden of the model: <model>-<kind>.csv (kind "plans": the model's reward weight, as
+// on the controller; "plans-w1": the paper's weight 1, so the sampled scores and their weights).
 template <class Cfg>
-void check_plans_against_golden(const std::string& model_name) {
-  const std::string golden_path = fixtures() + "/golden/" + model_name + "-plans.csv";
+void check_plans_against_golden(const std::string& model_name, const std::string& kind) {
+  const std::string golden_path = fixtures() + "/golden/" + model_name + "-" + kind + ".csv";
   INFO("model " << model_name << ", golden " << golden_path);
   mf::port::ModelFile file;
   auto model = std::make_unique<mf::Model<Cfg>>();
@@ -227,10 +231,10 @@ void check_plans_against_golden(const std::string& model_name) {
   Diffs dq(kPlanTolQ<Cfg>), dess(kPlanTolEss<Cfg>);
   int status_mismatches = 0, ok = 0;
   for (const auto& g : golden) {
-    INFO("demo " << g.demo << " ratio " << g.ratio << " seed " << g.seed);
+    INFO("demo " << g.demo << " ratio " << g.ratio << " seed " << g.seed << " reward weight " << g.reward_weight);
     REQUIRE(demos.count(g.demo) == 1);
     REQUIRE(g.q.size() == static_cast<std::size_t>(Cfg::kSteps));
-    const mf::apps::PlanRow r = mf::apps::plan_demo(w, *demos.at(g.demo), g.ratio, g.seed);
+    const mf::apps::PlanRow r = mf::apps::plan_demo(w, *demos.at(g.demo), g.ratio, g.seed, g.reward_weight);
     CHECK(r.samples == g.samples);
     CHECK(r.predict_status == g.predict_status);
     CHECK(r.plan_status == g.plan_status);
@@ -244,8 +248,8 @@ void check_plans_against_golden(const std::string& model_name) {
         dq.add(r.q[t][j], as_scalar<Cfg>(g.q[t][j]), g.demo + " step " + std::to_string(t) + " q" + std::to_string(j));
     }
   }
-  std::printf("regression %s plans: %zu plans (%d kOk, %d status mismatches); q: %s; ESS: %s\n", model_name.c_str(),
-              golden.size(), ok, status_mismatches, dq.summary(" rad").c_str(), dess.summary("").c_str());
+  std::printf("regression %s %s: %zu plans (%d kOk, %d status mismatches); q: %s; ESS: %s\n", model_name.c_str(),
+              kind.c_str(), golden.size(), ok, status_mismatches, dq.summary(" rad").c_str(), dess.summary("").c_str());
   INFO("first q mismatch: " << dq.first);
   CHECK(dq.mismatches == 0);
   INFO("first ESS mismatch: " << dess.first);
@@ -271,19 +275,23 @@ TEST_CASE("regression: Manipulator-X sbc float fixture model reproduces the reco
 }
 
 TEST_CASE("regression: Baxter sbc double fixture model reproduces the plan goldens", "[regression][plan]") {
-  check_plans_against_golden<mf::SbcDouble>("baxter-sbc-double");
+  check_plans_against_golden<mf::SbcDouble>("baxter-sbc-double", "plans");
+  check_plans_against_golden<mf::SbcDouble>("baxter-sbc-double", "plans-w1");
 }
 
 TEST_CASE("regression: Baxter sbc float fixture model reproduces the plan goldens", "[regression][plan]") {
-  check_plans_against_golden<mf::SbcFloat>("baxter-sbc-float");
+  check_plans_against_golden<mf::SbcFloat>("baxter-sbc-float", "plans");
+  check_plans_against_golden<mf::SbcFloat>("baxter-sbc-float", "plans-w1");
 }
 
 TEST_CASE("regression: Manipulator-X sbc double fixture model reproduces the plan goldens", "[regression][plan]") {
-  check_plans_against_golden<mf::SbcDouble>("manipulator-x-sbc-double");
+  check_plans_against_golden<mf::SbcDouble>("manipulator-x-sbc-double", "plans");
+  check_plans_against_golden<mf::SbcDouble>("manipulator-x-sbc-double", "plans-w1");
 }
 
 TEST_CASE("regression: Manipulator-X sbc float fixture model reproduces the plan goldens", "[regression][plan]") {
-  check_plans_against_golden<mf::SbcFloat>("manipulator-x-sbc-float");
+  check_plans_against_golden<mf::SbcFloat>("manipulator-x-sbc-float", "plans");
+  check_plans_against_golden<mf::SbcFloat>("manipulator-x-sbc-float", "plans-w1");
 }
 
 TEST_CASE("regression: four-mode training clusters the modes and recognizes them early", "[regression][train]") {

@@ -35,11 +35,13 @@ set(MF_MCU_MODEL ${PROJECT_SOURCE_DIR}/fixtures/models/${MF_MCU_MODEL_NAME}.mfm)
 set(MF_MCU_DEMOS ${PROJECT_SOURCE_DIR}/fixtures/demos/test.csv)
 set(MF_MCU_RECOGNITION ${PROJECT_SOURCE_DIR}/fixtures/golden/${MF_MCU_MODEL_NAME}-recognition.csv)
 set(MF_MCU_PLANS ${PROJECT_SOURCE_DIR}/fixtures/golden/${MF_MCU_MODEL_NAME}-plans.csv)
+set(MF_MCU_PLANS_W1 ${PROJECT_SOURCE_DIR}/fixtures/golden/${MF_MCU_MODEL_NAME}-plans-w1.csv)
 set(MF_MCU_DATA ${CMAKE_CURRENT_BINARY_DIR}/gen/mcu_data.hpp)
 add_custom_command(OUTPUT ${MF_MCU_DATA}
   COMMAND ${CMAKE_COMMAND} -DMODEL=${MF_MCU_MODEL} -DDEMOS=${MF_MCU_DEMOS} -DRECOGNITION=${MF_MCU_RECOGNITION}
-          -DPLANS=${MF_MCU_PLANS} -DOUT=${MF_MCU_DATA} -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_data.cmake
-  DEPENDS ${MF_MCU_MODEL} ${MF_MCU_DEMOS} ${MF_MCU_RECOGNITION} ${MF_MCU_PLANS} ${CMAKE_CURRENT_SOURCE_DIR}/embed_data.cmake)
+          -DPLANS=${MF_MCU_PLANS} -DPLANS_W1=${MF_MCU_PLANS_W1} -DOUT=${MF_MCU_DATA} -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_data.cmake
+  DEPENDS ${MF_MCU_MODEL} ${MF_MCU_DEMOS} ${MF_MCU_RECOGNITION} ${MF_MCU_PLANS} ${MF_MCU_PLANS_W1}
+          ${CMAKE_CURRENT_SOURCE_DIR}/embed_data.cmake)
 add_custom_target(mf_mcu_data DEPENDS ${MF_MCU_DATA})
 
 mf_mcu_image(mf_mcu_demo mcu_main.cpp)

@@ -12,9 +12,9 @@
 // mf::Recognizer; at every observed sample count of the model's recognition golden
 // (fixtures/golden/manipulator-x-mcu-float-recognition.csv, made on x86-64 by `motionflow
 // recognize`) the descriptor, confidence and most likely cluster are compared with it, and at the
-// plan golden's count (…-plans.csv, `motionflow plan`: 60 % observed) the partner is predicted and
-// one plan made from the rest posture with the golden's seed, its statuses, ESS and every q
-// compared with it. The comparisons are bit for bit (the mcu preset builds with
+// plan goldens' count (…-plans.csv and …-plans-w1.csv, `motionflow plan`: 60 % observed, the
+// model's reward weight and the paper's 1) the partner is predicted and one plan made from the
+// rest posture with the golden's seed and weight, its statuses, ESS and every q compared with it. The comparisons are bit for bit (the mcu preset builds with
 // MF_DETERMINISTIC); the image prints the number of values compared, the number that differ and
 // the largest difference. "Recognised N of M" counts the demos whose most likely cluster after the
 // whole demo is the golden's. The planner's random numbers are checked against the golden values
@@ -120,9 +120,9 @@ void compare_descriptor(const McuDemo& d, const McuRecognitionGolden& g) {
   check(g_rec.clusters() == kGoldenClusters, "the golden has one descriptor value per cluster");
 }
 
-// The plan golden's request: prediction of the rest, then one plan from the rest posture.
-void plan_and_compare(const McuDemo& d) {
-  const McuPlanGolden& g = d.plan;
+// A plan golden's request: prediction of the rest, then one plan from the rest posture with the
+// golden's seed and reward weight.
+void plan_and_compare(const McuDemo& d, const McuPlanGolden& g) {
   ++g_plans;
   T w[Cfg::kDemos];
   const mf::Status ps = g_predictor.predict(g_rec, mf::PredictRequest{}, &g_prediction);
@@ -136,6 +136,7 @@ void plan_and_compare(const McuDemo& d) {
     rq.prior_path = g_prediction.path;
     rq.prior_velocity_end = g_prediction.velocity_end;
     rq.seed = g.seed;
+    rq.reward_weight = g.reward_weight;
     const auto rest = g_planner.chain().rest_posture();
     for (int j = 0; j < Cfg::kJoints; ++j) rq.q_now[j] = rest[j];
     g_planner.plan(rq, &g_plan);
@@ -179,7 +180,7 @@ int run_workload() {
     const McuDemo& demo = kDemos[d];
     g_rec.reset();
     int rejected = 0;
-    bool planned = false;
+    int planned = 0;
     for (int i = 0; i < demo.count; ++i) {
       const McuSample& s = kSamples[demo.first + i];
       const T x[3] = {s.x, s.y, s.z};
@@ -187,13 +188,14 @@ int run_workload() {
       // The state after i + 1 samples is the hosted golden's after resetting and pushing them.
       for (int r = 0; r < demo.rec_count; ++r)
         if (kRecognitionGolden[demo.rec_first + r].samples == i + 1) compare_descriptor(demo, kRecognitionGolden[demo.rec_first + r]);
-      if (demo.plan.samples == i + 1) {
-        plan_and_compare(demo);
-        planned = true;
-      }
+      for (const McuPlanGolden& g : demo.plans)
+        if (g.samples == i + 1) {
+          plan_and_compare(demo, g);
+          ++planned;
+        }
     }
     check(rejected == 0, "every sample accepted");
-    check(planned, "the plan golden's sample count is within the demo");
+    check(planned == kPlanGoldens, "every plan golden's sample count is within the demo");
     // A bad sample is rejected and changes nothing.
     const T nan[3] = {std::nanf(""), 0.0f, 0.0f};
     const int before = g_rec.window_count();
@@ -212,9 +214,9 @@ int run_workload() {
     same_cluster += g_rec.most_likely() == whole.most_likely;
     const char* got = g_model.cluster_label(g_rec.most_likely());
     correct += std::strcmp(got, demo.label) == 0;
-    std::printf("  demo %-20s %2d samples: most likely cluster %d '%s' (golden %d), confidence %ld/1000, plan ESS %ld/1000\n",
+    std::printf("  demo %-20s %2d samples: most likely cluster %d '%s' (golden %d), confidence %ld/1000, ESS of the w = 1 plan %ld/1000\n",
                 demo.id, demo.count, g_rec.most_likely(), got, whole.most_likely,
-                milli(static_cast<double>(g_rec.confidence())), milli(static_cast<double>(g_plan.ess)));
+                milli(static_cast<double>(g_rec.confidence())), milli(static_cast<double>(g_plan.ess)));  // the last plan's
   }
   std::printf("  recognised %d of %d demos as the hosted golden (most likely cluster after the whole demo); %d of %d "
               "labels right\n",
