@@ -580,7 +580,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (model.empty())
-    model = src + "/fixtures/models/" + (mcu ? "mcu-float.mfm" : fl ? "baxter-sbc-float.mfm" : "baxter-sbc-double.mfm");
+    model = src + "/fixtures/models/" + (mcu ? "manipulator-x-mcu-float.mfm" : fl ? "baxter-sbc-float.mfm" : "baxter-sbc-double.mfm");
   if (bound_mode && bopt.callgrind_base.empty()) {
     if (RUNNING_ON_VALGRIND) {
       std::fprintf(stderr, "motionflow-bench: --bound starts callgrind itself: run it without valgrind\n");
