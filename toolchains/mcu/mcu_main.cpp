@@ -25,6 +25,7 @@
 #include <cstring>
 
 #include "mcu_data.hpp"
+#include "mcu_workspace.hpp"
 #include "motionflow/model.hpp"
 #include "motionflow/planner.hpp"
 #include "motionflow/predictor.hpp"
@@ -34,8 +35,7 @@
 
 namespace {
 
-using Cfg = mf::McuFloat;
-using T = Cfg::Scalar;
+using namespace mf_mcu;  // Cfg, T and the static run-time objects (mcu_workspace.hpp)
 
 int g_failures = 0;
 
@@ -48,14 +48,6 @@ void check(bool cond, const char* what) {
 
 // newlib-nano printf has no %f: print a value as a signed integer number of thousandths.
 long milli(double v) { return static_cast<long>(std::lround(v * 1000.0)); }
-
-// Static: the workspaces are large (see their headers), never on the stack.
-mf::Model<Cfg> g_model;
-mf::Recognizer<Cfg> g_rec;
-mf::Planner<Cfg> g_planner;
-mf::Plan<Cfg> g_plan;
-mf::Predictor<Cfg> g_predictor;
-mf::Prediction<Cfg> g_prediction;
 
 void check_rng_golden() {
   mf::Rng r(mf::test::kRngGoldenNormalSeed);

@@ -13,6 +13,7 @@
 #include <cstring>
 
 #include "mcu_data.hpp"
+#include "mcu_workspace.hpp"
 #include "motionflow/model.hpp"
 #include "motionflow/planner.hpp"
 #include "motionflow/predictor.hpp"
@@ -21,15 +22,7 @@
 
 namespace {
 
-using Cfg = mf::McuFloat;
-using T = Cfg::Scalar;
-
-mf::Model<Cfg> g_model;
-mf::Recognizer<Cfg> g_rec;
-mf::Planner<Cfg> g_planner;
-mf::Plan<Cfg> g_plan;
-mf::Predictor<Cfg> g_predictor;
-mf::Prediction<Cfg> g_prediction;
+using namespace mf_mcu;  // Cfg, T and the static run-time objects (mcu_workspace.hpp)
 
 __attribute__((noinline)) void use_4k(void* arg) {
   volatile unsigned char buf[4096];
