@@ -410,6 +410,13 @@ TEST_CASE("bad inputs give a status and a safe plan: finite, within limits, hold
     CHECK(fx.planner->plan(rq, plan.get()) == mf::Status::kNonFiniteInput);
     CHECK(holds(*plan, *fx.planner, rq.q_now));
   }
+  SECTION("more sampling rounds than kMaxPlanRounds") {
+    rq.max_rounds = mf::kMaxPlanRounds + 1;
+    CHECK(fx.planner->plan(rq, plan.get()) == mf::Status::kInvalidArgument);
+    CHECK(holds(*plan, *fx.planner, rq.q_now));
+    rq.max_rounds = mf::kMaxPlanRounds;
+    CHECK(fx.planner->plan(rq, plan.get()) == mf::Status::kOk);
+  }
   SECTION("garbage of every kind never gives garbage") {
     std::mt19937 rng(5);
     std::uniform_real_distribution<double> u(-1e3, 1e3);

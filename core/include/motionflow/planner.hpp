@@ -22,7 +22,7 @@
 //
 // Cost of plan(): T IK solves (kPredicted, kDemo) + R rounds of S * T * (FK + 4 * obstacles
 // distances + N_U exponentials) + S * J * T^2 / 2 multiply-adds, R = 1 without obstacles and at
-// most PlanRequest::max_rounds (3) with them (a further round only while the plan touches one);
+// most PlanRequest::max_rounds (default 3, at most kMaxPlanRounds = 8) with them (a further round only while the plan touches one);
 // R = 0 with w_R = 0 while the prior mean clears every obstacle. N_U counts the inducing points
 // whose descriptor factor is not negligible (num_active(); all with PlanRequest::every_inducing).
 // The worst case (every inducing point, max_rounds rounds, kObstacles obstacles) and its
@@ -77,10 +77,15 @@ struct PlanRequest {
   Temperature temperature = Temperature::kEss;
   T tau = T(1);                        ///< used with Temperature::kFixed
   T reward_weight = T(-1);             ///< weight of R in the scores; < 0: the model's (trained); the paper's is 1
-  int max_rounds = 3;                  ///< sampling rounds while the plan still touches an obstacle
+  int max_rounds = 3;                  ///< sampling rounds while the plan still touches an obstacle;
+                                       ///< <= 0 means 1, above kMaxPlanRounds (8) kInvalidArgument
   bool every_inducing = false;         ///< evaluate every inducing point (the exact reward, no skipping of
                                        ///< negligible ones): the worst case of the cost, and the reference
 };
+
+/// The most sampling rounds a request may ask for (PlanRequest::max_rounds): the cost of a plan
+/// grows linearly with them, and the worst-case bound (docs/architecture.md "Cost") needs a cap.
+constexpr int kMaxPlanRounds = 8;
 
 /// Step 1, also for callers that only report the goal (the node's intention): the final robot
 /// position x and normalised-time velocity xdot of the training demos, weighted by w (the
@@ -198,7 +203,8 @@ class Planner {
                          (rq.prior_velocity_end != nullptr && !all_finite(rq.prior_velocity_end, 3))
                    : !all_finite(rq.demo_weights, m.num_demos)))
       return finish(P, Status::kNonFiniteInput);
-    if (rq.num_obstacles < 0 || rq.num_obstacles > Cfg::kObstacles) return finish(P, Status::kInvalidArgument);
+    if (rq.num_obstacles < 0 || rq.num_obstacles > Cfg::kObstacles || rq.max_rounds > kMaxPlanRounds)
+      return finish(P, Status::kInvalidArgument);
     for (int o = 0; o < rq.num_obstacles; ++o)
       if (!all_finite(rq.obstacles[o].center, 3) || !std::isfinite(rq.obstacles[o].radius) || rq.obstacles[o].radius < T(0))
         return finish(P, Status::kNonFiniteInput);
