@@ -118,12 +118,24 @@ TEST_CASE("portable_sin and portable_cos are within their stated ulps", "[portab
   CHECK(bits(cv) == bits(mf::portable_cos(0.7)));
 }
 
-TEST_CASE("the float overloads are the double result rounded once", "[portable_math]") {
+// |got - ref| in units of the last place of a float at ref (ref exact to double precision).
+double ulps_float(float got, double ref) {
+  if (ref == 0) return got == 0.0f ? 0 : std::numeric_limits<double>::infinity();
+  int e = 0;
+  std::frexp(ref, &e);
+  const double ulp = std::ldexp(1.0, std::max(e - FLT_MANT_DIG, FLT_MIN_EXP - FLT_MANT_DIG));
+  return std::fabs(static_cast<double>(got) - ref) / ulp;
+}
+
+TEST_CASE("portable_exp(float) is within its stated ulps, the other float overloads round the double", "[portable_math]") {
   mf::Rng rng(41);
-  int off_exp = 0, off_log = 0, off_trig = 0;
+  double worst_exp = 0;
+  int off_log = 0, off_trig = 0;
   for (int i = 0; i < kN; ++i) {
-    const float x = static_cast<float>(-87.0 + 175.0 * rng.uniform());
-    off_exp += mf::portable_exp(x) != static_cast<float>(std::exp(static_cast<double>(x)));
+    for (const double span : {175.0, 2.0}) {  // [-87, 88] and [-1, 1]
+      const float x = static_cast<float>(span == 2.0 ? -1.0 + 2.0 * rng.uniform() : -87.0 + 175.0 * rng.uniform());
+      worst_exp = std::max(worst_exp, ulps_float(mf::portable_exp(x), static_cast<double>(ref_exp(static_cast<double>(x)))));
+    }
     const float y = static_cast<float>(std::ldexp(1.0 + rng.uniform(), static_cast<int>(rng.next_u32() % 200) - 100));
     off_log += mf::portable_log(y) != static_cast<float>(std::log(static_cast<double>(y)));
     const float a = static_cast<float>(-10.0 + 20.0 * rng.uniform());
@@ -132,11 +144,20 @@ TEST_CASE("the float overloads are the double result rounded once", "[portable_m
     off_trig += s != static_cast<float>(std::sin(static_cast<double>(a)));
     off_trig += c != static_cast<float>(std::cos(static_cast<double>(a)));
   }
-  // The double results differ from libm's by at most an ulp of double, so the float roundings
-  // differ only where libm's value is within 1 ulp (double) of a float rounding boundary.
-  INFO("float results different from libm's double rounded to float, of " << kN << ": exp " << off_exp << ", log "
-                                                                        << off_log << ", sin+cos " << off_trig);
-  CHECK(off_exp <= kN / 10000);
+  // Subnormal results (rounded twice).
+  double worst_sub = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const float x = static_cast<float>(-103.0 + 16.0 * rng.uniform());
+    worst_sub = std::max(worst_sub, ulps_float(mf::portable_exp(x), static_cast<double>(ref_exp(static_cast<double>(x)))));
+  }
+  INFO("float exp: worst " << worst_exp << " ulp (normal results), " << worst_sub << " ulp (subnormal)");
+  CHECK(worst_exp <= 1.0);
+  CHECK(worst_sub <= 1.5);
+  // log, sin, cos: the double results differ from libm's by at most an ulp of double, so the
+  // float roundings differ only where libm's value is within 1 ulp (double) of a float rounding
+  // boundary.
+  INFO("float log / sin+cos different from libm's double rounded to float, of " << kN << ": " << off_log << " / "
+                                                                               << off_trig);
   CHECK(off_log <= kN / 10000);
   CHECK(off_trig <= kN / 5000);
 }
@@ -166,6 +187,10 @@ TEST_CASE("portable math special values", "[portable_math]") {
   CHECK(mf::portable_exp(88.8f) == std::numeric_limits<float>::infinity());
   CHECK(mf::portable_exp(88.72f) < std::numeric_limits<float>::infinity());
   CHECK(mf::portable_exp(-104.0f) == 0.0f);
+  CHECK(mf::portable_exp(0.0f) == 1.0f);
+  CHECK(mf::portable_exp(-std::numeric_limits<float>::infinity()) == 0.0f);
+  CHECK(mf::portable_exp(88.72f) > 3.3e38f);
+  CHECK(mf::portable_exp(-100.0f) > 0.0f);  // subnormal
   CHECK(std::isnan(mf::portable_exp(std::numeric_limits<float>::quiet_NaN())));
 }
 
@@ -195,5 +220,5 @@ TEST_CASE("portable math gives the same bits on every target", "[portable_math]"
   // Two 32-bit halves: newlib-nano's printf (Cortex-M7) has no %llx.
   std::printf("portable math bit hash: 0x%08lx%08lx\n", static_cast<unsigned long>(h >> 32),
               static_cast<unsigned long>(h & 0xffffffffu));
-  CHECK(h == 0x1c7616e407fd03fdull);
+  CHECK(h == 0xa7c32a002839b2b1ull);
 }

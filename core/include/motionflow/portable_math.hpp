@@ -6,8 +6,9 @@
 // IEEE-754 +, -, *, / on binary64, conversions between integers and doubles, and exact bit
 // operations only, in a fixed order; compiled without multiply-add contraction (the deterministic
 // configuration, MF_DETERMINISTIC, docs/determinism.md) every result is bit-identical on x86-64,
-// aarch64, armhf and the Cortex-M7. The float overloads compute in double and round once (the
-// Cortex-M7's FPU has double precision); they are deterministic in the same way.
+// aarch64, armhf and the Cortex-M7. The float exp (the float presets' hot kernel) works in float;
+// the other float overloads compute in double and round once (the Cortex-M7's FPU has double
+// precision); they are deterministic in the same way.
 //
 // Error against the exact value (tests/core/test_portable_math.cpp measures it against the C
 // library's long double functions over 10^5 seeded arguments per range, and fails above 1 ulp):
@@ -18,7 +19,9 @@
 //                                      pi/2 included; beyond, x is first reduced by fmod(x, 2 pi)
 //                                      (exact, so still deterministic) and the absolute error
 //                                      grows like |x| 2^-53
-//   float overloads                    the double result rounded once (0 of 10^5 seeded arguments
+//   portable_exp(float)     0.98 ulp   in float arithmetic (x > 88.7228 -> +inf, x < -103.97 -> 0;
+//                                      subnormal results 0.74 ulp, rounded twice)
+//   other float overloads              the double result rounded once (0 of 10^5 seeded arguments
 //                                      differ from the C library's double result rounded to float)
 // Non-finite arguments: NaN in -> NaN out; exp(+inf) = +inf, exp(-inf) = 0; sin/cos(+-inf) = NaN.
 // The polynomials and reductions are fdlibm's (Sun Microsystems, 1993: "Permission to use, copy,
@@ -30,7 +33,7 @@
 // reduction (2 more steps when x is within 2^-16 relative of a multiple of pi/2) and two
 // polynomials of 6 terms, shared by sin and cos. Instructions per call (callgrind, x86-64 GCC 12
 // -O3, 10^6 calls, the loop subtracted) beside glibc 2.36's: exp 48 (54), log 63 (55), sincos 85
-// (sin + cos 146), float exp 56 (expf 33). Command: motionflow-bench-math (apps/bench/math_cost.cpp).
+// (sin + cos 146), float exp 36 (expf 33). Command: motionflow-bench-math (apps/bench/math_cost.cpp).
 #pragma once
 
 #include <cmath>
@@ -206,12 +209,36 @@ inline double portable_cos(double x) noexcept {
   return c;
 }
 
-// float: computed in double, rounded once. exp's result is clamped first: a double above
-// FLT_MAX converted to float is undefined behaviour in C++.
+/// e^x (float), in float arithmetic: the hot kernel of the float presets (GP kernels, reward).
+/// The same reduction as the double one with fdlibm's e_expf.c constants, e^r by its Taylor
+/// polynomial of degree 7 (truncation below 2^-27 relative on |r| <= 0.347).
 inline float portable_exp(float x) noexcept {
-  if (x > 88.72283935546875f) return std::numeric_limits<float>::infinity();
-  return static_cast<float>(portable_exp(static_cast<double>(x)));
+  if (x != x) return x;
+  if (x > 88.72283172607421875f) return std::numeric_limits<float>::infinity();  // e^x > FLT_MAX
+  if (x < -103.972084045410156f) return 0.0f;  // below half the smallest subnormal
+  const float ln2_hi = 6.9314575195e-01f, ln2_lo = 1.4286067653e-06f;  // ln2_hi: 16 significant bits
+  const float kd = (x * 1.44269502162933349609f + 12582912.0f) - 12582912.0f;  // nearest integer (1.5 2^23)
+  const float r = (x - kd * ln2_hi) - kd * ln2_lo;
+  float q = 1.0f / 5040.0f;
+  q = q * r + 1.0f / 720.0f;
+  q = q * r + 1.0f / 120.0f;
+  q = q * r + 1.0f / 24.0f;
+  q = q * r + 1.0f / 6.0f;
+  q = q * r + 0.5f;
+  const float p = 1.0f + (r + (r * r) * q);
+  const int k = static_cast<int>(kd);
+  const auto pow2f = [](int e) noexcept {  // 2^e for -126 <= e <= 127, exactly
+    const std::uint32_t b = static_cast<std::uint32_t>(e + 127) << 23;
+    float f;
+    std::memcpy(&f, &b, sizeof f);
+    return f;
+  };
+  if (k > 127) return p * pow2f(k - 1) * 2.0f;
+  if (k < -125) return p * pow2f(k + 64) * pow2f(-64);  // subnormal or near it: rounded twice
+  return p * pow2f(k);
 }
+
+// The other float overloads compute in double and round once (called a few times a plan).
 inline float portable_log(float x) noexcept { return static_cast<float>(portable_log(static_cast<double>(x))); }
 inline void portable_sincos(float x, float* s, float* c) noexcept {
   double sd, cd;
