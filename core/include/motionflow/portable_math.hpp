@@ -57,6 +57,14 @@ inline int biased_exponent(double v) noexcept {
   return static_cast<int>((b >> 52) & 0x7ff);
 }
 
+/// c[0] r^(N-1) + ... + c[N-1] by Horner's rule, in this order (the same roundings everywhere).
+template <typename T, int N>
+inline T horner(T r, const T (&c)[N]) noexcept {
+  T q = c[0];
+  for (int i = 1; i < N; ++i) q = q * r + c[i];
+  return q;
+}
+
 /// 2^k for -1022 <= k <= 1023, exactly.
 inline double pow2(int k) noexcept { return from_bits(static_cast<std::uint64_t>(k + 1023) << 52); }
 
@@ -100,18 +108,10 @@ inline double portable_exp(double x) noexcept {
   const double r = (x - kd * ln2_hi) - kd * ln2_lo;
   // e^r = 1 + (r + r^2 q(r)), q the Taylor polynomial of (e^r - 1 - r) / r^2 to degree 11
   // (truncation below 2^-57 on |r| <= 0.347), Horner; the 1 is added last.
-  double q = 1.0 / 6227020800.0;  // 1/13!
-  q = q * r + 1.0 / 479001600.0;
-  q = q * r + 1.0 / 39916800.0;
-  q = q * r + 1.0 / 3628800.0;
-  q = q * r + 1.0 / 362880.0;
-  q = q * r + 1.0 / 40320.0;
-  q = q * r + 1.0 / 5040.0;
-  q = q * r + 1.0 / 720.0;
-  q = q * r + 1.0 / 120.0;
-  q = q * r + 1.0 / 24.0;
-  q = q * r + 1.0 / 6.0;
-  q = q * r + 0.5;
+  static constexpr double c[] = {1.0 / 6227020800.0, 1.0 / 479001600.0, 1.0 / 39916800.0, 1.0 / 3628800.0,
+                                 1.0 / 362880.0,     1.0 / 40320.0,     1.0 / 5040.0,      1.0 / 720.0,
+                                 1.0 / 120.0,        1.0 / 24.0,        1.0 / 6.0,         0.5};  // 1/13! .. 1/2!
+  const double q = horner(r, c);
   const double p = 1.0 + (r + (r * r) * q);
   const int k = static_cast<int>(kd);
   if (k > 1023) return p * pow2(k - 1) * 2.0;
@@ -219,12 +219,8 @@ inline float portable_exp(float x) noexcept {
   const float ln2_hi = 6.9314575195e-01f, ln2_lo = 1.4286067653e-06f;  // ln2_hi: 16 significant bits
   const float kd = (x * 1.44269502162933349609f + 12582912.0f) - 12582912.0f;  // nearest integer (1.5 2^23)
   const float r = (x - kd * ln2_hi) - kd * ln2_lo;
-  float q = 1.0f / 5040.0f;
-  q = q * r + 1.0f / 720.0f;
-  q = q * r + 1.0f / 120.0f;
-  q = q * r + 1.0f / 24.0f;
-  q = q * r + 1.0f / 6.0f;
-  q = q * r + 0.5f;
+  static constexpr float c[] = {1.0f / 5040.0f, 1.0f / 720.0f, 1.0f / 120.0f, 1.0f / 24.0f, 1.0f / 6.0f, 0.5f};
+  const float q = portable_detail::horner(r, c);
   const float p = 1.0f + (r + (r * r) * q);
   const int k = static_cast<int>(kd);
   const auto pow2f = [](int e) noexcept {  // 2^e for -126 <= e <= 127, exactly
