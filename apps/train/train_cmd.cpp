@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <memory>
 
+#include "common/atomic_file.hpp"
 #include "common/command.hpp"
 #include "common/demos_csv.hpp"
 #include "motionflow/model.hpp"
@@ -80,6 +81,8 @@ void run_train(const TrainArgs& a) {
   const std::string scalar = a.scalar.empty() ? (a.preset == "sbc" ? "double" : "float") : a.scalar;
   if (scalar != "float" && scalar != "double") throw DataError("--scalar must be float or double");
   const int sb = scalar == "float" ? 4 : 8;
+  // The output is checked before training (which takes seconds to minutes), not only when written.
+  if (const std::string err = output_target_error(a.out); !err.empty()) throw ModelError(err);
   TrainOptions opt;
   opt.clusters = a.clusters;
   opt.arm = a.arm;

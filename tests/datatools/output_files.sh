@@ -47,6 +47,15 @@ for tool in transform train recognize plan synth; do
   victim_intact "$tool with the output -> victim"
   [ -L "$W/$tool.link" ] || { echo "FAIL: $tool replaced the link"; fail=1; }
 done
+# train refuses its output before it trains (training takes seconds, minutes under ASan): the
+# line it prints when training starts must not appear.
+if out=$(timeout 60 "$MF" train "$FX/train.csv" -o "$W/train.link" 2>&1 </dev/null); then
+  echo "FAIL: train to a symlink succeeded"; fail=1
+elif printf '%s\n' "$out" | grep -q '^motionflow train: '; then
+  echo "FAIL: train started training before refusing its output: $out"; fail=1
+else
+  echo "ok: train refuses its output before training"
+fi
 # synth -o DIR: its two files checked before either is written.
 mkdir -p "$W/synth" && ln -s "$victim" "$W/synth/train.csv.tmp" && ln -s "$victim" "$W/synth/test.csv"
 expect_refused "synth -o DIR with DIR/test.csv a symlink" "test.csv: is a symbolic link: refused" \
