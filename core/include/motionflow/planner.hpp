@@ -22,7 +22,8 @@
 //
 // Cost of plan(): T IK solves (kPredicted, kDemo) + R rounds of S * T * (FK + 4 * obstacles
 // distances + N_U exponentials) + S * J * T^2 / 2 multiply-adds, R = 1 without obstacles and at
-// most PlanRequest::max_rounds (default 3, at most kMaxPlanRounds = 8) with them (a further round only while the plan touches one);
+// most PlanRequest::max_rounds (default 3, at most kMaxPlanRounds = 8) with them (a further round
+// only while the plan touches one);
 // R = 0 with w_R = 0 while the prior mean clears every obstacle. N_U counts the inducing points
 // whose descriptor factor is not negligible (num_active(); all with PlanRequest::every_inducing).
 // The worst case (every inducing point, max_rounds rounds, kObstacles obstacles) and its

@@ -41,17 +41,26 @@
 #include <cstring>
 #include <limits>
 
+// Every function here is inlined at each call (always_inline), so it is compiled with the flags
+// of the translation unit that calls it: the RNG (compiled without contraction in every build)
+// can never be linked to an out-of-line copy that another translation unit compiled with FMA.
+#if defined(__GNUC__) || defined(__clang__)
+#define MF_PORTABLE_INLINE inline __attribute__((always_inline))
+#else
+#define MF_PORTABLE_INLINE inline
+#endif
+
 namespace mf {
 
 namespace portable_detail {
 
-inline double from_bits(std::uint64_t b) noexcept {
+MF_PORTABLE_INLINE double from_bits(std::uint64_t b) noexcept {
   double d;
   std::memcpy(&d, &b, sizeof d);
   return d;
 }
 
-inline int biased_exponent(double v) noexcept {
+MF_PORTABLE_INLINE int biased_exponent(double v) noexcept {
   std::uint64_t b;
   std::memcpy(&b, &v, sizeof b);
   return static_cast<int>((b >> 52) & 0x7ff);
@@ -59,25 +68,25 @@ inline int biased_exponent(double v) noexcept {
 
 /// c[0] r^(N-1) + ... + c[N-1] by Horner's rule, in this order (the same roundings everywhere).
 template <typename T, int N>
-inline T horner(T r, const T (&c)[N]) noexcept {
+MF_PORTABLE_INLINE T horner(T r, const T (&c)[N]) noexcept {
   T q = c[0];
   for (int i = 1; i < N; ++i) q = q * r + c[i];
   return q;
 }
 
 /// 2^k for -1022 <= k <= 1023, exactly.
-inline double pow2(int k) noexcept { return from_bits(static_cast<std::uint64_t>(k + 1023) << 52); }
+MF_PORTABLE_INLINE double pow2(int k) noexcept { return from_bits(static_cast<std::uint64_t>(k + 1023) << 52); }
 
 /// The integer nearest to x (ties to even) for |x| < 2^51, as a double: x + 1.5 2^52 rounds to
 /// an integer in the default rounding mode.
-inline double round_to_integer(double x) noexcept {
+MF_PORTABLE_INLINE double round_to_integer(double x) noexcept {
   const double shifter = 6755399441055744.0;  // 1.5 * 2^52
   return (x + shifter) - shifter;
 }
 
 // sin and cos of x + y, |x + y| <= pi/4, y the tail of the argument reduction: fdlibm's
 // __kernel_sin and __kernel_cos (the cos in FreeBSD's more accurate form).
-inline double kernel_sin(double x, double y) noexcept {
+MF_PORTABLE_INLINE double kernel_sin(double x, double y) noexcept {
   const double S1 = -1.66666666666666324348e-01, S2 = 8.33333333332248946124e-03, S3 = -1.98412698298579493134e-04,
                S4 = 2.75573137070700676789e-06, S5 = -2.50507602534068634195e-08, S6 = 1.58969099521155010221e-10;
   const double z = x * x, v = z * x;
@@ -85,7 +94,7 @@ inline double kernel_sin(double x, double y) noexcept {
   return x - ((z * (0.5 * y - v * r) - y) - v * S1);
 }
 
-inline double kernel_cos(double x, double y) noexcept {
+MF_PORTABLE_INLINE double kernel_cos(double x, double y) noexcept {
   const double C1 = 4.16666666666666019037e-02, C2 = -1.38888888888741095749e-03, C3 = 2.48015872894767294178e-05,
                C4 = -2.75573143513906633035e-07, C5 = 2.08757232129817482790e-09, C6 = -1.13596475577881948265e-11;
   const double z = x * x;
@@ -97,7 +106,7 @@ inline double kernel_cos(double x, double y) noexcept {
 }  // namespace portable_detail
 
 /// e^x (double). See the top of this file for the error and the special values.
-inline double portable_exp(double x) noexcept {
+MF_PORTABLE_INLINE double portable_exp(double x) noexcept {
   using namespace portable_detail;
   if (x != x) return x;
   if (x > 709.782712893383973096) return std::numeric_limits<double>::infinity();
@@ -120,7 +129,7 @@ inline double portable_exp(double x) noexcept {
 }
 
 /// Natural logarithm (double). See the top of this file for the error and the special values.
-inline double portable_log(double x) noexcept {
+MF_PORTABLE_INLINE double portable_log(double x) noexcept {
   if (x != x || x < 0.0) return std::numeric_limits<double>::quiet_NaN();
   if (x == 0.0) return -std::numeric_limits<double>::infinity();
   if (x == std::numeric_limits<double>::infinity()) return x;
@@ -155,7 +164,7 @@ inline double portable_log(double x) noexcept {
 }
 
 /// sin x and cos x together (double). See the top of this file for the error.
-inline void portable_sincos(double x, double* s, double* c) noexcept {
+MF_PORTABLE_INLINE void portable_sincos(double x, double* s, double* c) noexcept {
   using namespace portable_detail;
   if (!(x - x == 0.0)) {  // NaN or +-inf
     *s = *c = std::numeric_limits<double>::quiet_NaN();
@@ -197,13 +206,13 @@ inline void portable_sincos(double x, double* s, double* c) noexcept {
   }
 }
 
-inline double portable_sin(double x) noexcept {
+MF_PORTABLE_INLINE double portable_sin(double x) noexcept {
   double s, c;
   portable_sincos(x, &s, &c);
   return s;
 }
 
-inline double portable_cos(double x) noexcept {
+MF_PORTABLE_INLINE double portable_cos(double x) noexcept {
   double s, c;
   portable_sincos(x, &s, &c);
   return c;
@@ -212,7 +221,7 @@ inline double portable_cos(double x) noexcept {
 /// e^x (float), in float arithmetic: the hot kernel of the float presets (GP kernels, reward).
 /// The same reduction as the double one with fdlibm's e_expf.c constants, e^r by its Taylor
 /// polynomial of degree 7 (truncation below 2^-27 relative on |r| <= 0.347).
-inline float portable_exp(float x) noexcept {
+MF_PORTABLE_INLINE float portable_exp(float x) noexcept {
   if (x != x) return x;
   if (x > 88.72283172607421875f) return std::numeric_limits<float>::infinity();  // e^x > FLT_MAX
   if (x < -103.972084045410156f) return 0.0f;  // below half the smallest subnormal
@@ -235,14 +244,14 @@ inline float portable_exp(float x) noexcept {
 }
 
 // The other float overloads compute in double and round once (called a few times a plan).
-inline float portable_log(float x) noexcept { return static_cast<float>(portable_log(static_cast<double>(x))); }
-inline void portable_sincos(float x, float* s, float* c) noexcept {
+MF_PORTABLE_INLINE float portable_log(float x) noexcept { return static_cast<float>(portable_log(static_cast<double>(x))); }
+MF_PORTABLE_INLINE void portable_sincos(float x, float* s, float* c) noexcept {
   double sd, cd;
   portable_sincos(static_cast<double>(x), &sd, &cd);
   *s = static_cast<float>(sd);
   *c = static_cast<float>(cd);
 }
-inline float portable_sin(float x) noexcept { return static_cast<float>(portable_sin(static_cast<double>(x))); }
-inline float portable_cos(float x) noexcept { return static_cast<float>(portable_cos(static_cast<double>(x))); }
+MF_PORTABLE_INLINE float portable_sin(float x) noexcept { return static_cast<float>(portable_sin(static_cast<double>(x))); }
+MF_PORTABLE_INLINE float portable_cos(float x) noexcept { return static_cast<float>(portable_cos(static_cast<double>(x))); }
 
 }  // namespace mf
