@@ -194,6 +194,49 @@ TEST_CASE("portable math special values", "[portable_math]") {
   CHECK(std::isnan(mf::portable_exp(std::numeric_limits<float>::quiet_NaN())));
 }
 
+// The kernels' branch-free exp: portable_exp's bits on its range, +0 below, NaN for NaN.
+TEST_CASE("portable_exp_kernel gives portable_exp's bits on its range and 0 below", "[portable_math]") {
+  mf::Rng rng(11);
+  int differ = 0, differ_f = 0;
+  double x[256];
+  double y[256];
+  float xf[256];
+  float yf[256];
+  for (int rep = 0; rep < 400; ++rep) {
+    for (int i = 0; i < 256; ++i) {
+      const double u = rng.uniform();
+      x[i] = rep % 2 ? -708.0 + 1417.0 * u : -50.0 * u;  // the whole range; the kernels' usual arguments
+      xf[i] = static_cast<float>(rep % 2 ? -86.5 + 174.5 * u : -20.0 * u);
+    }
+    for (int i = 0; i < 256; ++i) y[i] = mf::portable_exp_kernel(x[i]);  // a loop the compiler may vectorise
+    for (int i = 0; i < 256; ++i) yf[i] = mf::portable_exp_kernel(xf[i]);
+    for (int i = 0; i < 256; ++i) {
+      const double r = mf::portable_exp(x[i]);
+      const float rf = mf::portable_exp(xf[i]);
+      differ += std::memcmp(&r, &y[i], sizeof r) != 0;
+      differ_f += std::memcmp(&rf, &yf[i], sizeof rf) != 0;
+    }
+  }
+  CHECK(differ == 0);
+  CHECK(differ_f == 0);
+  const double inf = std::numeric_limits<double>::infinity();
+  const float inff = std::numeric_limits<float>::infinity();
+  for (double v : {-708.01, -745.0, -1e5, -1e300, -inf}) {
+    CAPTURE(v);
+    CHECK(mf::portable_exp_kernel(v) == 0.0);
+    CHECK(!std::signbit(mf::portable_exp_kernel(v)));
+  }
+  for (float v : {-86.51f, -104.0f, -1e30f, -inff}) {
+    CAPTURE(v);
+    CHECK(mf::portable_exp_kernel(v) == 0.0f);
+  }
+  CHECK(mf::portable_exp_kernel(-708.0) == mf::portable_exp(-708.0));
+  CHECK(mf::portable_exp_kernel(0.0) == 1.0);
+  CHECK(mf::portable_exp_kernel(0.0f) == 1.0f);
+  CHECK(std::isnan(mf::portable_exp_kernel(std::numeric_limits<double>::quiet_NaN())));
+  CHECK(std::isnan(mf::portable_exp_kernel(std::numeric_limits<float>::quiet_NaN())));
+}
+
 // The same arguments give the same bits on every target: an FNV-1a hash of the results' bits over
 // fixed arguments, recorded on x86-64 (the cross stages and the Cortex-M7 runner check it).
 TEST_CASE("portable math gives the same bits on every target", "[portable_math]") {

@@ -103,6 +103,40 @@ MF_PORTABLE_INLINE double kernel_cos(double x, double y) noexcept {
   return w + (((1.0 - w) - hz) + (z * r - x * y));
 }
 
+// e^x = 2^k e^r: returns e^r for x = k ln2 + r, |r| <= ln2 / 2, and t = x log2(e) + 1.5 2^52,
+// whose low mantissa bits hold k (kd = t - 1.5 2^52 exactly). ln2_hi has 32 significant bits, so
+// k ln2_hi is exact. e^r = 1 + (r + r^2 q(r)), q the Taylor polynomial of (e^r - 1 - r) / r^2 to
+// degree 11 (truncation below 2^-57 on |r| <= 0.347), Horner; the 1 is added last.
+MF_PORTABLE_INLINE double exp_reduced(double x, double* t) noexcept {
+  const double ln2_hi = 6.93147180369123816490e-01, ln2_lo = 1.90821492927058770002e-10;
+  const double shifter = 6755399441055744.0;  // 1.5 * 2^52
+  *t = x * 1.44269504088896338700e+00 + shifter;
+  const double kd = *t - shifter;
+  const double r = (x - kd * ln2_hi) - kd * ln2_lo;
+  static constexpr double c[] = {1.0 / 6227020800.0, 1.0 / 479001600.0, 1.0 / 39916800.0, 1.0 / 3628800.0,
+                                 1.0 / 362880.0,     1.0 / 40320.0,     1.0 / 5040.0,      1.0 / 720.0,
+                                 1.0 / 120.0,        1.0 / 24.0,        1.0 / 6.0,         0.5};  // 1/13! .. 1/2!
+  return 1.0 + (r + (r * r) * horner(r, c));
+}
+
+// The float reduction: fdlibm's e_expf.c constants (ln2_hi: 16 significant bits), t = x log2(e)
+// + 1.5 2^23, e^r by its Taylor polynomial of degree 7 (truncation below 2^-27 relative on
+// |r| <= 0.347).
+MF_PORTABLE_INLINE float exp_reduced(float x, float* t) noexcept {
+  const float ln2_hi = 6.9314575195e-01f, ln2_lo = 1.4286067653e-06f;
+  *t = x * 1.44269502162933349609f + 12582912.0f;
+  const float kd = *t - 12582912.0f;
+  const float r = (x - kd * ln2_hi) - kd * ln2_lo;
+  static constexpr float c[] = {1.0f / 5040.0f, 1.0f / 720.0f, 1.0f / 120.0f, 1.0f / 24.0f, 1.0f / 6.0f, 0.5f};
+  return 1.0f + (r + (r * r) * horner(r, c));
+}
+
+MF_PORTABLE_INLINE float from_bits_f(std::uint32_t b) noexcept {
+  float f;
+  std::memcpy(&f, &b, sizeof f);
+  return f;
+}
+
 }  // namespace portable_detail
 
 /// e^x (double). See the top of this file for the error and the special values.
@@ -111,18 +145,9 @@ MF_PORTABLE_INLINE double portable_exp(double x) noexcept {
   if (x != x) return x;
   if (x > 709.782712893383973096) return std::numeric_limits<double>::infinity();
   if (x < -745.13321910194110842) return 0.0;
-  // x = k ln2 + r, |r| <= ln2 / 2; ln2_hi has 32 significant bits, so k ln2_hi is exact.
-  const double ln2_hi = 6.93147180369123816490e-01, ln2_lo = 1.90821492927058770002e-10;
-  const double kd = round_to_integer(x * 1.44269504088896338700e+00);
-  const double r = (x - kd * ln2_hi) - kd * ln2_lo;
-  // e^r = 1 + (r + r^2 q(r)), q the Taylor polynomial of (e^r - 1 - r) / r^2 to degree 11
-  // (truncation below 2^-57 on |r| <= 0.347), Horner; the 1 is added last.
-  static constexpr double c[] = {1.0 / 6227020800.0, 1.0 / 479001600.0, 1.0 / 39916800.0, 1.0 / 3628800.0,
-                                 1.0 / 362880.0,     1.0 / 40320.0,     1.0 / 5040.0,      1.0 / 720.0,
-                                 1.0 / 120.0,        1.0 / 24.0,        1.0 / 6.0,         0.5};  // 1/13! .. 1/2!
-  const double q = horner(r, c);
-  const double p = 1.0 + (r + (r * r) * q);
-  const int k = static_cast<int>(kd);
+  double t;
+  const double p = exp_reduced(x, &t);
+  const int k = static_cast<int>(t - 6755399441055744.0);
   if (k > 1023) return p * pow2(k - 1) * 2.0;
   if (k < -1021) return p * pow2(k + 600) * pow2(-600);  // subnormal or near it: rounded twice
   return p * pow2(k);
@@ -219,28 +244,51 @@ MF_PORTABLE_INLINE double portable_cos(double x) noexcept {
 }
 
 /// e^x (float), in float arithmetic: the hot kernel of the float presets (GP kernels, reward).
-/// The same reduction as the double one with fdlibm's e_expf.c constants, e^r by its Taylor
-/// polynomial of degree 7 (truncation below 2^-27 relative on |r| <= 0.347).
+/// The same reduction as the double one (portable_detail::exp_reduced).
 MF_PORTABLE_INLINE float portable_exp(float x) noexcept {
+  using namespace portable_detail;
   if (x != x) return x;
   if (x > 88.72283172607421875f) return std::numeric_limits<float>::infinity();  // e^x > FLT_MAX
   if (x < -103.972084045410156f) return 0.0f;  // below half the smallest subnormal
-  const float ln2_hi = 6.9314575195e-01f, ln2_lo = 1.4286067653e-06f;  // ln2_hi: 16 significant bits
-  const float kd = (x * 1.44269502162933349609f + 12582912.0f) - 12582912.0f;  // nearest integer (1.5 2^23)
-  const float r = (x - kd * ln2_hi) - kd * ln2_lo;
-  static constexpr float c[] = {1.0f / 5040.0f, 1.0f / 720.0f, 1.0f / 120.0f, 1.0f / 24.0f, 1.0f / 6.0f, 0.5f};
-  const float q = portable_detail::horner(r, c);
-  const float p = 1.0f + (r + (r * r) * q);
-  const int k = static_cast<int>(kd);
-  const auto pow2f = [](int e) noexcept {  // 2^e for -126 <= e <= 127, exactly
-    const std::uint32_t b = static_cast<std::uint32_t>(e + 127) << 23;
-    float f;
-    std::memcpy(&f, &b, sizeof f);
-    return f;
-  };
+  float t;
+  const float p = exp_reduced(x, &t);
+  const int k = static_cast<int>(t - 12582912.0f);
+  const auto pow2f = [](int e) noexcept { return from_bits_f(static_cast<std::uint32_t>(e + 127) << 23); };  // -126 <= e <= 127
   if (k > 127) return p * pow2f(k - 1) * 2.0f;
   if (k < -125) return p * pow2f(k + 64) * pow2f(-64);  // subnormal or near it: rounded twice
   return p * pow2f(k);
+}
+
+/// e^x for the kernels' loops (GP kernel vectors, the planner's reward): the same bits as
+/// portable_exp for -708 <= x <= 709 (float: -86.5 <= x <= 88), +0 below (where portable_exp
+/// gives less than 3.4e-308, float 2.8e-38, so the absolute difference is below that), NaN for
+/// NaN; above that range the result is not e^x (the kernels pass x <= 0). No branch: the range
+/// is applied by a bit mask, so GCC vectorises a loop of these at -O3 without -ffast-math (checked
+/// with -fopt-info-vec: AVX2 double and float, SSE2 float, aarch64 NEON double and float; SSE2
+/// double and armhf stay scalar). Cost per lane: portable_exp's normal path (13 multiply-adds in
+/// double, 7 in float, and 8 other operations) plus a compare and an and.
+MF_PORTABLE_INLINE double portable_exp_kernel(double x) noexcept {
+  using namespace portable_detail;
+  double t;
+  const double p = exp_reduced(x, &t);
+  std::uint64_t tb, eb;
+  std::memcpy(&tb, &t, sizeof tb);
+  const double e = p * from_bits((tb + 1023u) << 52);  // 2^k: (k + 1023) mod 2^12 in the exponent field
+  std::memcpy(&eb, &e, sizeof eb);
+  const std::uint64_t keep = x < -708.0 ? std::uint64_t{0} : ~std::uint64_t{0};  // also clears a garbage e
+  return from_bits(eb & keep);
+}
+
+MF_PORTABLE_INLINE float portable_exp_kernel(float x) noexcept {
+  using namespace portable_detail;
+  float t;
+  const float p = exp_reduced(x, &t);
+  std::uint32_t tb, eb;
+  std::memcpy(&tb, &t, sizeof tb);
+  const float e = p * from_bits_f((tb + 127u) << 23);
+  std::memcpy(&eb, &e, sizeof eb);
+  const std::uint32_t keep = x < -86.5f ? 0u : ~0u;
+  return from_bits_f(eb & keep);
 }
 
 // The other float overloads compute in double and round once (called a few times a plan).
