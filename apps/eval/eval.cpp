@@ -762,7 +762,7 @@ void write_flow_field(const EvalOptions& opt, const DemoSet& train, const Model<
     }
   mean /= static_cast<double>(n);
   const int G = 15;
-  std::vector<double> scratch(SbcDouble::kClusterPoints);
+  std::vector<double> scratch(gp_scratch_size(SbcDouble::kClusterPoints));
   for (int k = 0; k < model.num_clusters; ++k)
     for (int a = 0; a < G; ++a)
       for (int b = 0; b < G; ++b) {

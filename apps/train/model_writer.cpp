@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstring>
 
+#include "motionflow/gp.hpp"
 #include "motionflow/math.hpp"
 
 namespace mf::apps {
@@ -137,13 +138,11 @@ void check_cap(bool ok, const std::string& what) {
 }
 
 void write_gp_block(Writer& w, const GpData& g, int cap) {
-  const int n = g.n();
-  for (int i = 0; i < cap; ++i)
-    for (int c = 0; c < 3; ++c) w.scalar(i < n ? g.X(i, c) : 0.0);
-  for (int i = 0; i < cap; ++i)
-    for (int c = 0; c < 3; ++c) w.scalar(i < n ? g.alpha(i, c) : 0.0);
-  for (int i = 0; i < cap; ++i)
-    for (int j = 0; j <= i; ++j) w.scalar(i < n ? g.L(i, j) : (i == j ? 1.0 : 0.0));
+  std::vector<double> block(mf::gp_block_size(cap, 3));
+  mf::gp_write_block<double, 3>(
+      g.n(), cap, [&](int i, int c) { return g.X(i, c); }, [&](int i, int c) { return g.alpha(i, c); },
+      [&](int i, int j) { return g.L(i, j); }, block.data());
+  for (double v : block) w.scalar(v);
 }
 
 }  // namespace

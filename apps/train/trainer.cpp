@@ -105,28 +105,17 @@ std::vector<int> farthest_point_subsample(const Eigen::MatrixXd& X, int m) {
 
 PackedGp::PackedGp(const GpData& g, double len, double sf2) {
   const int n = g.n();
-  X.resize(static_cast<std::size_t>(3 * n));
-  alpha.resize(static_cast<std::size_t>(3 * n));
-  L.resize(static_cast<std::size_t>(n * (n + 1) / 2));
-  for (int i = 0; i < n; ++i)
-    for (int c = 0; c < 3; ++c) {
-      X[static_cast<std::size_t>(3 * i + c)] = g.X(i, c);
-      alpha[static_cast<std::size_t>(3 * i + c)] = g.alpha(i, c);
-    }
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j <= i; ++j) L[static_cast<std::size_t>(i * (i + 1) / 2 + j)] = g.L(i, j);
-  view.n = n;
-  view.inv_two_l2 = 1.0 / (2 * len * len);
-  view.sf2 = sf2;
-  view.X = X.data();
-  view.alpha = alpha.data();
-  view.L = L.data();
+  block.resize(mf::gp_block_size(n, 3));
+  mf::gp_write_block<double, 3>(
+      n, n, [&](int i, int c) { return g.X(i, c); }, [&](int i, int c) { return g.alpha(i, c); },
+      [&](int i, int j) { return g.L(i, j); }, block.data());
+  view = mf::gp_bind_block<double, 3>(block.data(), n, n, 1.0 / (2 * len * len), sf2);
 }
 
 double similarity(const PackedGp& g, const Eigen::MatrixXd& x, const Eigen::MatrixXd& v, double eps) {
   const Eigen::Index n = x.rows();
   std::vector<double> xs(static_cast<std::size_t>(3 * n)), vs(static_cast<std::size_t>(3 * n)),
-      scratch(static_cast<std::size_t>(std::max(1, g.view.n)));
+      scratch(static_cast<std::size_t>(mf::gp_scratch_size(std::max(1, g.view.n))));
   for (Eigen::Index t = 0; t < n; ++t)
     for (int c = 0; c < 3; ++c) {
       xs[static_cast<std::size_t>(3 * t + c)] = x(t, c);
@@ -401,7 +390,7 @@ std::vector<std::vector<std::vector<double>>> similarity_terms(const TrainResult
   const auto& demos = res.demos;
   const int n = static_cast<int>(demos.size());
   std::vector<std::vector<std::vector<double>>> terms(static_cast<std::size_t>(n));
-  std::vector<double> scratch(static_cast<std::size_t>(demo_points));
+  std::vector<double> scratch(static_cast<std::size_t>(mf::gp_scratch_size(demo_points)));
   for (int i = 0; i < n; ++i) {
     const auto& d = demos[static_cast<std::size_t>(i)];
     terms[static_cast<std::size_t>(i)].resize(static_cast<std::size_t>(n));

@@ -87,7 +87,7 @@ std::vector<int> farthest_point_subsample(const Eigen::MatrixXd& X, int m);
 
 /// A GpData with packed storage, viewable by the core's GP functions.
 struct PackedGp {
-  std::vector<double> X, alpha, L;
+  std::vector<double> block;  ///< the GP block in the model file's layout (gp.hpp), capacity n
   GpView<double, 3> view;
   PackedGp(const GpData& g, double lengthscale, double signal_var);
   PackedGp(const PackedGp&) = delete;

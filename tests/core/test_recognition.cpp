@@ -7,6 +7,8 @@
 #include <cstring>
 #include <limits>
 #include <memory>
+#include <random>
+#include <vector>
 
 #include "motionflow/gp.hpp"
 #include "motionflow/model.hpp"
@@ -113,7 +115,7 @@ TEMPLATE_TEST_CASE("GP predictive mean and variance match a dense reference", "[
   const double tol = std::is_same<TestType, double>::value ? 1e-12 : 2e-4;  // float: stated tolerance
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(-0.3, 0.5);
-  TestType scratch[Cfg::kClusterPoints];
+  TestType scratch[mf::gp_scratch_size(Cfg::kClusterPoints)];
   for (int k = 0; k < L.model.num_clusters; ++k) {
     for (int q = 0; q < 40; ++q) {
       // Half the queries near training points (variance near 0), half anywhere.
@@ -130,6 +132,99 @@ TEMPLATE_TEST_CASE("GP predictive mean and variance match a dense reference", "[
       CHECK(std::fabs(static_cast<double>(var) - vref) <= tol);
       CHECK(var >= 0);
       CHECK(var <= 1);
+    }
+  }
+}
+
+// The GP block layout (gp.hpp): written and read back exactly, junk padding refused; the variance
+// is the serial row-by-row forward substitution's (bit for bit where nothing is contracted into
+// multiply-adds), the mean within the lane sum's stated bound.
+TEMPLATE_TEST_CASE("GP block: layout round trip, padding checked, the variance of a serial forward substitution, the mean's bound",
+                   "[gp]", double, float) {
+  using T = TestType;
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int n : {1, 2, 7, 8, 9, 13, 16, 17}) {
+    for (int cap : {n, n + 5}) {
+      CAPTURE(n, cap);
+      MatrixXd X(n, 3), A(n, 3);
+      for (int i = 0; i < n; ++i)
+        for (int c = 0; c < 3; ++c) {
+          X(i, c) = u(rng);
+          A(i, c) = u(rng);
+        }
+      const double inv2l2 = 1.0 / (2 * 0.4 * 0.4), sw2 = 0.01;
+      MatrixXd K(n, n);
+      for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) K(i, j) = std::exp(-(X.row(i) - X.row(j)).squaredNorm() * inv2l2) + (i == j ? sw2 : 0.0);
+      const MatrixXd L = K.llt().matrixL();
+      std::vector<T> block(mf::gp_block_size(cap, 3), T(-7));  // junk first: every entry is written
+      mf::gp_write_block<T, 3>(
+          n, cap, [&](int i, int c) { return X(i, c); }, [&](int i, int c) { return A(i, c); },
+          [&](int i, int j) { return L(i, j); }, block.data());
+      const auto g = mf::gp_bind_block<T, 3>(block.data(), n, cap, static_cast<T>(inv2l2), T(1));
+      int wrong = 0;
+      for (int i = 0; i < n; ++i)
+        for (int j = 0; j <= i; ++j) wrong += mf::gp_factor_entry(g, i, j) != static_cast<T>(L(i, j));
+      CHECK(wrong == 0);
+      CHECK(mf::gp_padding_ok(g));
+      // Junk in any padding slot is refused (the model loader checks it): one slot at a time.
+      const int ld = mf::gp_padded(cap);
+      int refused = 0, slots = 0;
+      for (int c = 0; c < 6; ++c)
+        for (int i = n; i < ld; ++i) {
+          std::vector<T> junk = block;
+          junk[static_cast<std::size_t>(c * ld + i)] = T(0.5);
+          refused += !mf::gp_padding_ok(mf::gp_bind_block<T, 3>(junk.data(), n, cap, T(1), T(1)));
+          ++slots;
+        }
+      for (int i = n; i < ld; ++i) {
+        std::vector<T> junk = block;
+        junk[static_cast<std::size_t>(6 * ld + i)] = T(0.5);  // a padding diagonal
+        refused += !mf::gp_padding_ok(mf::gp_bind_block<T, 3>(junk.data(), n, cap, T(1), T(1)));
+        ++slots;
+      }
+      if (n % 4 != 0) {  // a padding row of the last quad's triangle
+        std::vector<T> junk = block;
+        junk[static_cast<std::size_t>(7 * ld + 6 * (n / 4) + 5)] = T(0.5);  // L(4p+3, 4p+2), row 4p+3 >= n
+        refused += !mf::gp_padding_ok(mf::gp_bind_block<T, 3>(junk.data(), n, cap, T(1), T(1)));
+        ++slots;
+      }
+      CHECK(refused == slots);
+      std::vector<T> scratch(static_cast<std::size_t>(mf::gp_scratch_size(cap)));
+      for (int q = 0; q < 10; ++q) {
+        const T x[3] = {static_cast<T>(u(rng)), static_cast<T>(u(rng)), static_cast<T>(u(rng))};
+        T mean[3], var;
+        mf::gp_predict(g, x, mean, &var, scratch.data());
+        // Serial reference in T: the same kernel values, rows in order.
+        std::vector<T> k(static_cast<std::size_t>(n)), z(static_cast<std::size_t>(n));
+        for (int i = 0; i < n; ++i) {
+          T d2 = T(0);
+          for (int c = 0; c < 3; ++c) d2 += mf::sqr(x[c] - static_cast<T>(X(i, c)));
+          k[static_cast<std::size_t>(i)] = T(1) * mf::portable_exp_kernel(-d2 * static_cast<T>(inv2l2));
+        }
+        T qs = T(0);
+        for (int i = 0; i < n; ++i) {
+          T s = k[static_cast<std::size_t>(i)];
+          for (int j = 0; j < i; ++j) s -= static_cast<T>(L(i, j)) * z[static_cast<std::size_t>(j)];
+          z[static_cast<std::size_t>(i)] = s / static_cast<T>(L(i, i));
+          qs += z[static_cast<std::size_t>(i)] * z[static_cast<std::size_t>(i)];
+        }
+        const T vref = mf::clamp(T(1) - qs, T(0), T(1));
+#if defined(MF_DETERMINISTIC) || (defined(__x86_64__) && !defined(__FMA__))
+        CHECK(std::memcmp(&var, &vref, sizeof var) == 0);  // nothing contracted: the same operations
+#else
+        CHECK(std::fabs(static_cast<double>(var - vref)) <= 64.0 * n * static_cast<double>(std::numeric_limits<T>::epsilon()));
+#endif
+        for (int c = 0; c < 3; ++c) {
+          double ref = 0, mag = 0;
+          for (int i = 0; i < n; ++i) {
+            ref += static_cast<double>(k[static_cast<std::size_t>(i)]) * static_cast<double>(static_cast<T>(A(i, c)));
+            mag += std::fabs(static_cast<double>(k[static_cast<std::size_t>(i)]) * static_cast<double>(static_cast<T>(A(i, c))));
+          }
+          CHECK(std::fabs(static_cast<double>(mean[c]) - ref) <= (n + 1.0) * static_cast<double>(std::numeric_limits<T>::epsilon()) * mag);
+        }
+      }
     }
   }
 }
@@ -192,7 +287,7 @@ TEST_CASE("motion-flow similarity: self near zero, reversal near 2, alignment-fr
   using Cfg = mf::test::TestDouble;
   Loaded<Cfg> L;
   const double eps = L.syn.model.dcos_eps;
-  double scratch[Cfg::kClusterPoints];
+  double scratch[mf::gp_scratch_size(Cfg::kClusterPoints)];
   const MatrixXd& fir = L.syn.model.vel_fir;
 
   // d(xi; xi): a training demo against its own GP.

@@ -37,11 +37,10 @@ inline T softmax(const T* logits, int n, T* out) noexcept {
     for (int i = 0; i < n; ++i) out[i] = T(1) / static_cast<T>(n);
     return m;
   }
+  // logits - m <= 0: the kernels' exp (portable_exp's bits above -708, 0 below), vectorised.
+  for (int i = 0; i < n; ++i) out[i] = portable_exp_kernel(logits[i] - m);
   T s = 0;
-  for (int i = 0; i < n; ++i) {
-    out[i] = portable_exp(logits[i] - m);
-    s += out[i];
-  }
+  for (int i = 0; i < n; ++i) s += out[i];
   for (int i = 0; i < n; ++i) out[i] /= s;
   return m + portable_log(s);
 }

@@ -194,9 +194,9 @@ Status load_model(const void* bytes, std::size_t size, Model<Cfg>* out, LoadDiag
       {SectionId::kParams, 8, kParamFields, false},
       {SectionId::kVelocityFir, sb, static_cast<std::uint64_t>(W) * W, false},
       {SectionId::kClusterSizes, 4, K, false},
-      {SectionId::kClusterGp, sb, K * gp_block(N, D), false},
+      {SectionId::kClusterGp, sb, K * gp_block_size(N, D), false},
       {SectionId::kDemoSizes, 4, M, false},
-      {SectionId::kDemoGp, sb, M * gp_block(ND, D), false},
+      {SectionId::kDemoGp, sb, M * gp_block_size(ND, D), false},
       {SectionId::kDemoRobot, sb, static_cast<std::uint64_t>(M) * (3 * NT + 6), false},
       {SectionId::kDemoCluster, 4, M, false},
       {SectionId::kClusterLabels, 1, static_cast<std::uint64_t>(K) * kLabelBytes, false},
@@ -304,29 +304,40 @@ Status load_model(const void* bytes, std::size_t size, Model<Cfg>* out, LoadDiag
                               params[kSwitchWindow], 0.0, params[kWindowDefault] - 1.0, true);
 
   // Every used GP Cholesky factor must be one of K + sw2 I: positive diagonal of at least
-  // sqrt(sw2) and every row of squared norm K_ii + sw2 = sf2 + sw2 (to 1e-3). This bounds what
-  // the forward substitution can compute on a corrupted but CRC-consistent file.
-  constexpr std::size_t cblock = gp_block(N, D), dblock = gp_block(ND, D);
+  // sqrt(sw2) and every row of squared norm K_ii + sw2 = sf2 + sw2 (to 1e-3), and the block's
+  // padding what the trainer writes (gp_padding_ok). This bounds what the forward substitution
+  // can compute on a corrupted but CRC-consistent file.
+  constexpr std::size_t cblock = gp_block_size(N, D), dblock = gp_block_size(ND, D);
   const T* cgp = sptr(SectionId::kClusterGp);
   const T* dgp = sptr(SectionId::kDemoGp);
-  auto factor_ok = [](const T* L, int n, double sf2, double sw2) {
+  auto factor_ok = [](const T* block, int n, int cap, double sf2, double sw2) {
+    const GpView<T, D> g = gp_bind_block<T, D>(block, n, cap, T(1), T(1));
     const double diag_min = 0.999 * std::sqrt(sw2), row = sf2 + sw2;
     for (int i = 0; i < n; ++i) {
-      const T* r = L + packed_index(i, 0);
-      if (!(static_cast<double>(r[i]) > 0.0) || static_cast<double>(r[i]) < diag_min) return false;
-      double q = 0;
-      for (int j = 0; j <= i; ++j) q += static_cast<double>(r[j]) * static_cast<double>(r[j]);
+      const double d = static_cast<double>(g.diag[i]);
+      if (!(d > 0.0) || d < diag_min) return false;
+      double q = sqr(d);  // row i's squared norm, walking the quads of columns: O(i)
+      const T* col = g.quads;
+      for (int p = 0; 4 * p < i; ++p) {
+        const int r0 = gp_quad_start(p), len = g.ld - r0, in = i - 4 * p;
+        if (in < 4) {  // row i inside quad p: its entries in tri
+          for (int e = (in - 1) * in / 2; e < in * (in + 1) / 2; ++e) q += sqr(static_cast<double>(g.tri[6 * p + e]));
+        } else {
+          for (int c = 0; c < 4; ++c) q += sqr(static_cast<double>(col[c * len + i - r0]));
+        }
+        col += 4 * len;
+      }
       if (!(std::fabs(q - row) <= 1e-3 * row)) return false;
     }
-    return true;
+    return gp_padding_ok(g);
   };
   for (int k = 0; k < nk; ++k)
-    if (!factor_ok(cgp + static_cast<std::size_t>(k) * cblock + 2 * N * D, static_cast<int>(csz[k]), params[kGpSignalVar],
+    if (!factor_ok(cgp + static_cast<std::size_t>(k) * cblock, static_cast<int>(csz[k]), N, params[kGpSignalVar],
                    params[kGpNoiseVar]))
       return detail::fail(diag, Status::kModelBadCholesky, static_cast<std::uint32_t>(SectionId::kClusterGp), k);
   for (int i = 0; i < nd; ++i)
-    if (!factor_ok(dgp + static_cast<std::size_t>(i) * dblock + 2 * ND * D, static_cast<int>(dsz[i]),
-                   params[kDemoGpSignalVar], params[kDemoGpNoiseVar]))
+    if (!factor_ok(dgp + static_cast<std::size_t>(i) * dblock, static_cast<int>(dsz[i]), ND, params[kDemoGpSignalVar],
+                   params[kDemoGpNoiseVar]))
       return detail::fail(diag, Status::kModelBadCholesky, static_cast<std::uint32_t>(SectionId::kDemoGp), i);
 
   // Planning group.
@@ -428,26 +439,12 @@ Status load_model(const void* bytes, std::size_t size, Model<Cfg>* out, LoadDiag
   m.vel_fir = sptr(SectionId::kVelocityFir);
   const T c_inv = static_cast<T>(1.0 / (2.0 * params[kGpLengthscale] * params[kGpLengthscale]));
   const T d_inv = static_cast<T>(1.0 / (2.0 * params[kDemoGpLengthscale] * params[kDemoGpLengthscale]));
-  for (int k = 0; k < nk; ++k) {
-    GpView<T, D>& g = m.cluster[k];
-    const T* base = cgp + static_cast<std::size_t>(k) * cblock;
-    g.n = static_cast<int>(csz[k]);
-    g.inv_two_l2 = c_inv;
-    g.sf2 = static_cast<T>(params[kGpSignalVar]);
-    g.X = base;
-    g.alpha = base + N * D;
-    g.L = base + 2 * N * D;
-  }
-  for (int i = 0; i < nd; ++i) {
-    GpView<T, D>& g = m.demo[i];
-    const T* base = dgp + static_cast<std::size_t>(i) * dblock;
-    g.n = static_cast<int>(dsz[i]);
-    g.inv_two_l2 = d_inv;
-    g.sf2 = static_cast<T>(params[kDemoGpSignalVar]);
-    g.X = base;
-    g.alpha = base + ND * D;
-    g.L = base + 2 * ND * D;
-  }
+  for (int k = 0; k < nk; ++k)
+    m.cluster[k] = gp_bind_block<T, D>(cgp + static_cast<std::size_t>(k) * cblock, static_cast<int>(csz[k]), N, c_inv,
+                                       static_cast<T>(params[kGpSignalVar]));
+  for (int i = 0; i < nd; ++i)
+    m.demo[i] = gp_bind_block<T, D>(dgp + static_cast<std::size_t>(i) * dblock, static_cast<int>(dsz[i]), ND, d_inv,
+                                    static_cast<T>(params[kDemoGpSignalVar]));
   m.demo_robot = sptr(SectionId::kDemoRobot);
   m.demo_cluster = dcl;
   m.labels = labels;

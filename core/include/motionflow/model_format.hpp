@@ -19,7 +19,8 @@
 namespace mf::format {
 
 constexpr char kMagic[8] = {'M', 'F', 'L', 'O', 'W', 'M', 'D', 'L'};
-constexpr std::uint32_t kVersion = 2;  ///< 2: the partner-prediction sections (19-21) and parameters (40-42)
+constexpr std::uint32_t kVersion = 3;  ///< 2: the partner-prediction sections (19-21) and parameters (40-42);
+                                       ///< 3: GP blocks in the padded, column-pair layout (gp.hpp)
 constexpr std::uint32_t kHeaderSize = 128;
 constexpr std::uint32_t kEntrySize = 24;
 constexpr std::uint32_t kAlign = 64;
@@ -45,9 +46,9 @@ enum class SectionId : std::uint32_t {
   kParams = 2,           ///< f64[kParamFields]
   kVelocityFir = 3,      ///< S[W * W]                 FIR table, row n-1 = n weights
   kClusterSizes = 4,     ///< u32[K]                   points used per cluster model
-  kClusterGp = 5,        ///< S[K * gp_block(N)]
+  kClusterGp = 5,        ///< S[K * gp_block_size(N)] (gp.hpp)
   kDemoSizes = 6,        ///< u32[M]
-  kDemoGp = 7,           ///< S[M * gp_block(Nd)]
+  kDemoGp = 7,           ///< S[M * gp_block_size(Nd)]
   kDemoRobot = 8,        ///< S[M * (3 T + 6)]         robot path at T normalised times, final pos, final vel
   kDemoCluster = 9,      ///< u32[M]                   cluster of each training demo
   kClusterLabels = 10,   ///< u8[K * 32]               NUL-padded majority label per cluster (may be empty)
@@ -222,12 +223,6 @@ constexpr int kChainStride = 20;
 enum ChainField : int { kChainR = 0, kChainP = 9, kChainAxis = 12, kChainLower = 15, kChainUpper = 16, kChainRest = 17, kChainGain = 18 };
 
 constexpr int kLabelBytes = 32;
-
-/// Scalars in one GP block of capacity n: X (n D), alpha (n D), packed L (n (n+1) / 2).
-constexpr std::size_t gp_block(int n, int d) {
-  return static_cast<std::size_t>(n) * static_cast<std::size_t>(2 * d) +
-         static_cast<std::size_t>(n) * static_cast<std::size_t>(n + 1) / 2;
-}
 
 /// CRC-32 (IEEE 802.3, reflected, init and final xor 0xFFFFFFFF) of data, continuing from crc
 /// (pass 0 to start). Slicing-by-8, 8 KiB of constant tables (eight bytes per step).

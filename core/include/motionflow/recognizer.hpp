@@ -59,7 +59,7 @@ class Recognizer {
   static constexpr int M = Cfg::kDemos;
   static constexpr int L = Cfg::kWindow;
   static constexpr int W = Cfg::kVelWindow;
-  static constexpr int kScratch = Cfg::kClusterPoints > Cfg::kDemoPoints ? Cfg::kClusterPoints : Cfg::kDemoPoints;
+  static constexpr int kScratch = gp_scratch_size(Cfg::kClusterPoints > Cfg::kDemoPoints ? Cfg::kClusterPoints : Cfg::kDemoPoints);
   /// Slots of the observed-motion track (observed_motion.hpp): twice the plan's steps.
   static constexpr int kTrack = 2 * Cfg::kSteps;
   using Motion = ObservedMotion<T, D, kTrack>;
@@ -258,9 +258,12 @@ class Recognizer {
   }
 
   // Sum oldest to newest: the same order as the batch formula over the window.
+  // The ring in two contiguous runs (head to the end, then from slot 0): no index arithmetic.
   T window_mean(const T* ring) const noexcept {
+    const int first = win_count_ < L - win_head_ ? win_count_ : L - win_head_;
     T s = T(0);
-    for (int i = 0; i < win_count_; ++i) s += ring[(win_head_ + i) % L];
+    for (int i = 0; i < first; ++i) s += ring[win_head_ + i];
+    for (int i = 0; i < win_count_ - first; ++i) s += ring[i];
     return s / static_cast<T>(win_count_);
   }
 

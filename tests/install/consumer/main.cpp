@@ -8,15 +8,13 @@
 #include <cstring>
 
 int main() {
-  const double X[3] = {0, 0, 0}, alpha[3] = {1, 0, 0}, L[1] = {1.0};
-  mf::GpView<double, 3> g;
-  g.n = 1;
-  g.inv_two_l2 = 0.5;
-  g.X = X;
-  g.alpha = alpha;
-  g.L = L;
+  // One point at the origin with weights (1, 0, 0) and factor 1.
+  double block[mf::gp_block_size(1, 3)];
+  mf::gp_write_block<double, 3>(
+      1, 1, [](int, int) { return 0.0; }, [](int, int c) { return c == 0 ? 1.0 : 0.0; }, [](int, int) { return 1.0; }, block);
+  const mf::GpView<double, 3> g = mf::gp_bind_block<double, 3>(block, 1, 1, 0.5, 1.0);
   const double x[3] = {0, 0, 0};
-  double mean[3], var, scratch[1];
+  double mean[3], var, scratch[mf::gp_scratch_size(1)];
   mf::gp_predict(g, x, mean, &var, scratch);
   static mf::Recognizer<mf::McuFloat> rec;
   const float p[3] = {0, 0, 0};
