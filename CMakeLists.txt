@@ -25,6 +25,8 @@ option(MF_BUILD_FUZZ "Build libFuzzer targets (clang only)" OFF)
 option(MF_HEADER_CHECK "Compile every core header on its own, -fno-exceptions -fno-rtti, every preset (core/header_check)" ${PROJECT_IS_TOP_LEVEL})
 option(MF_INSTALL "Generate the install rules and the package config" ${PROJECT_IS_TOP_LEVEL})
 option(MF_DETERMINISTIC "The same bits on every target: no FMA contraction, no Eigen SIMD (docs/determinism.md)" OFF)
+set(MF_ARCH_FLAGS "" CACHE STRING
+    "Code generation flags for the controller's vector unit, e.g. -march=haswell (x86-64 AVX2 + FMA), -mcpu=cortex-a72 (aarch64); empty: the toolchain's portable default (x86-64: SSE2)")
 
 # motionflow_build_options: what every motionflow target is compiled with, linked PRIVATE
 # (installed targets: PRIVATE $<BUILD_INTERFACE:motionflow_build_options>; it is not installed or
@@ -61,6 +63,13 @@ endif()
 if(MF_DETERMINISTIC)
   add_compile_options(-ffp-contract=off)
   add_compile_definitions(MF_DETERMINISTIC=1 EIGEN_DONT_VECTORIZE)
+endif()
+
+# The controller's vector unit (docs/building.md "Target CPU"): every translation unit, so the core's
+# header templates are compiled for it in the tools and tests too. The default stays portable.
+if(MF_ARCH_FLAGS)
+  separate_arguments(_mf_arch_flags UNIX_COMMAND "${MF_ARCH_FLAGS}")
+  add_compile_options(${_mf_arch_flags})
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
