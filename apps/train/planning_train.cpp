@@ -111,12 +111,50 @@ Eigen::Vector3d DesktopArm::point(const Eigen::VectorXd& q, int a) const {
   b->chain.forward(to_joint(q), b->frames.data());
   return b->frames[static_cast<std::size_t>(points_[static_cast<std::size_t>(a)])].p;
 }
+// The core's Chain::ik (kinematics.hpp: the same steps, in the same order) with each step's
+// system of the arm's own size, nj x nj: the core's chain at the 32-joint desktop capacity would
+// solve 32 x 32 systems whose padding rows are decoupled and solve to zeros. Forward kinematics
+// and the Jacobian are the core's (their cost does not depend on the capacity). Equal to the
+// core's ik within rounding (tests/planning/test_kinematics.cpp compares them).
 double DesktopArm::ik(const Eigen::Vector3d& x, Eigen::VectorXd& q, int iterations, double damping) const {
   auto b = bind_chain(types_, data_, nf_, points_);
+  const DeskChain& c = b->chain;
+  const int n = nj_, e = points_[0];
   DeskChain::JointVec qq = to_joint(q);
-  const auto r = b->chain.ik(x, points_[0], qq, iterations, damping, 0.0, b->frames.data());
-  q = qq.head(nj_);
-  return r.error;
+  c.clamp_to_limits(qq);
+  DeskChain::JointVec best = qq;
+  double best_err = -1;
+  const double step_max = 0.2 * c.reach_scale();
+  const DeskChain::JointVec rest = c.rest_posture();
+  const double fade = 0.75 * static_cast<double>(iterations > 0 ? iterations : 1);
+  DeskChain::Jacobian Jm;
+  Eigen::MatrixXd H(n, n);
+  Eigen::VectorXd g(n);
+  Eigen::LDLT<Eigen::MatrixXd> ldlt(n);
+  for (int it = 0; it <= iterations; ++it) {
+    c.forward(qq, b->frames.data());
+    const Eigen::Vector3d err = x - b->frames[static_cast<std::size_t>(e)].p;
+    const double en = err.norm();
+    if (best_err < 0 || en < best_err) {
+      best_err = en;
+      best = qq;
+    }
+    if (it == iterations) break;
+    Eigen::Vector3d step = err;
+    if (en > step_max) step *= step_max / en;
+    c.position_jacobian(b->frames.data(), e, Jm);
+    double w = 1.0 - static_cast<double>(it) / fade;
+    w = w > 0 ? w * damping : 0.0;
+    const auto Jn = Jm.leftCols(n);
+    H.noalias() = Jn.transpose() * Jn;
+    H.diagonal().array() += damping * damping + w * w;
+    g.noalias() = Jn.transpose() * step;
+    g += (w * w) * (rest.head(n) - qq.head(n));
+    qq.head(n) += ldlt.compute(H).solve(g);
+    c.clamp_to_limits(qq);
+  }
+  q = best.head(n);
+  return best_err;
 }
 double DesktopArm::reach() const {
   // Sum of the frame offsets from the shoulder point's frame to the hand.

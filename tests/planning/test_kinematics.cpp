@@ -143,3 +143,118 @@ TEST_CASE("the position Jacobian matches finite differences of the forward kinem
     CHECK(worst < 1e-7);
   }
 }
+
+// The trainer's IK (DesktopArm::ik) solves systems of the arm's own size. References: the core's
+// Chain::ik with the arm's own joint count as its capacity, and at the 32-joint desktop capacity
+// the trainer used before (its padding rows are decoupled and solve to zeros). Reachable targets:
+// the same pose within rounding (1e-9 rad; seen: 1e-14). Out of reach, a redundant arm's clamped,
+// damped steps are ill-conditioned and a last-bit difference can lead to another local optimum
+// (seen: the core's own 7-joint chain 0.12 rad from its 32-joint chain, at a 0.05 % larger
+// distance): there only the distance reached is compared (0.1 %). Every bundled arm, the
+// Cartesian robot and a 12-joint arm (more joints than the SBC preset's 7).
+namespace {
+struct IkCase {
+  Eigen::VectorXd q0;
+  Vector3d target;
+  int iters = 0;
+  double damping = 0;
+};
+template <int NJ>
+Eigen::VectorXd core_ik(const std::vector<std::uint32_t>& types, const std::vector<double>& data, const int pts[4],
+                        const IkCase& c, double* error) {
+  mf::Chain<double, NJ, 64> ch;
+  REQUIRE(ch.bind(types.data(), data.data(), static_cast<int>(types.size()), pts) == mf::Status::kOk);
+  std::vector<mf::FramePose<double>> scratch(64);
+  typename mf::Chain<double, NJ, 64>::JointVec q = mf::Chain<double, NJ, 64>::JointVec::Zero();
+  q.head(c.q0.size()) = c.q0;
+  *error = ch.ik(c.target, ch.hand_frame(), q, c.iters, c.damping, 0.0, scratch.data()).error;
+  for (int j = static_cast<int>(c.q0.size()); j < NJ; ++j) CHECK(q[j] == 0.0);
+  return q.head(c.q0.size());
+}
+}  // namespace
+
+TEST_CASE("the trainer's arm-sized IK equals the core's IK at the arm's size and at 32 joints", "[kinematics][ik]") {
+  std::vector<mf::apps::RobotDescription> arms = {mf::apps::bundled_robot("baxter"), mf::apps::bundled_robot("manipulator-x"),
+                                                  mf::apps::cartesian_robot(Vector3d(-1, -1, 0), Vector3d(1, 1, 1))};
+  {
+    mf::apps::RobotDescription r;
+    r.name = "snake-12";
+    r.kind = mf::format::ArmKind::kCartesian;  // the kind does not matter to the IK
+    for (int j = 0; j < 12; ++j) {
+      mf::apps::ChainFrame f;
+      f.name = f.joint_name = "j" + std::to_string(j);
+      f.type = mf::format::FrameType::kRevolute;
+      f.p = Vector3d(j == 0 ? 0.0 : 0.08, 0, j == 0 ? 0.1 : 0.0);
+      f.axis = j % 2 ? Vector3d::UnitY() : Vector3d::UnitZ();
+      f.lower = -2.0;
+      f.upper = 2.0;
+      f.rest = 0.1 * (j % 3);
+      r.chain.push_back(f);
+    }
+    mf::apps::ChainFrame tip;
+    tip.name = "tip";
+    tip.p = Vector3d(0.08, 0, 0);
+    r.chain.push_back(tip);
+    r.points = {{12, 8, 4, 1}};
+    arms.push_back(r);
+  }
+  for (const auto& r : arms) {
+    mf::apps::DesktopArm arm(r);
+    std::vector<std::uint32_t> types;
+    std::vector<double> data;
+    for (const auto& f : r.chain) {
+      types.push_back(static_cast<std::uint32_t>(f.type));
+      double v[mf::format::kChainStride];
+      mf::apps::pack_chain_frame(f, v);
+      data.insert(data.end(), v, v + mf::format::kChainStride);
+    }
+    const int pts[4] = {r.points[0], r.points[1], r.points[2], r.points[3]};
+    const int nj = arm.joints();
+    const Eigen::VectorXd lo = arm.lower(), hi = arm.upper();
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> u(0, 1);
+    double worst_own = 0, worst_32 = 0, worst_out = 0;
+    int moved = 0;
+    for (int k = 0; k < 40; ++k) {
+      IkCase c;
+      Eigen::VectorXd qt(nj);
+      c.q0.resize(nj);
+      for (int j = 0; j < nj; ++j) {
+        qt[j] = lo[j] + (hi[j] - lo[j]) * (0.1 + 0.8 * u(rng));
+        c.q0[j] = k % 2 ? arm.rest()[j] : lo[j] + (hi[j] - lo[j]) * u(rng);
+      }
+      // Reachable targets and (every fourth) one out of reach: the clamped, posture-pulled path.
+      const bool out = k % 4 == 3;
+      c.target = arm.point(qt, 0) * (out ? 3.0 : 1.0);
+      c.iters = k % 3 ? 40 : 10;
+      c.damping = 0.05 * std::max(arm.reach(), 0.1);
+      Eigen::VectorXd q = c.q0;
+      const double err = arm.ik(c.target, q, c.iters, c.damping);
+      REQUIRE(q.size() == nj);
+      double err_own = 0, err_32 = 0;
+      Eigen::VectorXd q_own;
+      switch (nj) {
+        case 3: q_own = core_ik<3>(types, data, pts, c, &err_own); break;
+        case 7: q_own = core_ik<7>(types, data, pts, c, &err_own); break;
+        case 12: q_own = core_ik<12>(types, data, pts, c, &err_own); break;
+        default: FAIL("no reference for " << nj << " joints");
+      }
+      const Eigen::VectorXd q_32 = core_ik<32>(types, data, pts, c, &err_32);
+      if (out) {
+        worst_out = std::max({worst_out, std::abs(err - err_own) / std::max(err_own, 1e-9), std::abs(err - err_32) / std::max(err_32, 1e-9)});
+      } else {
+        worst_own = std::max(worst_own, (q - q_own).cwiseAbs().maxCoeff());
+        worst_32 = std::max(worst_32, (q - q_32).cwiseAbs().maxCoeff());
+        CHECK(std::abs(err - err_own) <= 1e-9);
+        CHECK(std::abs(err - err_32) <= 1e-9);
+      }
+      moved += (q - c.q0).norm() > 1e-3;
+    }
+    INFO(r.name << ": " << nj << " joints; reachable: worst |q - q_core(nj)| " << worst_own << " rad, |q - q_core(32)| "
+                << worst_32 << " rad; out of reach: worst relative distance difference " << worst_out);
+    CHECK(moved >= 30);  // the IK did work: not a comparison of unchanged starts
+    CHECK(worst_own <= 1e-9);
+    CHECK(worst_32 <= 1e-9);
+    CHECK(worst_out <= 1e-3);
+  }
+}
