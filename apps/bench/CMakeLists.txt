@@ -2,7 +2,7 @@
 if(NOT MF_BUILD_APPS)
   return()
 endif()
-add_executable(motionflow-bench bench.cpp)
+add_executable(motionflow-bench bench.cpp bound.cpp)
 target_link_libraries(motionflow-bench PRIVATE motionflow_port motionflow_apps_common)
 target_compile_definitions(motionflow-bench PRIVATE MF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(motionflow-bench PRIVATE motionflow_build_options)
