@@ -1,9 +1,11 @@
 // `motionflow train` and `motionflow inspect`.
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <memory>
+#include <vector>
 
 #include "common/atomic_file.hpp"
 #include "common/command.hpp"
@@ -52,6 +54,16 @@ void print_model(const std::vector<unsigned char>& bytes, const std::string& pat
     int members = 0;
     for (int i = 0; i < m->num_demos; ++i) members += static_cast<int>(m->demo_cluster[i]) == k;
     std::printf("  cluster %d: %3d GP points, %2d demos, label '%s'\n", k, m->cluster[k].n, members, m->cluster_label(k));
+  }
+  // The demo GPs' actual sizes (the recognizer's work is proportional to them, not to the capacity).
+  if (m->num_demos > 0) {
+    std::vector<int> n;
+    for (int i = 0; i < m->num_demos; ++i) n.push_back(m->demo[i].n);
+    std::sort(n.begin(), n.end());
+    int total = 0;
+    for (int x : n) total += x;
+    std::printf("  demo GPs: %d of %d / %d / %d points (min / median / max; %d in all, capacity %d each)\n", m->num_demos,
+                n.front(), n[n.size() / 2], n.back(), total, Cfg::kDemoPoints);
   }
   if (m->has_planning) {
     static const char* arms[] = {"cartesian", "baxter", "manipulator-x", "urdf"};

@@ -34,3 +34,20 @@ if(MF_BUILD_APPS AND NOT CMAKE_CROSSCOMPILING AND NOT MF_SANITIZE)
     PASS_REGULAR_EXPRESSION "worst-case update exceeds its bound.*worst-case replan exceeds its bound"
     SKIP_REGULAR_EXPRESSION "cannot start valgrind" TIMEOUT 300)
 endif()
+
+# motionflow-bench's figures beside their arithmetic work (bench_output.sh): the GPs' actual sizes
+# (as `motionflow inspect` lists them), the counts that follow from them, each ratio against its
+# count, the replan beside the exact reference. Timed mode (about 3 s) and --bound (callgrind,
+# native unsanitized builds only; skipped where valgrind is missing).
+if(MF_BUILD_APPS AND TARGET motionflow)
+  add_test(NAME bench:output_fields
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench_output.sh $<TARGET_FILE:motionflow-bench> $<TARGET_FILE:motionflow>
+                   ${PROJECT_SOURCE_DIR}/fixtures ${CMAKE_CURRENT_BINARY_DIR}/bench_output_fields)
+  set_tests_properties(bench:output_fields PROPERTIES TIMEOUT 120)
+  if(NOT CMAKE_CROSSCOMPILING AND NOT MF_SANITIZE)
+    add_test(NAME bench:output_fields_bound
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench_output.sh $<TARGET_FILE:motionflow-bench> $<TARGET_FILE:motionflow>
+                     ${PROJECT_SOURCE_DIR}/fixtures ${CMAKE_CURRENT_BINARY_DIR}/bench_output_fields_bound bound)
+    set_tests_properties(bench:output_fields_bound PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+  endif()
+endif()
