@@ -21,8 +21,8 @@ bad() { echo "FAIL: $*"; fail=1; }
 line() { grep -E -m1 -- "$1" "$OUT"; }
 # num TEXT BEFORE: the number right after the fixed text BEFORE in TEXT.
 num() { awk -v t="$2" '{ i = index($0, t); if (!i) exit 1; s = substr($0, i + length(t)); if (match(s, /^ *-?[0-9.e+-]+/)) { print substr(s, RSTART, RLENGTH) + 0; exit 0 } exit 1 }' <<<"$1"; }
-# close A B REL: |A - B| <= REL * max(|A|, |B|) (+ 1e-300).
-close() { awk -v a="$1" -v b="$2" -v r="$3" 'BEGIN { d = a - b; if (d < 0) d = -d; m = (a < 0 ? -a : a); mb = (b < 0 ? -b : b); if (mb > m) m = mb; exit !(d <= r * m + 1e-300) }'; }
+# close A B REL [ABS]: |A - B| <= REL * max(|A|, |B|) + ABS (ABS: the printed rounding, default 0).
+close() { awk -v a="$1" -v b="$2" -v r="$3" -v e="${4:-0}" 'BEGIN { d = a - b; if (d < 0) d = -d; m = (a < 0 ? -a : a); mb = (b < 0 ? -b : b); if (mb > m) m = mb; exit !(d <= r * m + e + 1e-300) }'; }
 
 # check_sizes MODEL: the "GP sizes:" line of $OUT is sane and agrees with inspect; sets CL_* and DM_*.
 check_sizes() {
@@ -88,7 +88,7 @@ if [ "$MODE" = timed ]; then
     # ns per multiply-add = the update's median ns / multiply-adds.
     u=$(line '^recognizer update, every sample computed') && med=$(num "$u" "median") &&
       r=$(num "$(line 'arithmetic work per grid sample: ')" "exponentials: median") &&
-      close "$r" "$(awk -v a="$med" -v b="$MADDS" 'BEGIN { print a / b }')" 0.01 &&
+      close "$r" "$(awk -v a="$med" -v b="$MADDS" 'BEGIN { print a / b }')" 0.01 0.0006 &&
       ok "$model: $r ns per multiply-add = $med ns / $MADDS" || bad "$model: ns per multiply-add inconsistent ($r, $med ns, $MADDS)"
     # The replan at w_R = 1 beside the exact reference.
     p=$(line '^replan at w_R = 1 ') || { bad "$model: no 'replan at w_R = 1' line"; continue; }
@@ -124,8 +124,8 @@ else
     n=1
     case "$what" in worst\ case*) n=64 ;; esac
     i=$(num "$l" "$what") && per=$(num "$l" "instructions =") && xb=$(num "$l" "per multiply-add,") &&
-      close "$per" "$(awk -v i="$i" -v m="$MADDS" -v n="$n" 'BEGIN { print i / (m * n) }')" 0.01 &&
-      close "$xb" "$(awk -v i="$i" -v m="$MADDS" -v n="$n" -v l="$lanes" 'BEGIN { print i * l / (m * n) }')" 0.01 &&
+      close "$per" "$(awk -v i="$i" -v m="$MADDS" -v n="$n" 'BEGIN { print i / (m * n) }')" 0.01 0.006 &&
+      close "$xb" "$(awk -v i="$i" -v m="$MADDS" -v n="$n" -v l="$lanes" 'BEGIN { print i * l / (m * n) }')" 0.01 0.06 &&
       awk -v p="$per" 'BEGIN { exit !(p > 1) }' &&
       ok "update $what $i instructions = $per per multiply-add, $xb x the bound" || bad "update row inconsistent: $l"
   done
@@ -137,7 +137,7 @@ else
   fk=$(line '^  per forward kinematics +default: ')
   ex=$(line '^  per reward exponential +default: ')
   xm=$(num "$ins" "exact: median") && xe=$(num "$ex" "exact: median") && dmed=$(num "$ins" "default: median") &&
-    dw=$(num "$ins" "worst") && [ -n "$nu" ] && close "$xe" "$(awk -v i="$xm" -v e="$per_exp" -v n="$nu" 'BEGIN { print i / (e * n) }')" 0.01 &&
+    dw=$(num "$ins" "worst") && [ -n "$nu" ] && close "$xe" "$(awk -v i="$xm" -v e="$per_exp" -v n="$nu" 'BEGIN { print i / (e * n) }')" 0.01 0.06 &&
     awk -v m="$dmed" -v w="$dw" 'BEGIN { exit !(m > 0 && m <= w) }' && [ -n "$fk" ] &&
     ok "replan: default median $dmed, worst $dw; exact median $xm = $xe per reward exponential at N_U = $nu" ||
     bad "replan rows inconsistent: $ins / $ex / $fk"
