@@ -55,6 +55,12 @@ target_link_libraries(mf_mcu_demo PRIVATE motionflow_build_options)
 
 mf_mcu_image(mf_mcu_exit_status_check exit_status_check.c)
 
+# The benchmark: instruction counts of mf_mcu_demo's workload (bench_main.cpp), run under -icount.
+mf_mcu_image(mf_mcu_bench bench_main.cpp)
+add_dependencies(mf_mcu_bench mf_mcu_data)
+target_include_directories(mf_mcu_bench PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/gen ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(mf_mcu_bench PRIVATE motionflow::core motionflow_build_options)
+
 # Image size (Berkeley format: text = code + rodata + vectors, data, bss) after every link.
 get_filename_component(_mf_cc_dir ${CMAKE_CXX_COMPILER} DIRECTORY)
 find_program(MF_ARM_SIZE NAMES arm-none-eabi-size HINTS ${_mf_cc_dir} REQUIRED)
@@ -81,6 +87,15 @@ add_test(NAME mcu_exit_status_propagates
   COMMAND sh -c "\"$0\" \"$@\"; rc=$?; echo \"qemu exit status: $rc (expected 3)\"; test $rc -eq 3"
           ${MF_MCU_QEMU} -kernel $<TARGET_FILE:mf_mcu_exit_status_check>)
 set_tests_properties(mcu_exit_status_propagates PROPERTIES TIMEOUT ${MF_MCU_QEMU_TIMEOUT})
+
+# Instruction counts (figures, not pass/fail on them): QEMU's virtual clock at 2^7 ns per guest
+# instruction, read through the FPGAIO counter (bench_main.cpp). Runs the image twice and fails if
+# it fails (a wrong status, an inexact calibration) or if the two outputs differ (counts not
+# repeatable); prints the first run's output.
+add_test(NAME mcu_bench
+  COMMAND sh -c "a=$(\"$0\" \"$@\" 2>&1); ra=$?; b=$(\"$0\" \"$@\" 2>&1); rb=$?; printf '%s\\n' \"$a\"; echo \"qemu exit status: $ra, $rb\"; test $ra -eq 0 && test $rb -eq 0 || exit 1; if [ \"$a\" = \"$b\" ]; then echo 'second run: identical output'; else echo 'second run differs:'; printf '%s\\n' \"$b\"; exit 1; fi"
+          ${MF_MCU_QEMU} -icount shift=7 -kernel $<TARGET_FILE:mf_mcu_bench>)
+set_tests_properties(mcu_bench PROPERTIES TIMEOUT ${MF_MCU_QEMU_TIMEOUT})
 
 # The core's unit tests and the stack figures on the M7 (images mf_mcu_core_tests, mf_mcu_stack).
 include(${CMAKE_CURRENT_SOURCE_DIR}/core_tests.cmake)
