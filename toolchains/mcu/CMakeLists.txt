@@ -2,12 +2,15 @@
 #
 #   mf_mcu_demo.elf             startup.c + mcu_main.cpp + motionflow::core, semihosting stdio
 #   mf_mcu_exit_status_check.elf   exits 3 on purpose (guards the test harness, see below)
+#   mf_mcu_bench.elf            bench_main.cpp: instruction counts of mf_mcu_demo's workload (run under -icount)
 #   mf_mcu_core_tests.elf, mf_mcu_stack.elf   the core's unit tests and the stack figures
 #                               (core_tests.cmake, included at the end)
 #
 # Tests (ctest in the build dir):
 #   mcu_demo                    runs mf_mcu_demo.elf under qemu-system-arm; passes on exit 0
 #   mcu_exit_status_propagates  passes only if QEMU exits with exactly the image's status 3
+#   mcu_bench                   runs mf_mcu_bench.elf twice, prints its figures; fails on a failed run or check
+#                               (statuses, calibration) or if the two outputs differ
 #   mcu_core_tests, mcu_stack_use   see core_tests.cmake
 if(NOT MF_BARE_METAL)
   message(FATAL_ERROR "toolchains/mcu is only for the bare-metal (Cortex-M7) build")
