@@ -9,6 +9,7 @@
 #include <random>
 #include <vector>
 
+#include "common/obstacle_on_path.hpp"
 #include "common/worst_case.hpp"
 #include "planning_fixture.hpp"
 
@@ -438,5 +439,137 @@ TEST_CASE("bad inputs give a status and a safe plan: finite, within limits, hold
       fx.planner->plan(r2, plan.get());
       CHECK(finite_and_within_limits(*plan, *fx.planner));
     }
+  }
+}
+
+namespace {
+// The skipping bound of planner.hpp ("Skipped reward terms") on one (t, j): the plan with skipped
+// terms is within (e^(2 eps) - 1) (max - min over the samples) / 2 of the exact weights' plan at
+// the same temperature. Returns the largest ratio |q - q_exact| / bound over the plan (<= 1:
+// within the bound); the samples are the exact plan's (planner state after the exact plan).
+double bound_ratio(const mf::Plan<Cfg>& approx, const mf::Plan<Cfg>& exact, const mf::Planner<Cfg>& pl, double eps) {
+  const auto* smp = pl.samples();
+  double worst = 0;
+  for (int t = 0; t < NT; ++t)
+    for (int j = 0; j < pl.chain().joints(); ++j) {
+      double lo = smp[0][t][j], hi = lo;
+      for (int s = 1; s < S; ++s) {
+        lo = std::min(lo, smp[s][t][j]);
+        hi = std::max(hi, smp[s][t][j]);
+      }
+      const double bound = std::expm1(2 * eps) * (hi - lo) / 2 + 1e-15;  // + rounding of the sums
+      worst = std::max(worst, std::fabs(approx.q[t][j] - exact.q[t][j]) / bound);
+    }
+  return worst;
+}
+double max_diff(const mf::Plan<Cfg>& a, const mf::Plan<Cfg>& b) {
+  double d = 0;
+  for (int t = 0; t < NT; ++t)
+    for (int j = 0; j < J; ++j) d = std::max(d, std::fabs(a.q[t][j] - b.q[t][j]));
+  return d;
+}
+}  // namespace
+
+TEST_CASE("skipped reward terms: plans within the stated bound of every_inducing's (both arms, obstacles)",
+          "[planner][reward-bound]") {
+  for (const char* model : {"baxter-sbc-double.mfm", "manipulator-x-sbc-double.mfm"}) {
+    mf::test::PlanningFixture<> fx(model);
+    auto plan = std::make_unique<mf::Plan<Cfg>>();
+    auto exact = std::make_unique<mf::Plan<Cfg>>();
+    int requests = 0, skipped = 0;
+    double worst_fixed = 0, worst_ess = 0, worst_obstacle = 0;
+    for (std::size_t i = 0; i < fx.test.demos.size(); i += 4) {  // demos of every cluster
+      auto rq = fx.observe(i, 0.6);
+      rq.reward_weight = 1;  // the paper's: sampled plans scored by the reward
+      rq.seed = 11 + i;
+      for (int obstacle = 0; obstacle < 2; ++obstacle) {
+        if (obstacle) mf::apps::obstacle_on_path(*plan, rq, T(0.05));
+        auto ex = rq;
+        ex.every_inducing = true;
+        REQUIRE(fx.planner->plan(ex, exact.get()) == mf::Status::kOk);
+        CHECK(exact->reward_skip == 0);
+        REQUIRE(fx.planner->plan(rq, plan.get()) == mf::Status::kOk);
+        INFO(model << " demo " << i << " obstacle " << obstacle);
+        CHECK(plan->reward_skip <= rq.reward_tolerance);
+        CHECK(plan->rounds == exact->rounds);
+        skipped += max_diff(*plan, *exact) > 0;  // terms were skipped: the plan is not the exact one
+        ++requests;
+        if (obstacle) {
+          // Several rounds: later rounds sample around the previous plan; measured, not bounded.
+          worst_obstacle = std::max(worst_obstacle, max_diff(*plan, *exact));
+          CHECK(max_diff(*plan, *exact) < 1e-6);
+          continue;
+        }
+        // kEss: the temperature is found on the computed scores (tau of both within 1e-6).
+        CHECK(plan->tau == Approx(exact->tau).epsilon(1e-6));
+        worst_ess = std::max(worst_ess, bound_ratio(*plan, *exact, *fx.planner, rq.reward_tolerance));
+        // The bound itself, at the same temperature (kFixed tau = the exact plan's).
+        auto fq = rq, fe = ex;
+        fq.temperature = fe.temperature = mf::Temperature::kFixed;
+        fq.tau = fe.tau = exact->tau;
+        REQUIRE(fx.planner->plan(fq, plan.get()) == mf::Status::kOk);
+        REQUIRE(fx.planner->plan(fe, exact.get()) == mf::Status::kOk);
+        worst_fixed = std::max(worst_fixed, bound_ratio(*plan, *exact, *fx.planner, rq.reward_tolerance));
+      }
+    }
+    INFO(model << ": worst |dq| / bound: kFixed " << worst_fixed << ", kEss " << worst_ess << "; obstacle |dq| "
+               << worst_obstacle);
+    CHECK(worst_fixed <= 1);
+    CHECK(worst_ess <= 1);
+    CHECK(skipped >= requests / 2);  // the default really skips (else the comparison is empty)
+    CHECK(worst_fixed > 0);
+  }
+}
+
+TEST_CASE("skipped reward terms: a loose tolerance moves the plan beyond a tight one's bound, within its own",
+          "[planner][reward-bound]") {
+  mf::test::PlanningFixture<> fx;
+  auto plan = std::make_unique<mf::Plan<Cfg>>();
+  auto exact = std::make_unique<mf::Plan<Cfg>>();
+  auto rq = fx.observe(0, 0.6);
+  rq.reward_weight = 1;
+  rq.temperature = mf::Temperature::kFixed;
+  auto ex = rq;
+  ex.every_inducing = true;
+  REQUIRE(fx.planner->plan(ex, exact.get()) == mf::Status::kOk);
+  rq.tau = ex.tau = exact->tau;
+  REQUIRE(fx.planner->plan(ex, exact.get()) == mf::Status::kOk);
+  rq.reward_tolerance = T(0.1);  // the loosest allowed: many more terms skipped
+  REQUIRE(fx.planner->plan(rq, plan.get()) == mf::Status::kOk);
+  const int loose_active = fx.planner->num_active();
+  CHECK(plan->reward_fallbacks == 0);
+  CHECK(bound_ratio(*plan, *exact, *fx.planner, 0.1) <= 1);  // its own bound holds
+  // ... but the plan moved: a bound of eps = 1e-7 would be violated (so the check can fail).
+  CHECK(bound_ratio(*plan, *exact, *fx.planner, 1e-7) > 1);
+  rq.reward_tolerance = T(1e-4);
+  REQUIRE(fx.planner->plan(rq, plan.get()) == mf::Status::kOk);
+  CHECK(fx.planner->num_active() > loose_active);
+}
+
+TEST_CASE("skipped reward terms: where eps tau is below the bound the round is re-scored exactly", "[planner][reward-bound]") {
+  mf::test::PlanningFixture<> fx;
+  auto plan = std::make_unique<mf::Plan<Cfg>>();
+  auto exact = std::make_unique<mf::Plan<Cfg>>();
+  auto rq = fx.observe(3, 0.6);
+  rq.reward_weight = 1;
+  rq.temperature = mf::Temperature::kFixed;
+  rq.tau = T(1e-7);  // far below sum|c| / 1000: the check fails
+  auto ex = rq;
+  ex.every_inducing = true;
+  REQUIRE(fx.planner->plan(ex, exact.get()) == mf::Status::kOk);
+  REQUIRE(fx.planner->plan(rq, plan.get()) == mf::Status::kOk);
+  CHECK(plan->reward_fallbacks == 1);
+  CHECK(plan->reward_skip == 0);
+  CHECK(fx.planner->num_active() == fx.model->num_inducing);
+  CHECK(std::memcmp(plan->q, exact->q, sizeof plan->q) == 0);  // the exact plan, bit for bit
+  // eps = 0 is the exact evaluation; outside [0, 0.1] is refused.
+  rq.tau = T(1);
+  rq.reward_tolerance = T(0);
+  REQUIRE(fx.planner->plan(rq, plan.get()) == mf::Status::kOk);
+  CHECK(fx.planner->num_active() == fx.model->num_inducing);
+  for (T bad : {T(-1e-3), T(0.2), std::numeric_limits<T>::quiet_NaN()}) {
+    rq.reward_tolerance = bad;
+    CHECK(fx.planner->plan(rq, plan.get()) == mf::Status::kInvalidArgument);
+    CHECK(holds(*plan, *fx.planner, rq.q_now));
   }
 }

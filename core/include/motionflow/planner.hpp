@@ -25,7 +25,8 @@
 // most PlanRequest::max_rounds (default 3, at most kMaxPlanRounds = 8) with them (a further round
 // only while the plan touches one);
 // R = 0 with w_R = 0 while the prior mean clears every obstacle. N_U counts the inducing points
-// whose descriptor factor is not negligible (num_active(); all with PlanRequest::every_inducing).
+// kept by the bound below (num_active(); all with PlanRequest::every_inducing), each step's
+// exponentials only for the terms inside the cutoff.
 // The worst case (every inducing point, max_rounds rounds, kObstacles obstacles) and its
 // measured instruction bound: docs/architecture.md "Cost", `motionflow-bench --bound`.
 // If the last round's weighted plan still touches an obstacle, the plan is that round's
@@ -34,6 +35,34 @@
 // sizeof(Planner<Cfg>), dominated by the S x T x J samples (samples() are the last sampled
 // round's). Bad inputs give a status and a safe plan (hold q_now, or the rest posture if q_now is
 // not finite): never a non-finite or out-of-limit output.
+//
+// Skipped reward terms (the bound; eps = PlanRequest::reward_tolerance, default 1e-4). The reward
+// of a path is R = (1/T) sum_t sum_u c_u e^(-gamma_x |x_t - u|^2), c_u = alpha_u k_p(p, p_u)
+// constant within a plan, every exponential in (0, 1]. Per plan: the inducing points with the
+// smallest |c_u| are dropped while their sum stays within B/2, B = eps sum_u |c_u| / 1000, and a
+// step skips the terms with gamma_x d^2 > L, L = ln(2 sum_kept |c_u| / B), each below |c_u| e^-L,
+// together below B/2. So every score w_R R_s moves by delta_s in [-w_R D, w_R D] with
+// D = dropped + B/2 (Plan::reward_skip = w_R D / tau). After a round's temperature tau is known
+// (kEss: found on the computed scores), the planner checks w_R D <= eps tau; where it fails
+// (tau below about sum|c| / 1000: nearly equal scores) that round is re-scored with every
+// term (the same samples; Plan::reward_fallbacks; the plan's later rounds stay exact). Then the
+// spread of the delta_s / tau is at most 2 eps, and for that round:
+//   - each weight is within a factor e^(+-2 eps) of softmax(exact scores / tau), so the weights'
+//     L1 distance is at most e^(2 eps) - 1 (2.0e-4 at the default), and each planned joint angle
+//     q[t][j] = sum_s w_s q_s[t][j] is within (e^(2 eps) - 1) (max_s - min_s of q_s[t][j]) / 2
+//     of the exact weights' plan at the same tau: at most 1.0e-4 of the samples' spread (below
+//     1e-4 rad for a spread under 1 rad);
+//   - kEss: the exact scores' effective sample size at that tau is within a factor e^(+-4 eps)
+//     of the target (tau is an ESS temperature of the exact scores to that tolerance);
+//   - Plan::reward (of the plan's path) is within D of its exact value.
+// Later rounds (with obstacles) sample around the previous round's plan, so their samples move
+// with it; the bound above holds for each round's weights given its samples. Measured on the
+// bundled models (tests/planning/test_planner.cpp, reward weight 1): plans within 1e-8 rad of
+// every_inducing's, reward_skip at most 2e-5. The exponentials are portable_exp_kernel's (the
+// bits of portable_exp above -708, 0 below, where portable_exp is under 3.4e-308), summed over
+// 4 lanes in a fixed order (a term a in lane a mod 4, lanes added pairwise): the same bits on
+// every target, vectorised or not (AVX2, NEON; SSE2 double stays scalar). every_inducing (or eps
+// = 0) is the exact evaluation: every point, every term, D = 0, never a fallback.
 #pragma once
 
 #include <cmath>
@@ -82,6 +111,8 @@ struct PlanRequest {
                                        ///< <= 0 means 1, above kMaxPlanRounds (8) kInvalidArgument
   bool every_inducing = false;         ///< evaluate every inducing point (the exact reward, no skipping of
                                        ///< negligible ones): the worst case of the cost, and the reference
+  T reward_tolerance = T(1e-4);        ///< eps of the reward's skipping bound (file comment "Skipped reward
+                                       ///< terms"): in [0, 0.1], else kInvalidArgument; 0 = every_inducing
 };
 
 /// The most sampling rounds a request may ask for (PlanRequest::max_rounds): the cost of a plan
@@ -145,6 +176,9 @@ struct Plan {
   int chosen_sample = -1;  ///< >= 0: the weighted plan touched an obstacle, so the plan is this
                            ///< sample of the last round (the best-scoring one that clears them all)
   int rounds = 0;          ///< sampling rounds used
+  T reward_skip = T(0);    ///< w_R D / tau of the last round (D: the skipped reward's bound, file comment);
+                           ///< at most the request's reward_tolerance, 0 when nothing was skipped
+  int reward_fallbacks = 0;  ///< rounds re-scored exactly because the bound did not hold for their tau
 };
 
 template <class Cfg>
@@ -177,7 +211,8 @@ class Planner {
     if (out == nullptr) return Status::kInvalidArgument;
     Plan<Cfg>& P = *out;
     P.best_sample = P.chosen_sample = -1;
-    P.rounds = 0;
+    P.rounds = P.reward_fallbacks = 0;
+    P.reward_skip = T(0);
     P.entropy = P.ess = P.tau = P.reward = P.ik_error = T(0);
     if (m_ == nullptr) {
       P.status = Status::kNotReady;
@@ -210,7 +245,8 @@ class Planner {
       if (!all_finite(rq.obstacles[o].center, 3) || !std::isfinite(rq.obstacles[o].radius) || rq.obstacles[o].radius < T(0))
         return finish(P, Status::kNonFiniteInput);
     if ((rq.temperature == Temperature::kFixed && !(rq.tau > T(0) && std::isfinite(rq.tau))) ||
-        !std::isfinite(rq.reward_weight) || rq.reward_weight > T(1))
+        !std::isfinite(rq.reward_weight) || rq.reward_weight > T(1) ||
+        !(rq.reward_tolerance >= T(0) && rq.reward_tolerance <= T(0.1)))
       return finish(P, Status::kInvalidArgument);
     reward_weight_ = rq.reward_weight >= T(0) ? rq.reward_weight : m.reward_weight;
     // 1. Final pose and heading (normalised-time velocity): the predicted path's end, or the
@@ -291,23 +327,7 @@ class Planner {
     }
 
     // Reward: the descriptor part of the product kernel is constant during a plan.
-    const int nk = m.num_clusters;
-    const int nu = m.num_inducing;
-    T p_scaled[F];
-    for (int k = 0; k < K; ++k) p_scaled[k] = k < nk ? scale_feature(rq.descriptor[k], k) : T(0);
-    T coef_sum = T(0);
-    for (int u = 0; u < nu; ++u) {
-      const T* xu = m.reward_u + u * F;
-      T d2 = T(0);
-      for (int k = 0; k < K; ++k) d2 += sqr(p_scaled[k] - xu[k]);
-      coef_[u] = m.reward_alpha[u] * portable_exp(-d2 * m.reward_inv2l2_phi);
-      coef_sum += std::fabs(coef_[u]);
-    }
-    // Inducing points whose descriptor factor is negligible (other intentions) are skipped:
-    // the reward changes by at most 1e-12 of its scale; the worst case still visits all of them.
-    num_active_ = 0;
-    for (int u = 0; u < nu; ++u)
-      if (rq.every_inducing || std::fabs(coef_[u]) > T(1e-12) * coef_sum) active_[num_active_++] = u;
+    prepare_reward(rq);
 
     // Without a reward to weigh, the plan is the prior mean itself unless it touches an
     // obstacle (then the sampling rounds below, scored by the barrier, find a clearing plan).
@@ -327,7 +347,17 @@ class Planner {
     T gain_scale = T(1);
     const int rounds = rq.num_obstacles > 0 ? (rq.max_rounds > 0 ? rq.max_rounds : 1) : 1;
     for (int round = 0; round < rounds; ++round) {
+      const Rng rng_at_round = rng;
       sample_round(rq, rng, gain_scale, P);
+      if (skip_bound_ > T(0) && !(reward_weight_ * skip_bound_ <= rq.reward_tolerance * P.tau)) {
+        // The skipped reward could move a score by more than eps tau: this round (the same
+        // samples: the generator restarts where it was) and the later ones with every term.
+        exact_reward();
+        rng = rng_at_round;
+        sample_round(rq, rng, gain_scale, P);
+        ++P.reward_fallbacks;
+      }
+      P.reward_skip = reward_weight_ * skip_bound_ / P.tau;
       P.rounds = round + 1;
       if (rq.num_obstacles == 0 || P.min_clearance > T(0)) break;
       if (round + 1 == rounds) break;  // the last round's samples stay for the fallback below
@@ -489,10 +519,117 @@ class Planner {
     return s;
   }
 
+  /// The reward's per-plan part (file comment "Skipped reward terms"): descriptor factor x
+  /// coefficient of every inducing point, the points kept (largest |c_u| first until the rest
+  /// sum to at most half the budget) gathered into the structure of arrays ux_, uy_, uz_, uc_
+  /// (positions times sqrt(gamma_x), padded with zeros to a multiple of kLanes), the distance
+  /// cutoff and the bound D. every_inducing or eps = 0: every point, no cutoff, D = 0.
+  void prepare_reward(const PlanRequest<Cfg>& rq) noexcept {
+    const Model<Cfg>& m = *m_;
+    const int nk = m.num_clusters;
+    const int nu = m.num_inducing;
+    T p_scaled[F];
+    for (int k = 0; k < K; ++k) p_scaled[k] = k < nk ? scale_feature(rq.descriptor[k], k) : T(0);
+    coef_sum_ = T(0);
+    for (int u = 0; u < nu; ++u) {
+      const T* xu = m.reward_u + u * F;
+      T d2 = T(0);
+      for (int k = 0; k < K; ++k) d2 += sqr(p_scaled[k] - xu[k]);
+      coef_[u] = m.reward_alpha[u] * portable_exp(-d2 * m.reward_inv2l2_phi);
+      coef_sum_ += std::fabs(coef_[u]);
+    }
+    sqrt_gx_ = std::sqrt(m.reward_inv2l2_x);
+    if (rq.every_inducing || !(rq.reward_tolerance > T(0)) || !(coef_sum_ > T(0))) {
+      exact_reward();
+      return;
+    }
+    // Budget D_max = eps sum|c| / kTauRatio: half for the dropped points, half for the cutoff.
+    const T budget = rq.reward_tolerance * coef_sum_ / kTauRatio;
+    // Drop the smallest |c_u| while their sum stays within budget / 2: repeatedly take the
+    // smallest not yet dropped (O(N_U^2) compares, no sort buffer; ties by index).
+    for (int u = 0; u < nu; ++u) dropped_[u] = false;
+    T dropped = T(0);
+    for (;;) {
+      int pick = -1;
+      for (int u = 0; u < nu; ++u)
+        if (!dropped_[u] && (pick < 0 || std::fabs(coef_[u]) < std::fabs(coef_[pick]))) pick = u;
+      if (pick < 0 || dropped + std::fabs(coef_[pick]) > T(0.5) * budget) break;
+      dropped += std::fabs(coef_[pick]);
+      dropped_[pick] = true;
+    }
+    T kept_sum = T(0);
+    for (int u = 0; u < nu; ++u)
+      if (!dropped_[u]) kept_sum += std::fabs(coef_[u]);
+    // Cutoff L: a skipped term has gamma_x d^2 > L, so |c_u| e^(-gamma_x d^2) < |c_u| e^-L and a
+    // step's skipped terms sum to less than e^-L kept_sum <= budget / 2.
+    cutoff_ = kept_sum > T(0) ? portable_log(T(2) * kept_sum / budget) : T(0);
+    skip_bound_ = dropped + (kept_sum > T(0) ? T(0.5) * budget : T(0));
+    gather_active(false);
+  }
+
+  /// Every inducing point, no cutoff (the exact reward; also the fallback).
+  void exact_reward() noexcept {
+    for (int u = 0; u < m_->num_inducing; ++u) dropped_[u] = false;
+    cutoff_ = T(0);
+    skip_bound_ = T(0);
+    gather_active(true);
+  }
+
+  void gather_active(bool all) noexcept {
+    const Model<Cfg>& m = *m_;
+    num_active_ = 0;
+    for (int u = 0; u < m.num_inducing; ++u) {
+      if (!all && dropped_[u]) continue;
+      const T* xu = m.reward_u + u * F + K;
+      ux_[num_active_] = xu[0] * sqrt_gx_;
+      uy_[num_active_] = xu[1] * sqrt_gx_;
+      uz_[num_active_] = xu[2] * sqrt_gx_;
+      uc_[num_active_] = coef_[u];
+      ++num_active_;
+    }
+    num_padded_ = (num_active_ + kLanes - 1) / kLanes * kLanes;
+    for (int a = num_active_; a < num_padded_; ++a) ux_[a] = uy_[a] = uz_[a] = uc_[a] = T(0);
+  }
+
+  /// sum_a c_a e^(-|x - u_a|^2) over the active points (x, u scaled by sqrt(gamma_x)), the terms
+  /// with |x - u_a|^2 > cutoff_ skipped (cutoff_ 0: none). kLanes accumulators, lane l taking
+  /// the terms a = l mod kLanes in order, summed pairwise at the end: the same order (and bits)
+  /// on every target, vectorised or not.
+  T reward_step(const T* x) noexcept {
+    const T x0 = x[0], x1 = x[1], x2 = x[2];
+    const int n = num_padded_;
+    for (int a = 0; a < n; ++a) {
+      const T dx = x0 - ux_[a], dy = x1 - uy_[a], dz = x2 - uz_[a];
+      arg_[a] = -(dx * dx + dy * dy + dz * dz);
+    }
+    const T* ka = arg_;
+    const T* kc = uc_;
+    int nk = n;
+    if (cutoff_ > T(0)) {
+      // Compaction without a branch: every term written, the count advanced for kept ones
+      // (NaN kept, so it propagates).
+      const T lim = -cutoff_;
+      nk = 0;
+      for (int a = 0; a < num_active_; ++a) {
+        karg_[nk] = arg_[a];
+        kcoef_[nk] = uc_[a];
+        nk += !(arg_[a] < lim);
+      }
+      const int padded = (nk + kLanes - 1) / kLanes * kLanes;
+      for (int a = nk; a < padded; ++a) karg_[a] = kcoef_[a] = T(0);
+      nk = padded;
+      ka = karg_;
+      kc = kcoef_;
+    }
+    T acc[kLanes] = {};
+    for (int a = 0; a < nk; a += kLanes)
+      for (int l = 0; l < kLanes; ++l) acc[l] += kc[a + l] * portable_exp_kernel(ka[a + l]);
+    return (acc[0] + acc[1]) + (acc[2] + acc[3]);
+  }
+
   // Reward (mean over steps) and min clearance over the four arm points of a joint path;
   // optionally writes the paths into P.
   void evaluate(const T (*path)[J], const PlanRequest<Cfg>& rq, T* reward, T* dmin, Plan<Cfg>* P) noexcept {
-    const Model<Cfg>& m = *m_;
     T rsum = T(0);
     T best = T(0);
     bool first = true;
@@ -502,15 +639,8 @@ class Planner {
       chain_.forward(q, frames_);
       const auto& pe = frames_[chain_.hand_frame()].p;
       T xs[3];
-      for (int c = 0; c < 3; ++c) xs[c] = scale_feature(pe[c], K + c);
-      T r = T(0);
-      for (int a = 0; a < num_active_; ++a) {
-        const int u = active_[a];
-        const T* xu = m.reward_u + u * F + K;
-        const T d2 = sqr(xs[0] - xu[0]) + sqr(xs[1] - xu[1]) + sqr(xs[2] - xu[2]);
-        r += coef_[u] * portable_exp(-d2 * m.reward_inv2l2_x);
-      }
-      rsum += r;
+      for (int c = 0; c < 3; ++c) xs[c] = scale_feature(pe[c], K + c) * sqrt_gx_;
+      rsum += reward_step(xs);
       for (int a = 0; a < 4; ++a) {
         const auto& p = frames_[chain_.point_frame(a)].p;
         if (P)
@@ -578,9 +708,27 @@ class Planner {
   T logit_[S] = {};
   T w_[S] = {};
   T z_[NT] = {};
+  // Reward, per plan: descriptor factor x coefficient of each inducing point, which are dropped;
+  // the active ones as a structure of arrays (padded to kLanes), the step's arguments, and
+  // the terms inside the cutoff compacted.
+  static constexpr int kLanes = 4;
+  static constexpr int NUP = (NU + kLanes - 1) / kLanes * kLanes;
+  static constexpr T kTauRatio = T(1000);  // the budget assumes tau >= sum|c| / kTauRatio; else a fallback
   T coef_[NU] = {};
-  int active_[NU] = {};
+  bool dropped_[NU] = {};
+  alignas(32) T ux_[NUP] = {};
+  alignas(32) T uy_[NUP] = {};
+  alignas(32) T uz_[NUP] = {};
+  alignas(32) T uc_[NUP] = {};
+  alignas(32) T arg_[NUP] = {};
+  alignas(32) T karg_[NUP] = {};
+  alignas(32) T kcoef_[NUP] = {};
+  T coef_sum_ = T(0);
+  T sqrt_gx_ = T(1);
+  T cutoff_ = T(0);      // skip terms with gamma_x d^2 > cutoff_ (0: none)
+  T skip_bound_ = T(0);  // D: the bound on how far the skipped terms move a score's reward
   int num_active_ = 0;
+  int num_padded_ = 0;
   T reward_weight_ = T(1);
 };
 
