@@ -573,3 +573,63 @@ TEST_CASE("skipped reward terms: where eps tau is below the bound the round is r
     CHECK(holds(*plan, *fx.planner, rq.q_now));
   }
 }
+
+namespace {
+// Largest |points(q) - forward(q)| over the four arm points and `n` random configurations
+// within the limits (uniform in each joint's range).
+template <class ChainT>
+double fold_error(const ChainT& ch, int n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0, 1);
+  mf::FramePose<T> fr[Cfg::kFrames];
+  double worst = 0;
+  for (int k = 0; k < n; ++k) {
+    typename ChainT::JointVec q = ChainT::JointVec::Zero();
+    for (int j = 0; j < ch.joints(); ++j) q[j] = ch.lower(j) + (ch.upper(j) - ch.lower(j)) * u(rng);
+    ch.forward(q, fr);
+    T pts[4][3];
+    ch.points(q.data(), pts);
+    for (int a = 0; a < 4; ++a)
+      for (int c = 0; c < 3; ++c) worst = std::max(worst, std::fabs(pts[a][c] - fr[ch.point_frame(a)].p[c]));
+  }
+  return worst;
+}
+}  // namespace
+
+TEST_CASE("the folded chain's arm points equal the unfolded forward kinematics within 1e-12 m", "[kinematics][fold]") {
+  for (const char* model : {"baxter-sbc-double.mfm", "manipulator-x-sbc-double.mfm"}) {
+    mf::test::PlanningFixture<> fx(model);
+    const double err = fold_error(fx.planner->chain(), 2000, 5);
+    INFO(model << ": worst |points - forward| " << err << " m");
+    CHECK(err < 1e-12);
+    CHECK(err >= 0);
+  }
+  // A chain with every case: fixed frames first and between joints (rotated), revolute joints
+  // about z, -z and an oblique axis, a prismatic joint, points on the base, on a fixed frame and
+  // on a joint frame.
+  constexpr int nf = 7;
+  const std::uint32_t types[nf] = {0, 1, 0, 1, 2, 1, 0};
+  T data[nf * mf::format::kChainStride] = {};
+  const double axes[nf][3] = {{0, 0, 1}, {0, 0, 1}, {0, 0, 1}, {0, 0, -1}, {0.6, 0, 0.8}, {0.48, -0.6, 0.64}, {0, 0, 1}};
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int f = 0; f < nf; ++f) {
+    T* c = data + f * mf::format::kChainStride;
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(u(rng) * 3, Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized()).toRotationMatrix();
+    for (int r = 0; r < 3; ++r)
+      for (int k = 0; k < 3; ++k) c[mf::format::kChainR + 3 * r + k] = R(r, k);
+    for (int k = 0; k < 3; ++k) {
+      c[mf::format::kChainP + k] = 0.3 * u(rng);
+      c[mf::format::kChainAxis + k] = axes[f][k];
+    }
+    c[mf::format::kChainLower] = types[f] == 2 ? -0.2 : -3;
+    c[mf::format::kChainUpper] = types[f] == 2 ? 0.3 : 3;
+  }
+  const int points[4] = {6, 4, 2, 0};
+  mf::Chain<T, Cfg::kJoints, Cfg::kFrames> ch;
+  REQUIRE(ch.bind(types, data, nf, points) == mf::Status::kOk);
+  REQUIRE(ch.joints() == 4);
+  const double err = fold_error(ch, 2000, 7);
+  INFO("synthetic chain: worst |points - forward| " << err << " m");
+  CHECK(err < 1e-12);
+}

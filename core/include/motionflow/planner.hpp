@@ -634,15 +634,14 @@ class Planner {
     T best = T(0);
     bool first = true;
     for (int t = 0; t < NT; ++t) {
-      JointVec q;
-      for (int j = 0; j < J; ++j) q[j] = path[t][j];
-      chain_.forward(q, frames_);
-      const auto& pe = frames_[chain_.hand_frame()].p;
+      T pts[4][3];
+      chain_.points(path[t], pts);  // the folded chain: hand, wrist, elbow, shoulder only
+      const T* pe = pts[0];
       T xs[3];
       for (int c = 0; c < 3; ++c) xs[c] = scale_feature(pe[c], K + c) * sqrt_gx_;
       rsum += reward_step(xs);
       for (int a = 0; a < 4; ++a) {
-        const auto& p = frames_[chain_.point_frame(a)].p;
+        const T* p = pts[a];
         if (P)
           for (int c = 0; c < 3; ++c) P->points[a][t][c] = p[c];
         for (int o = 0; o < rq.num_obstacles; ++o) {
