@@ -23,7 +23,8 @@
 // Cost of plan(): T IK solves (kPredicted, kDemo) + R rounds of S * T * (FK + 4 * obstacles
 // distances + N_U exponentials) + S * J * T^2 / 2 multiply-adds, R = 1 without obstacles and at
 // most PlanRequest::max_rounds (default 3, at most kMaxPlanRounds = 8) with them (a further round
-// only while the plan touches one);
+// only while the plan touches one; a round re-scored exactly after a failed bound check, below,
+// counts twice);
 // R = 0 with w_R = 0 while the prior mean clears every obstacle. N_U counts the inducing points
 // kept by the bound below (num_active(); all with PlanRequest::every_inducing), each step's
 // exponentials only for the terms inside the cutoff.
@@ -322,8 +323,9 @@ class Planner {
     }
     for (int t = 0; t < NT; ++t) {
       chain_.clamp_to_limits(mean_[t]);
-      chain_.forward(mean_[t], frames_);
-      for (int c = 0; c < 3; ++c) P.prior_ee[t][c] = frames_[hand].p[c];
+      T pts[4][3];
+      chain_.points(mean_[t].data(), pts);  // as evaluate() computes a plan's paths (same bits)
+      for (int c = 0; c < 3; ++c) P.prior_ee[t][c] = pts[0][c];
     }
 
     // Reward: the descriptor part of the product kernel is constant during a plan.
@@ -504,12 +506,13 @@ class Planner {
   }
 
   void hold(const JointVec& q, Plan<Cfg>& P) noexcept {
-    chain_.forward(q, frames_);
+    T pts[4][3];
+    chain_.points(q.data(), pts);
     for (int t = 0; t < NT; ++t) {
       for (int j = 0; j < J; ++j) P.q[t][j] = q[j];
-      for (int c = 0; c < 3; ++c) P.ee[t][c] = P.prior_ee[t][c] = frames_[chain_.hand_frame()].p[c];
+      for (int c = 0; c < 3; ++c) P.ee[t][c] = P.prior_ee[t][c] = pts[0][c];
       for (int a = 0; a < 4; ++a)
-        for (int c = 0; c < 3; ++c) P.points[a][t][c] = frames_[chain_.point_frame(a)].p[c];
+        for (int c = 0; c < 3; ++c) P.points[a][t][c] = pts[a][c];
     }
     for (int j = 0; j < J; ++j) P.q_target[j] = q[j];
   }
