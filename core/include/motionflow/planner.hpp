@@ -40,9 +40,9 @@
 // Skipped reward terms (the bound; eps = PlanRequest::reward_tolerance, default 1e-4). The reward
 // of a path is R = (1/T) sum_t sum_u c_u e^(-gamma_x |x_t - u|^2), c_u = alpha_u k_p(p, p_u)
 // constant within a plan, every exponential in (0, 1]. Per plan: the inducing points with the
-// smallest |c_u| are dropped while their sum stays within B/2, B = eps sum_u |c_u| / 1000, and a
-// step skips the terms with gamma_x d^2 > L, L = ln(2 sum_kept |c_u| / B), each below |c_u| e^-L,
-// together below B/2. So every score w_R R_s moves by delta_s in [-w_R D, w_R D] with
+// smallest |c_u| (below a threshold) are dropped, their sum within B/2, B = eps sum_u |c_u| /
+// 1000, and a step skips the terms with gamma_x d^2 > L, L = ln(2 sum_kept |c_u| / B), each
+// below |c_u| e^-L, together below B/2. So every score w_R R_s moves by delta_s in [-w_R D, w_R D] with
 // D = dropped + B/2 (Plan::reward_skip = w_R D / tau). After a round's temperature tau is known
 // (kEss: found on the computed scores), the planner checks w_R D <= eps tau; where it fails
 // (tau below about sum|c| / 1000: nearly equal scores) that round is re-scored with every
@@ -523,8 +523,8 @@ class Planner {
   }
 
   /// The reward's per-plan part (file comment "Skipped reward terms"): descriptor factor x
-  /// coefficient of every inducing point, the points kept (largest |c_u| first until the rest
-  /// sum to at most half the budget) gathered into the structure of arrays ux_, uy_, uz_, uc_
+  /// coefficient of every inducing point, the points kept (those above a threshold below which
+  /// the |c_u| sum to at most half the budget) gathered into the structure of arrays ux_, uy_, uz_, uc_
   /// (positions times sqrt(gamma_x), padded with zeros to a multiple of kLanes), the distance
   /// cutoff and the bound D. every_inducing or eps = 0: every point, no cutoff, D = 0.
   void prepare_reward(const PlanRequest<Cfg>& rq) noexcept {
@@ -548,17 +548,25 @@ class Planner {
     }
     // Budget D_max = eps sum|c| / kTauRatio: half for the dropped points, half for the cutoff.
     const T budget = rq.reward_tolerance * coef_sum_ / kTauRatio;
-    // Drop the smallest |c_u| while their sum stays within budget / 2: repeatedly take the
-    // smallest not yet dropped (O(N_U^2) compares, no sort buffer; ties by index).
-    for (int u = 0; u < nu; ++u) dropped_[u] = false;
+    // Drop the points with |c_u| below a threshold h, the largest h (bisection, 60 steps on
+    // [0, max |c_u|]) whose dropped |c_u| sum to at most budget / 2.
+    T cmax = T(0);
+    for (int u = 0; u < nu; ++u) cmax = std::fabs(coef_[u]) > cmax ? std::fabs(coef_[u]) : cmax;
+    T h_lo = T(0), h_hi = cmax;
+    for (int it = 0; it < 60; ++it) {
+      const T mid = T(0.5) * (h_lo + h_hi);
+      T sum = T(0);
+      for (int u = 0; u < nu; ++u) sum += std::fabs(coef_[u]) < mid ? std::fabs(coef_[u]) : T(0);
+      if (sum <= T(0.5) * budget) {
+        h_lo = mid;
+      } else {
+        h_hi = mid;
+      }
+    }
     T dropped = T(0);
-    for (;;) {
-      int pick = -1;
-      for (int u = 0; u < nu; ++u)
-        if (!dropped_[u] && (pick < 0 || std::fabs(coef_[u]) < std::fabs(coef_[pick]))) pick = u;
-      if (pick < 0 || dropped + std::fabs(coef_[pick]) > T(0.5) * budget) break;
-      dropped += std::fabs(coef_[pick]);
-      dropped_[pick] = true;
+    for (int u = 0; u < nu; ++u) {
+      dropped_[u] = std::fabs(coef_[u]) < h_lo;
+      if (dropped_[u]) dropped += std::fabs(coef_[u]);
     }
     T kept_sum = T(0);
     for (int u = 0; u < nu; ++u)
