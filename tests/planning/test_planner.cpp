@@ -482,6 +482,7 @@ TEST_CASE("skipped reward terms: plans within the stated bound of every_inducing
       auto rq = fx.observe(i, 0.6);
       rq.reward_weight = 1;  // the paper's: sampled plans scored by the reward
       rq.seed = 11 + i;
+      rq.full_grp_factor = true;  // the samples every_inducing draws (the comparison is of the reward only)
       for (int obstacle = 0; obstacle < 2; ++obstacle) {
         if (obstacle) mf::apps::obstacle_on_path(*plan, rq, T(0.05));
         auto ex = rq;
@@ -528,6 +529,7 @@ TEST_CASE("skipped reward terms: a loose tolerance moves the plan beyond a tight
   auto exact = std::make_unique<mf::Plan<Cfg>>();
   auto rq = fx.observe(0, 0.6);
   rq.reward_weight = 1;
+  rq.full_grp_factor = true;
   rq.temperature = mf::Temperature::kFixed;
   auto ex = rq;
   ex.every_inducing = true;
@@ -552,6 +554,7 @@ TEST_CASE("skipped reward terms: where eps tau is below the bound the round is r
   auto exact = std::make_unique<mf::Plan<Cfg>>();
   auto rq = fx.observe(3, 0.6);
   rq.reward_weight = 1;
+  rq.full_grp_factor = true;
   rq.temperature = mf::Temperature::kFixed;
   rq.tau = T(1e-7);  // far below sum|c| / 1000: the check fails
   auto ex = rq;
@@ -632,4 +635,44 @@ TEST_CASE("the folded chain's arm points equal the unfolded forward kinematics w
   const double err = fold_error(ch, 2000, 7);
   INFO("synthetic chain: worst |points - forward| " << err << " m");
   CHECK(err < 1e-12);
+}
+
+TEST_CASE("the low-rank GRP factor reproduces the covariance within its tolerance with the fewest columns",
+          "[grp][low-rank]") {
+  for (const char* model : {"baxter-sbc-double.mfm", "manipulator-x-sbc-double.mfm"}) {
+    mf::test::PlanningFixture<> fx(model);
+    const auto& pl = *fx.planner;
+    const T* L = fx.model->grp_cov_l;
+    Eigen::MatrixXd Lm = Eigen::MatrixXd::Zero(NT, NT);
+    for (int i = 0; i < NT; ++i)
+      for (int k = 0; k <= i; ++k) Lm(i, k) = L[mf::packed_index(i, k)];
+    const Eigen::MatrixXd C = Lm * Lm.transpose();
+    const double maxvar = C.diagonal().maxCoeff();
+    const int r = pl.grp_rank();
+    INFO(model << ": rank " << r << ", residual " << pl.grp_rank_residual());
+    CHECK(r >= 1);
+    CHECK(r < NT / 2);  // a real saving on the bundled models
+    Eigen::MatrixXd F = Eigen::MatrixXd::Zero(NT, NT);
+    for (int t = 0; t < NT; ++t)
+      for (int k = 0; k < NT; ++k) F(t, k) = pl.grp_factor()[t][k];
+    CHECK(F.rightCols(NT - r).cwiseAbs().maxCoeff() == 0);  // unused columns
+    const double tol = mf::Planner<Cfg>::kGrpRankTolerance * maxvar;
+    const Eigen::MatrixXd R = C - F * F.transpose();
+    CHECK(R.diagonal().maxCoeff() <= tol * (1 + 1e-9) + 1e-14);
+    CHECK(R.cwiseAbs().maxCoeff() <= tol * (1 + 1e-9) + 1e-14);
+    CHECK(R.diagonal().minCoeff() >= -1e-12);  // the residual is positive semidefinite (diagonal)
+    CHECK(pl.grp_rank_residual() <= mf::Planner<Cfg>::kGrpRankTolerance);
+    // The fewest columns: one fewer leaves more than the tolerance unexplained.
+    const Eigen::MatrixXd F1 = F.leftCols(r - 1);
+    CHECK((C - F1 * F1.transpose()).diagonal().maxCoeff() > tol);
+    // full_grp_factor draws through L (the previous stream): another plan than the default.
+    auto plan = std::make_unique<mf::Plan<Cfg>>();
+    auto full = std::make_unique<mf::Plan<Cfg>>();
+    auto rq = fx.observe(0, 0.6);
+    rq.reward_weight = 1;
+    REQUIRE(fx.planner->plan(rq, plan.get()) == mf::Status::kOk);
+    rq.full_grp_factor = true;
+    REQUIRE(fx.planner->plan(rq, full.get()) == mf::Status::kOk);
+    CHECK(max_diff(*plan, *full) > 1e-6);
+  }
 }

@@ -64,6 +64,16 @@
 // 4 lanes in a fixed order (a term a in lane a mod 4, lanes added pairwise): the same bits on
 // every target, vectorised or not (AVX2, NEON; SSE2 double stays scalar). every_inducing (or eps
 // = 0) is the exact evaluation: every point, every term, D = 0, never a fallback.
+//
+// Low-rank sampling. At bind time the GRP covariance Sigma = L L^T (T x T, the model's factor)
+// is diagonalised (cyclic Jacobi, deterministic) and the fewest leading eigenpairs kept whose
+// residual Sigma - F F^T (positive semidefinite) has every diagonal entry at most
+// kGrpRankTolerance = 1e-5 of Sigma's largest variance (so every entry of the residual is, and
+// each step's sampled standard deviation is short of the GRP's by at most 0.32 % of the
+// largest): grp_rank() columns (11 of 50 on the bundled models). A sample then draws
+// grp_rank() normals a joint instead of T and costs T grp_rank() multiply-adds instead of
+// T (T + 1) / 2. This changes the random stream (and the sampled plans and their goldens) from
+// the full factor's; PlanRequest::full_grp_factor (and every_inducing) draws through L as before.
 #pragma once
 
 #include <cmath>
@@ -112,6 +122,9 @@ struct PlanRequest {
                                        ///< <= 0 means 1, above kMaxPlanRounds (8) kInvalidArgument
   bool every_inducing = false;         ///< evaluate every inducing point (the exact reward, no skipping of
                                        ///< negligible ones): the worst case of the cost, and the reference
+  bool full_grp_factor = false;        ///< draw the samples through the full Cholesky factor of the GRP
+                                       ///< covariance (T normals a joint; also with every_inducing), not the
+                                       ///< low-rank factor (file comment "Low-rank sampling")
   T reward_tolerance = T(1e-4);        ///< eps of the reward's skipping bound (file comment "Skipped reward
                                        ///< terms"): in [0, 0.1], else kInvalidArgument; 0 = every_inducing
 };
@@ -203,8 +216,18 @@ class Planner {
     const Status s = chain_.bind(m);
     if (s != Status::kOk) return s;
     m_ = &m;
+    low_rank_factor();
     return Status::kOk;
   }
+  /// Columns of the low-rank GRP factor (file comment "Low-rank sampling"); NT with none.
+  int grp_rank() const noexcept { return rank_; }
+  /// Largest unexplained variance of the low-rank factor over the steps, relative to the
+  /// covariance's largest variance (at most kGrpRankTolerance).
+  T grp_rank_residual() const noexcept { return rank_residual_; }
+  static constexpr T kGrpRankTolerance = T(1e-5);
+  /// The low-rank factor F (NT rows; columns 0 .. grp_rank() - 1 used): F F^T is the GRP
+  /// covariance to within kGrpRankTolerance of its largest variance.
+  const T (*grp_factor() const noexcept)[NT] { return factor_; }
   const ChainT& chain() const noexcept { return chain_; }
 
   /// Plans; always writes a safe *out (see file comment). Returns out->status.
@@ -432,6 +455,7 @@ class Planner {
     const Model<Cfg>& m = *m_;
     const int nj = chain_.joints();
     const T* Lc = m.grp_cov_l;
+    const bool full = rq.full_grp_factor || rq.every_inducing || rank_ >= NT;
     int feasible_count = 0;
     for (int s = 0; s < S; ++s) {
       for (int j = 0; j < J; ++j) {
@@ -439,13 +463,23 @@ class Planner {
           for (int t = 0; t < NT; ++t) samples_[s][t][j] = T(0);
           continue;
         }
-        for (int t = 0; t < NT; ++t) z_[t] = static_cast<T>(rng.normal());
         const T g = gain_scale * chain_.gain(j);
-        for (int t = 0; t < NT; ++t) {
-          const T* row = Lc + packed_index(t, 0);
-          T lz = T(0);
-          for (int k = 0; k <= t; ++k) lz += row[k] * z_[k];
-          samples_[s][t][j] = clamp(mean_[t][j] + g * lz, chain_.lower(j), chain_.upper(j));
+        if (full) {
+          for (int t = 0; t < NT; ++t) z_[t] = static_cast<T>(rng.normal());
+          for (int t = 0; t < NT; ++t) {
+            const T* row = Lc + packed_index(t, 0);
+            T lz = T(0);
+            for (int k = 0; k <= t; ++k) lz += row[k] * z_[k];
+            samples_[s][t][j] = clamp(mean_[t][j] + g * lz, chain_.lower(j), chain_.upper(j));
+          }
+        } else {
+          for (int k = 0; k < rank_; ++k) z_[k] = static_cast<T>(rng.normal());
+          for (int t = 0; t < NT; ++t) {
+            const T* row = factor_[t];
+            T lz = T(0);
+            for (int k = 0; k < rank_; ++k) lz += row[k] * z_[k];
+            samples_[s][t][j] = clamp(mean_[t][j] + g * lz, chain_.lower(j), chain_.upper(j));
+          }
         }
       }
       T reward = T(0), dmin = T(0);
@@ -520,6 +554,94 @@ class Planner {
   static Status finish(Plan<Cfg>& P, Status s) noexcept {
     P.status = s;
     return s;
+  }
+
+  /// The low-rank factor (bind time, file comment "Low-rank sampling"): Sigma = L L^T from the
+  /// packed factor, its eigenvectors by cyclic Jacobi rotations (IEEE +, -, *, /, sqrt only, a
+  /// fixed sweep order: the same bits on every target), worked in the samples' storage (free
+  /// at bind time); the fewest leading eigenpairs whose residual variance is at most
+  /// kGrpRankTolerance of the largest variance at every step, as factor_[t][k] = v_k[t]
+  /// sqrt(lambda_k). O(NT^3) a sweep, at most 40 sweeps.
+  void low_rank_factor() noexcept {
+    static_assert(S * NT * J >= 2 * NT * NT, "the samples' storage holds the Jacobi work matrices");
+    T* A = &samples_[0][0][0];  // NT x NT, row-major
+    T* V = A + NT * NT;
+    const T* L = m_->grp_cov_l;
+    T maxvar = T(0);
+    for (int i = 0; i < NT; ++i)
+      for (int j = 0; j < NT; ++j) {
+        T v = T(0);
+        const int n = i < j ? i : j;
+        for (int k = 0; k <= n; ++k) v += L[packed_index(i, k)] * L[packed_index(j, k)];
+        A[i * NT + j] = v;
+        V[i * NT + j] = i == j ? T(1) : T(0);
+        if (i == j && v > maxvar) maxvar = v;
+      }
+    for (int sweep = 0; sweep < 40; ++sweep) {
+      T off = T(0), diag = T(0);
+      for (int i = 0; i < NT; ++i) {
+        diag += A[i * NT + i] * A[i * NT + i];
+        for (int j = i + 1; j < NT; ++j) off += A[i * NT + j] * A[i * NT + j];
+      }
+      if (!(off > T(1e-30) * diag)) break;
+      for (int p = 0; p < NT - 1; ++p)
+        for (int q = p + 1; q < NT; ++q) {
+          const T apq = A[p * NT + q];
+          if (apq == T(0)) continue;
+          const T theta = (A[q * NT + q] - A[p * NT + p]) / (T(2) * apq);
+          const T t = (theta >= T(0) ? T(1) : T(-1)) / (std::fabs(theta) + std::sqrt(theta * theta + T(1)));
+          const T c = T(1) / std::sqrt(t * t + T(1)), sn = t * c;
+          for (int k = 0; k < NT; ++k) {  // columns p, q
+            const T akp = A[k * NT + p], akq = A[k * NT + q];
+            A[k * NT + p] = c * akp - sn * akq;
+            A[k * NT + q] = sn * akp + c * akq;
+          }
+          for (int k = 0; k < NT; ++k) {  // rows p, q
+            const T apk = A[p * NT + k], aqk = A[q * NT + k];
+            A[p * NT + k] = c * apk - sn * aqk;
+            A[q * NT + k] = sn * apk + c * aqk;
+          }
+          for (int k = 0; k < NT; ++k) {
+            const T vkp = V[k * NT + p], vkq = V[k * NT + q];
+            V[k * NT + p] = c * vkp - sn * vkq;
+            V[k * NT + q] = sn * vkp + c * vkq;
+          }
+        }
+    }
+    // Eigenpairs by decreasing eigenvalue (selection; ties by index), then the rank.
+    int order[NT];
+    bool used[NT] = {};
+    for (int k = 0; k < NT; ++k) {
+      int best = -1;
+      for (int i = 0; i < NT; ++i)
+        if (!used[i] && (best < 0 || A[i * NT + i] > A[best * NT + best])) best = i;
+      used[best] = true;
+      order[k] = best;
+    }
+    rank_ = NT;
+    rank_residual_ = T(0);
+    for (int r = 1; r < NT; ++r) {
+      T worst = T(0);
+      for (int t = 0; t < NT; ++t) {
+        T res = T(0);
+        for (int k = r; k < NT; ++k) {
+          const T lam = A[order[k] * NT + order[k]];
+          res += (lam > T(0) ? lam : T(0)) * sqr(V[t * NT + order[k]]);
+        }
+        worst = res > worst ? res : worst;
+      }
+      if (worst <= kGrpRankTolerance * maxvar) {
+        rank_ = r;
+        rank_residual_ = maxvar > T(0) ? worst / maxvar : T(0);
+        break;
+      }
+    }
+    for (int t = 0; t < NT; ++t)
+      for (int k = 0; k < NT; ++k) {
+        const T lam = k < rank_ ? A[order[k] * NT + order[k]] : T(0);
+        factor_[t][k] = k < rank_ && lam > T(0) ? V[t * NT + order[k]] * std::sqrt(lam) : T(0);
+      }
+    for (int i = 0; i < 2 * NT * NT; ++i) A[i] = T(0);
   }
 
   /// The reward's per-plan part (file comment "Skipped reward terms"): descriptor factor x
@@ -724,6 +846,9 @@ class Planner {
   static constexpr int kLanes = 4;
   static constexpr int NUP = (NU + kLanes - 1) / kLanes * kLanes;
   static constexpr T kTauRatio = T(1000);  // the budget assumes tau >= sum|c| / kTauRatio; else a fallback
+  T factor_[NT][NT] = {};  // the low-rank GRP factor, rank_ columns used
+  int rank_ = NT;
+  T rank_residual_ = T(0);
   T coef_[NU] = {};
   bool dropped_[NU] = {};
   alignas(32) T ux_[NUP] = {};
