@@ -693,70 +693,111 @@ class Planner {
     T kept_sum = T(0);
     for (int u = 0; u < nu; ++u)
       if (!dropped_[u]) kept_sum += std::fabs(coef_[u]);
-    // Cutoff L: a skipped term has gamma_x d^2 > L, so |c_u| e^(-gamma_x d^2) < |c_u| e^-L and a
-    // step's skipped terms sum to less than e^-L kept_sum <= budget / 2.
-    cutoff_ = kept_sum > T(0) ? portable_log(T(2) * kept_sum / budget) : T(0);
     skip_bound_ = dropped + (kept_sum > T(0) ? T(0.5) * budget : T(0));
     gather_active(false);
+    // Cutoffs: block b (coefficients summing to C_b in absolute value) is skipped at a step when
+    // gamma_x d^2 > L_b = ln(2 n_b C_b / budget) for d its box's distance from the hand, so its
+    // terms sum to less than C_b e^-L_b = budget / (2 n_b) and a step's skipped blocks to less
+    // than budget / 2 (n_b blocks). A block of zero coefficients is always skipped (exactly 0).
+    cut_ = kept_sum > T(0);
+    const int nb = num_padded_ / kLanes;
+    for (int b = 0; b < nb; ++b) {
+      T cb = T(0);
+      for (int l = 0; l < kLanes; ++l) cb += std::fabs(uc_[b * kLanes + l]);
+      const T arg = T(2) * static_cast<T>(nb) * cb / budget;
+      block_cut_[b] = cb > T(0) ? (arg > T(1) ? portable_log(arg) : T(0)) : T(-1);
+    }
   }
 
   /// Every inducing point, no cutoff (the exact reward; also the fallback).
   void exact_reward() noexcept {
     for (int u = 0; u < m_->num_inducing; ++u) dropped_[u] = false;
-    cutoff_ = T(0);
+    cut_ = false;
     skip_bound_ = T(0);
     gather_active(true);
   }
 
+  /// The active points in Morton (Z-curve) order of their position (10 bits an axis of the
+  /// [0, 1] features; insertion sort, ties by index: deterministic), so each block of kLanes
+  /// consecutive points is spatially compact; each block's bounding box (scaled) for the cutoff.
+  /// Padding: coefficient 0 at the last point's position (the box stays the same).
   void gather_active(bool all) noexcept {
     const Model<Cfg>& m = *m_;
     num_active_ = 0;
     for (int u = 0; u < m.num_inducing; ++u) {
       if (!all && dropped_[u]) continue;
       const T* xu = m.reward_u + u * F + K;
-      ux_[num_active_] = xu[0] * sqrt_gx_;
-      uy_[num_active_] = xu[1] * sqrt_gx_;
-      uz_[num_active_] = xu[2] * sqrt_gx_;
-      uc_[num_active_] = coef_[u];
+      std::uint32_t key = 0;
+      for (int c = 0; c < 3; ++c) {
+        const T v = xu[c] < T(0) ? T(0) : (xu[c] > T(1) ? T(1) : xu[c]);
+        const auto qv = static_cast<std::uint32_t>(v * T(1023));  // v in [0, 1] (NaN: 0)
+        for (int bit = 0; bit < 10; ++bit) key |= ((qv >> bit) & 1u) << (3 * bit + c);
+      }
+      // Insertion by key (stable: after equal keys).
+      int a = num_active_;
+      while (a > 0 && morton_[a - 1] > key) {
+        morton_[a] = morton_[a - 1];
+        order_[a] = order_[a - 1];
+        --a;
+      }
+      morton_[a] = key;
+      order_[a] = u;
       ++num_active_;
     }
+    for (int a = 0; a < num_active_; ++a) {
+      const T* xu = m.reward_u + order_[a] * F + K;
+      ux_[a] = xu[0] * sqrt_gx_;
+      uy_[a] = xu[1] * sqrt_gx_;
+      uz_[a] = xu[2] * sqrt_gx_;
+      uc_[a] = coef_[order_[a]];
+    }
     num_padded_ = (num_active_ + kLanes - 1) / kLanes * kLanes;
-    for (int a = num_active_; a < num_padded_; ++a) ux_[a] = uy_[a] = uz_[a] = uc_[a] = T(0);
+    for (int a = num_active_; a < num_padded_; ++a) {
+      ux_[a] = ux_[num_active_ - 1];
+      uy_[a] = uy_[num_active_ - 1];
+      uz_[a] = uz_[num_active_ - 1];
+      uc_[a] = T(0);
+    }
+    for (int b = 0; b < num_padded_ / kLanes; ++b) {
+      const T* cs[3] = {ux_ + b * kLanes, uy_ + b * kLanes, uz_ + b * kLanes};
+      for (int c = 0; c < 3; ++c) {
+        T lo = cs[c][0], hi = cs[c][0];
+        for (int l = 1; l < kLanes; ++l) {
+          lo = cs[c][l] < lo ? cs[c][l] : lo;
+          hi = cs[c][l] > hi ? cs[c][l] : hi;
+        }
+        box_lo_[b][c] = lo;
+        box_hi_[b][c] = hi;
+      }
+    }
   }
 
-  /// sum_a c_a e^(-|x - u_a|^2) over the active points (x, u scaled by sqrt(gamma_x)), the terms
-  /// with |x - u_a|^2 > cutoff_ skipped (cutoff_ 0: none). kLanes accumulators, lane l taking
-  /// the terms a = l mod kLanes in order, summed pairwise at the end: the same order (and bits)
-  /// on every target, vectorised or not.
+  /// sum_a c_a e^(-|x - u_a|^2) over the active points (x, u scaled by sqrt(gamma_x)), with
+  /// cut_ the blocks of kLanes points whose bounding box is farther than sqrt(block_cut_[b])
+  /// from x skipped (prepare_reward: together below budget / 2). kLanes accumulators, lane l
+  /// taking the terms a = l mod kLanes of the evaluated blocks in order, summed pairwise at the
+  /// end: the same order (and bits) on every target, vectorised or not.
   T reward_step(const T* x) noexcept {
     const T x0 = x[0], x1 = x[1], x2 = x[2];
-    const int n = num_padded_;
-    for (int a = 0; a < n; ++a) {
-      const T dx = x0 - ux_[a], dy = x1 - uy_[a], dz = x2 - uz_[a];
-      arg_[a] = -(dx * dx + dy * dy + dz * dz);
-    }
-    const T* ka = arg_;
-    const T* kc = uc_;
-    int nk = n;
-    if (cutoff_ > T(0)) {
-      // Compaction without a branch: every term written, the count advanced for kept ones
-      // (NaN kept, so it propagates).
-      const T lim = -cutoff_;
-      nk = 0;
-      for (int a = 0; a < num_active_; ++a) {
-        karg_[nk] = arg_[a];
-        kcoef_[nk] = uc_[a];
-        nk += !(arg_[a] < lim);
-      }
-      const int padded = (nk + kLanes - 1) / kLanes * kLanes;
-      for (int a = nk; a < padded; ++a) karg_[a] = kcoef_[a] = T(0);
-      nk = padded;
-      ka = karg_;
-      kc = kcoef_;
-    }
+    const int nb = num_padded_ / kLanes;
+    const bool cut = cut_;
     T acc[kLanes] = {};
-    for (int a = 0; a < nk; a += kLanes)
-      for (int l = 0; l < kLanes; ++l) acc[l] += kc[a + l] * portable_exp_kernel(ka[a + l]);
+    for (int b = 0; b < nb; ++b) {
+      if (cut) {
+        T d2 = T(0);
+        for (int c = 0; c < 3; ++c) {
+          const T lo = box_lo_[b][c] - x[c], hi = x[c] - box_hi_[b][c];
+          const T e = lo > T(0) ? lo : (hi > T(0) ? hi : T(0));
+          d2 += e * e;
+        }
+        if (d2 > block_cut_[b]) continue;
+      }
+      const int a0 = b * kLanes;
+      for (int l = 0; l < kLanes; ++l) {
+        const T dx = x0 - ux_[a0 + l], dy = x1 - uy_[a0 + l], dz = x2 - uz_[a0 + l];
+        acc[l] += uc_[a0 + l] * portable_exp_kernel(-(dx * dx + dy * dy + dz * dz));
+      }
+    }
     return (acc[0] + acc[1]) + (acc[2] + acc[3]);
   }
 
@@ -841,8 +882,8 @@ class Planner {
   T w_[S] = {};
   T z_[NT] = {};
   // Reward, per plan: descriptor factor x coefficient of each inducing point, which are dropped;
-  // the active ones as a structure of arrays (padded to kLanes), the step's arguments, and
-  // the terms inside the cutoff compacted.
+  // the active ones as a structure of arrays in Morton order (padded to kLanes), the blocks'
+  // bounding boxes.
   static constexpr int kLanes = 4;
   static constexpr int NUP = (NU + kLanes - 1) / kLanes * kLanes;
   static constexpr T kTauRatio = T(1000);  // the budget assumes tau >= sum|c| / kTauRatio; else a fallback
@@ -855,12 +896,14 @@ class Planner {
   alignas(32) T uy_[NUP] = {};
   alignas(32) T uz_[NUP] = {};
   alignas(32) T uc_[NUP] = {};
-  alignas(32) T arg_[NUP] = {};
-  alignas(32) T karg_[NUP] = {};
-  alignas(32) T kcoef_[NUP] = {};
+  T box_lo_[NUP / kLanes][3] = {};
+  T box_hi_[NUP / kLanes][3] = {};
+  std::uint32_t morton_[NU] = {};
+  int order_[NU] = {};
   T coef_sum_ = T(0);
   T sqrt_gx_ = T(1);
-  T cutoff_ = T(0);      // skip terms with gamma_x d^2 > cutoff_ (0: none)
+  bool cut_ = false;     // skip blocks past their cutoff (false: the exact reward)
+  T block_cut_[NUP / kLanes] = {};
   T skip_bound_ = T(0);  // D: the bound on how far the skipped terms move a score's reward
   int num_active_ = 0;
   int num_padded_ = 0;
