@@ -548,7 +548,8 @@ TEST_CASE("skipped reward terms: a loose tolerance moves the plan beyond a tight
   CHECK(fx.planner->num_active() > loose_active);
 }
 
-TEST_CASE("skipped reward terms: where eps tau is below the bound the round is re-scored exactly", "[planner][reward-bound]") {
+TEST_CASE("skipped reward terms: where eps tau is below the bound the round is re-scored exactly",
+          "[planner][reward-bound]") {
   mf::test::PlanningFixture<> fx;
   auto plan = std::make_unique<mf::Plan<Cfg>>();
   auto exact = std::make_unique<mf::Plan<Cfg>>();
@@ -613,12 +614,14 @@ TEST_CASE("the folded chain's arm points equal the unfolded forward kinematics w
   constexpr int nf = 7;
   const std::uint32_t types[nf] = {0, 1, 0, 1, 2, 1, 0};
   T data[nf * mf::format::kChainStride] = {};
-  const double axes[nf][3] = {{0, 0, 1}, {0, 0, 1}, {0, 0, 1}, {0, 0, -1}, {0.6, 0, 0.8}, {0.48, -0.6, 0.64}, {0, 0, 1}};
+  const double axes[nf][3] = {{0, 0, 1},    {0, 0, 1},          {0, 0, 1}, {0, 0, -1},
+                              {0.6, 0, 0.8}, {0.48, -0.6, 0.64}, {0, 0, 1}};
   std::mt19937 rng(9);
   std::uniform_real_distribution<double> u(-1, 1);
   for (int f = 0; f < nf; ++f) {
     T* c = data + f * mf::format::kChainStride;
-    const Eigen::Matrix3d R = Eigen::AngleAxisd(u(rng) * 3, Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized()).toRotationMatrix();
+    const Eigen::Vector3d axis = Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized();
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(u(rng) * 3, axis).toRotationMatrix();
     for (int r = 0; r < 3; ++r)
       for (int k = 0; k < 3; ++k) c[mf::format::kChainR + 3 * r + k] = R(r, k);
     for (int k = 0; k < 3; ++k) {

@@ -41,9 +41,11 @@
 // of a path is R = (1/T) sum_t sum_u c_u e^(-gamma_x |x_t - u|^2), c_u = alpha_u k_p(p, p_u)
 // constant within a plan, every exponential in (0, 1]. Per plan: the inducing points with the
 // smallest |c_u| (below a threshold) are dropped, their sum within B/2, B = eps sum_u |c_u| /
-// 1000, and a step skips the terms with gamma_x d^2 > L, L = ln(2 sum_kept |c_u| / B), each
-// below |c_u| e^-L, together below B/2. So every score w_R R_s moves by delta_s in [-w_R D, w_R D] with
-// D = dropped + B/2 (Plan::reward_skip = w_R D / tau). After a round's temperature tau is known
+// 1000; the kept ones, in Morton order, form n_b blocks of 4 (coefficients C_b in absolute
+// sum), and a step skips a block whose bounding box is at gamma_x d^2 > L_b = ln(2 n_b C_b / B)
+// from the hand: its terms sum to less than C_b e^-L_b = B / (2 n_b), the skipped blocks to
+// less than B/2. So every score w_R R_s moves by delta_s in [-w_R D, w_R D] with D = dropped +
+// B/2 (Plan::reward_skip = w_R D / tau). After a round's temperature tau is known
 // (kEss: found on the computed scores), the planner checks w_R D <= eps tau; where it fails
 // (tau below about sum|c| / 1000: nearly equal scores) that round is re-scored with every
 // term (the same samples; Plan::reward_fallbacks; the plan's later rounds stay exact). Then the
@@ -58,11 +60,13 @@
 //   - Plan::reward (of the plan's path) is within D of its exact value.
 // Later rounds (with obstacles) sample around the previous round's plan, so their samples move
 // with it; the bound above holds for each round's weights given its samples. Measured on the
-// bundled models (tests/planning/test_planner.cpp, reward weight 1): plans within 1e-8 rad of
-// every_inducing's, reward_skip at most 2e-5. The exponentials are portable_exp_kernel's (the
-// bits of portable_exp above -708, 0 below, where portable_exp is under 3.4e-308), summed over
-// 4 lanes in a fixed order (a term a in lane a mod 4, lanes added pairwise): the same bits on
-// every target, vectorised or not (AVX2, NEON; SSE2 double stays scalar). every_inducing (or eps
+// bundled models (12 requests each, reward weight 1, the same samples: full_grp_factor): plans
+// within 4e-9 rad of every_inducing's without obstacles, 1.4e-8 rad with a sphere (2 to 3
+// rounds); reward_skip at most 1.8e-5 (tests/planning/test_planner.cpp checks the bound). The
+// exponentials are portable_exp_kernel's (the bits of portable_exp above -708, 0 below, where
+// portable_exp is under 3.4e-308), summed over 4 lanes in a fixed order (lane l: the terms l of
+// the evaluated blocks in order; lanes added pairwise): the same bits on every target,
+// vectorised or not (AVX2, NEON; SSE2 double stays scalar). every_inducing (or eps
 // = 0) is the exact evaluation: every point, every term, D = 0, never a fallback.
 //
 // Low-rank sampling. At bind time the GRP covariance Sigma = L L^T (T x T, the model's factor)
