@@ -785,7 +785,9 @@ class Planner {
     const T x0 = x[0], x1 = x[1], x2 = x[2];
     const int nb = num_padded_ / kLanes;
     const bool cut = cut_;
-    T acc[kLanes] = {};
+    // The evaluated blocks' arguments and coefficients, contiguous (so the loop below is one
+    // the vectoriser takes: kLanes independent accumulators over a flat array).
+    int n = 0;
     for (int b = 0; b < nb; ++b) {
       if (cut) {
         T d2 = T(0);
@@ -799,9 +801,14 @@ class Planner {
       const int a0 = b * kLanes;
       for (int l = 0; l < kLanes; ++l) {
         const T dx = x0 - ux_[a0 + l], dy = x1 - uy_[a0 + l], dz = x2 - uz_[a0 + l];
-        acc[l] += uc_[a0 + l] * portable_exp_kernel(-(dx * dx + dy * dy + dz * dz));
+        karg_[n + l] = -(dx * dx + dy * dy + dz * dz);
+        kcoef_[n + l] = uc_[a0 + l];
       }
+      n += kLanes;
     }
+    T acc[kLanes] = {};
+    for (int a = 0; a < n; a += kLanes)
+      for (int l = 0; l < kLanes; ++l) acc[l] += kcoef_[a + l] * portable_exp_kernel(karg_[a + l]);
     return (acc[0] + acc[1]) + (acc[2] + acc[3]);
   }
 
@@ -900,6 +907,8 @@ class Planner {
   alignas(32) T uy_[NUP] = {};
   alignas(32) T uz_[NUP] = {};
   alignas(32) T uc_[NUP] = {};
+  alignas(32) T karg_[NUP] = {};
+  alignas(32) T kcoef_[NUP] = {};
   T box_lo_[NUP / kLanes][3] = {};
   T box_hi_[NUP / kLanes][3] = {};
   std::uint32_t morton_[NU] = {};
