@@ -124,31 +124,34 @@ class Chain {
   /// translation and a rotation about z (one sincos), then one offset per point. About 1,100
   /// instructions for 7 revolute joints against forward()'s 2,800 over 16 frames.
   void points(const T* q, T out[4][3]) const noexcept {
-    T R[9] = {T(1), T(0), T(0), T(0), T(1), T(0), T(0), T(0), T(1)};  // row-major, folded
-    T p[3] = {T(0), T(0), T(0)};
-    // Points attached to the base (before any joint).
+    // R by columns, each padded to 4 rows (R[k][3] = 0), so every update is a 4-lane loop the
+    // vectoriser takes (SSE2: 2 x 2 lanes, AVX2: 4); the folded rotation (see fold()).
+    alignas(32) T R[3][4] = {{T(1), T(0), T(0), T(0)}, {T(0), T(1), T(0), T(0)}, {T(0), T(0), T(1), T(0)}};
+    alignas(32) T p[4] = {T(0), T(0), T(0), T(0)};
     for (int a = 0; a < 4; ++a)
       if (pjoint_[a] < 0) point_at(R, p, a, out);
     for (int j = 0; j < nj_; ++j) {
       const T* M = fm_[j];
       const T* po = fp_[j];
-      for (int r = 0; r < 3; ++r) p[r] += R[3 * r] * po[0] + R[3 * r + 1] * po[1] + R[3 * r + 2] * po[2];
-      T Rn[9];
-      for (int r = 0; r < 3; ++r)
-        for (int c = 0; c < 3; ++c) Rn[3 * r + c] = R[3 * r] * M[c] + R[3 * r + 1] * M[3 + c] + R[3 * r + 2] * M[6 + c];
+      for (int r = 0; r < 4; ++r) p[r] += (R[0][r] * po[0] + R[1][r] * po[1]) + R[2][r] * po[2];
+      alignas(32) T Rn[3][4];
+      for (int c = 0; c < 3; ++c)
+        for (int r = 0; r < 4; ++r) Rn[c][r] = (R[0][r] * M[c] + R[1][r] * M[3 + c]) + R[2][r] * M[6 + c];
       if (revolute_[j]) {
         T sn, cs;
         portable_sincos(q[j], &sn, &cs);
-        for (int r = 0; r < 3; ++r) {  // R = Rn Rz(q): columns 0 and 1 rotate, 2 stays
-          const T c0 = Rn[3 * r], c1 = Rn[3 * r + 1];
-          R[3 * r] = c0 * cs + c1 * sn;
-          R[3 * r + 1] = c1 * cs - c0 * sn;
-          R[3 * r + 2] = Rn[3 * r + 2];
+        for (int r = 0; r < 4; ++r) {  // R = Rn Rz(q): columns 0 and 1 rotate, 2 stays
+          R[0][r] = Rn[0][r] * cs + Rn[1][r] * sn;
+          R[1][r] = Rn[1][r] * cs - Rn[0][r] * sn;
+          R[2][r] = Rn[2][r];
         }
       } else {
-        for (int r = 0; r < 3; ++r) {  // p += Rn z q
-          p[r] += Rn[3 * r + 2] * q[j];
-          for (int c = 0; c < 3; ++c) R[3 * r + c] = Rn[3 * r + c];
+        const T d = q[j];
+        for (int r = 0; r < 4; ++r) {  // p += Rn z q
+          p[r] += Rn[2][r] * d;
+          R[0][r] = Rn[0][r];
+          R[1][r] = Rn[1][r];
+          R[2][r] = Rn[2][r];
         }
       }
       for (int a = 0; a < 4; ++a)
@@ -258,9 +261,9 @@ class Chain {
   }
 
  private:
-  void point_at(const T* R, const T* p, int a, T out[4][3]) const noexcept {
+  void point_at(const T (*R)[4], const T* p, int a, T out[4][3]) const noexcept {
     const T* o = poff_[a];
-    for (int r = 0; r < 3; ++r) out[a][r] = p[r] + (R[3 * r] * o[0] + R[3 * r + 1] * o[1] + R[3 * r + 2] * o[2]);
+    for (int r = 0; r < 3; ++r) out[a][r] = p[r] + ((R[0][r] * o[0] + R[1][r] * o[1]) + R[2][r] * o[2]);
   }
 
   /// Folds the chain for points() (bind time, O(nf)): the fixed frames between two joints and
