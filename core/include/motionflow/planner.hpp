@@ -20,8 +20,9 @@
 //      obstacle (then the rounds below, scored by the barrier alone).
 //   6. Plan = sum_s w_s q_s (inside the limits: a convex combination); its FK paths.
 //
-// Cost of plan(): T IK solves (kPredicted, kDemo) + R rounds of S * T * (FK + 4 * obstacles
-// distances + N_U exponentials) + S * J * T^2 / 2 multiply-adds, R = 1 without obstacles and at
+// Cost of plan(): T IK solves (kPredicted, kDemo) + R rounds of S * T * (FK of the 4 arm points
+// + 4 * obstacles distances + at most N_U exponentials) + S * J * T * r multiply-adds and S * J * r
+// normals (r = grp_rank(); T (T + 1) / 2 and T with the full factor), R = 1 without obstacles and at
 // most PlanRequest::max_rounds (default 3, at most kMaxPlanRounds = 8) with them (a further round
 // only while the plan touches one; a round re-scored exactly after a failed bound check, below,
 // counts twice);
