@@ -9,6 +9,7 @@
 #include <random>
 #include <vector>
 
+#include "common/obstacle_on_path.hpp"
 #include "common/worst_case.hpp"
 #include "planning_fixture.hpp"
 
@@ -438,5 +439,243 @@ TEST_CASE("bad inputs give a status and a safe plan: finite, within limits, hold
       fx.planner->plan(r2, plan.get());
       CHECK(finite_and_within_limits(*plan, *fx.planner));
     }
+  }
+}
+
+namespace {
+// The skipping bound of planner.hpp ("Skipped reward terms") on one (t, j): the plan with skipped
+// terms is within (e^(2 eps) - 1) (max - min over the samples) / 2 of the exact weights' plan at
+// the same temperature. Returns the largest ratio |q - q_exact| / bound over the plan (<= 1:
+// within the bound); the samples are the exact plan's (planner state after the exact plan).
+double bound_ratio(const mf::Plan<Cfg>& approx, const mf::Plan<Cfg>& exact, const mf::Planner<Cfg>& pl, double eps) {
+  const auto* smp = pl.samples();
+  double worst = 0;
+  for (int t = 0; t < NT; ++t)
+    for (int j = 0; j < pl.chain().joints(); ++j) {
+      double lo = smp[0][t][j], hi = lo;
+      for (int s = 1; s < S; ++s) {
+        lo = std::min(lo, smp[s][t][j]);
+        hi = std::max(hi, smp[s][t][j]);
+      }
+      const double bound = std::expm1(2 * eps) * (hi - lo) / 2 + 1e-15;  // + rounding of the sums
+      worst = std::max(worst, std::fabs(approx.q[t][j] - exact.q[t][j]) / bound);
+    }
+  return worst;
+}
+double max_diff(const mf::Plan<Cfg>& a, const mf::Plan<Cfg>& b) {
+  double d = 0;
+  for (int t = 0; t < NT; ++t)
+    for (int j = 0; j < J; ++j) d = std::max(d, std::fabs(a.q[t][j] - b.q[t][j]));
+  return d;
+}
+}  // namespace
+
+TEST_CASE("skipped reward terms: plans within the stated bound of every_inducing's (both arms, obstacles)",
+          "[planner][reward-bound]") {
+  for (const char* model : {"baxter-sbc-double.mfm", "manipulator-x-sbc-double.mfm"}) {
+    mf::test::PlanningFixture<> fx(model);
+    auto plan = std::make_unique<mf::Plan<Cfg>>();
+    auto exact = std::make_unique<mf::Plan<Cfg>>();
+    int requests = 0, skipped = 0;
+    double worst_fixed = 0, worst_ess = 0, worst_obstacle = 0;
+    for (std::size_t i = 0; i < fx.test.demos.size(); i += 4) {  // demos of every cluster
+      auto rq = fx.observe(i, 0.6);
+      rq.reward_weight = 1;  // the paper's: sampled plans scored by the reward
+      rq.seed = 11 + i;
+      rq.full_grp_factor = true;  // the samples every_inducing draws (the comparison is of the reward only)
+      for (int obstacle = 0; obstacle < 2; ++obstacle) {
+        if (obstacle) mf::apps::obstacle_on_path(*plan, rq, T(0.05));
+        auto ex = rq;
+        ex.every_inducing = true;
+        REQUIRE(fx.planner->plan(ex, exact.get()) == mf::Status::kOk);
+        CHECK(exact->reward_skip == 0);
+        REQUIRE(fx.planner->plan(rq, plan.get()) == mf::Status::kOk);
+        INFO(model << " demo " << i << " obstacle " << obstacle);
+        CHECK(plan->reward_skip <= rq.reward_tolerance);
+        CHECK(plan->rounds == exact->rounds);
+        skipped += max_diff(*plan, *exact) > 0;  // terms were skipped: the plan is not the exact one
+        ++requests;
+        if (obstacle) {
+          // Several rounds: later rounds sample around the previous plan; measured, not bounded.
+          worst_obstacle = std::max(worst_obstacle, max_diff(*plan, *exact));
+          CHECK(max_diff(*plan, *exact) < 1e-6);
+          continue;
+        }
+        // kEss: the temperature is found on the computed scores (tau of both within 1e-6).
+        CHECK(plan->tau == Approx(exact->tau).epsilon(1e-6));
+        worst_ess = std::max(worst_ess, bound_ratio(*plan, *exact, *fx.planner, rq.reward_tolerance));
+        // The bound itself, at the same temperature (kFixed tau = the exact plan's).
+        auto fq = rq, fe = ex;
+        fq.temperature = fe.temperature = mf::Temperature::kFixed;
+        fq.tau = fe.tau = exact->tau;
+        REQUIRE(fx.planner->plan(fq, plan.get()) == mf::Status::kOk);
+        REQUIRE(fx.planner->plan(fe, exact.get()) == mf::Status::kOk);
+        worst_fixed = std::max(worst_fixed, bound_ratio(*plan, *exact, *fx.planner, rq.reward_tolerance));
+      }
+    }
+    INFO(model << ": worst |dq| / bound: kFixed " << worst_fixed << ", kEss " << worst_ess << "; obstacle |dq| "
+               << worst_obstacle);
+    CHECK(worst_fixed <= 1);
+    CHECK(worst_ess <= 1);
+    CHECK(skipped >= requests / 2);  // the default really skips (else the comparison is empty)
+    CHECK(worst_fixed > 0);
+  }
+}
+
+TEST_CASE("skipped reward terms: a loose tolerance moves the plan beyond a tight one's bound, within its own",
+          "[planner][reward-bound]") {
+  mf::test::PlanningFixture<> fx;
+  auto plan = std::make_unique<mf::Plan<Cfg>>();
+  auto exact = std::make_unique<mf::Plan<Cfg>>();
+  auto rq = fx.observe(0, 0.6);
+  rq.reward_weight = 1;
+  rq.full_grp_factor = true;
+  rq.temperature = mf::Temperature::kFixed;
+  auto ex = rq;
+  ex.every_inducing = true;
+  REQUIRE(fx.planner->plan(ex, exact.get()) == mf::Status::kOk);
+  rq.tau = ex.tau = exact->tau;
+  REQUIRE(fx.planner->plan(ex, exact.get()) == mf::Status::kOk);
+  rq.reward_tolerance = T(0.1);  // the loosest allowed: many more terms skipped
+  REQUIRE(fx.planner->plan(rq, plan.get()) == mf::Status::kOk);
+  const int loose_active = fx.planner->num_active();
+  CHECK(plan->reward_fallbacks == 0);
+  CHECK(bound_ratio(*plan, *exact, *fx.planner, 0.1) <= 1);  // its own bound holds
+  // ... but the plan moved: a bound of eps = 1e-7 would be violated (so the check can fail).
+  CHECK(bound_ratio(*plan, *exact, *fx.planner, 1e-7) > 1);
+  rq.reward_tolerance = T(1e-4);
+  REQUIRE(fx.planner->plan(rq, plan.get()) == mf::Status::kOk);
+  CHECK(fx.planner->num_active() > loose_active);
+}
+
+TEST_CASE("skipped reward terms: where eps tau is below the bound the round is re-scored exactly",
+          "[planner][reward-bound]") {
+  mf::test::PlanningFixture<> fx;
+  auto plan = std::make_unique<mf::Plan<Cfg>>();
+  auto exact = std::make_unique<mf::Plan<Cfg>>();
+  auto rq = fx.observe(3, 0.6);
+  rq.reward_weight = 1;
+  rq.full_grp_factor = true;
+  rq.temperature = mf::Temperature::kFixed;
+  rq.tau = T(1e-7);  // far below sum|c| / 1000: the check fails
+  auto ex = rq;
+  ex.every_inducing = true;
+  REQUIRE(fx.planner->plan(ex, exact.get()) == mf::Status::kOk);
+  REQUIRE(fx.planner->plan(rq, plan.get()) == mf::Status::kOk);
+  CHECK(plan->reward_fallbacks == 1);
+  CHECK(plan->reward_skip == 0);
+  CHECK(fx.planner->num_active() == fx.model->num_inducing);
+  CHECK(std::memcmp(plan->q, exact->q, sizeof plan->q) == 0);  // the exact plan, bit for bit
+  // eps = 0 is the exact evaluation; outside [0, 0.1] is refused.
+  rq.tau = T(1);
+  rq.reward_tolerance = T(0);
+  REQUIRE(fx.planner->plan(rq, plan.get()) == mf::Status::kOk);
+  CHECK(fx.planner->num_active() == fx.model->num_inducing);
+  for (T bad : {T(-1e-3), T(0.2), std::numeric_limits<T>::quiet_NaN()}) {
+    rq.reward_tolerance = bad;
+    CHECK(fx.planner->plan(rq, plan.get()) == mf::Status::kInvalidArgument);
+    CHECK(holds(*plan, *fx.planner, rq.q_now));
+  }
+}
+
+namespace {
+// Largest |points(q) - forward(q)| over the four arm points and `n` random configurations
+// within the limits (uniform in each joint's range).
+template <class ChainT>
+double fold_error(const ChainT& ch, int n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0, 1);
+  mf::FramePose<T> fr[Cfg::kFrames];
+  double worst = 0;
+  for (int k = 0; k < n; ++k) {
+    typename ChainT::JointVec q = ChainT::JointVec::Zero();
+    for (int j = 0; j < ch.joints(); ++j) q[j] = ch.lower(j) + (ch.upper(j) - ch.lower(j)) * u(rng);
+    ch.forward(q, fr);
+    T pts[4][3];
+    ch.points(q.data(), pts);
+    for (int a = 0; a < 4; ++a)
+      for (int c = 0; c < 3; ++c) worst = std::max(worst, std::fabs(pts[a][c] - fr[ch.point_frame(a)].p[c]));
+  }
+  return worst;
+}
+}  // namespace
+
+TEST_CASE("the folded chain's arm points equal the unfolded forward kinematics within 1e-12 m", "[kinematics][fold]") {
+  for (const char* model : {"baxter-sbc-double.mfm", "manipulator-x-sbc-double.mfm"}) {
+    mf::test::PlanningFixture<> fx(model);
+    const double err = fold_error(fx.planner->chain(), 2000, 5);
+    INFO(model << ": worst |points - forward| " << err << " m");
+    CHECK(err < 1e-12);
+    CHECK(err >= 0);
+  }
+  // A chain with every case: fixed frames first and between joints (rotated), revolute joints
+  // about z, -z and an oblique axis, a prismatic joint, points on the base, on a fixed frame and
+  // on a joint frame.
+  constexpr int nf = 7;
+  const std::uint32_t types[nf] = {0, 1, 0, 1, 2, 1, 0};
+  T data[nf * mf::format::kChainStride] = {};
+  const double axes[nf][3] = {{0, 0, 1},    {0, 0, 1},          {0, 0, 1}, {0, 0, -1},
+                              {0.6, 0, 0.8}, {0.48, -0.6, 0.64}, {0, 0, 1}};
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int f = 0; f < nf; ++f) {
+    T* c = data + f * mf::format::kChainStride;
+    const Eigen::Vector3d axis = Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized();
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(u(rng) * 3, axis).toRotationMatrix();
+    for (int r = 0; r < 3; ++r)
+      for (int k = 0; k < 3; ++k) c[mf::format::kChainR + 3 * r + k] = R(r, k);
+    for (int k = 0; k < 3; ++k) {
+      c[mf::format::kChainP + k] = 0.3 * u(rng);
+      c[mf::format::kChainAxis + k] = axes[f][k];
+    }
+    c[mf::format::kChainLower] = types[f] == 2 ? -0.2 : -3;
+    c[mf::format::kChainUpper] = types[f] == 2 ? 0.3 : 3;
+  }
+  const int points[4] = {6, 4, 2, 0};
+  mf::Chain<T, Cfg::kJoints, Cfg::kFrames> ch;
+  REQUIRE(ch.bind(types, data, nf, points) == mf::Status::kOk);
+  REQUIRE(ch.joints() == 4);
+  const double err = fold_error(ch, 2000, 7);
+  INFO("synthetic chain: worst |points - forward| " << err << " m");
+  CHECK(err < 1e-12);
+}
+
+TEST_CASE("the low-rank GRP factor reproduces the covariance within its tolerance with the fewest columns",
+          "[grp][low-rank]") {
+  for (const char* model : {"baxter-sbc-double.mfm", "manipulator-x-sbc-double.mfm"}) {
+    mf::test::PlanningFixture<> fx(model);
+    const auto& pl = *fx.planner;
+    const T* L = fx.model->grp_cov_l;
+    Eigen::MatrixXd Lm = Eigen::MatrixXd::Zero(NT, NT);
+    for (int i = 0; i < NT; ++i)
+      for (int k = 0; k <= i; ++k) Lm(i, k) = L[mf::packed_index(i, k)];
+    const Eigen::MatrixXd C = Lm * Lm.transpose();
+    const double maxvar = C.diagonal().maxCoeff();
+    const int r = pl.grp_rank();
+    INFO(model << ": rank " << r << ", residual " << pl.grp_rank_residual());
+    CHECK(r >= 1);
+    CHECK(r < NT / 2);  // a real saving on the bundled models
+    Eigen::MatrixXd F = Eigen::MatrixXd::Zero(NT, NT);
+    for (int t = 0; t < NT; ++t)
+      for (int k = 0; k < NT; ++k) F(t, k) = pl.grp_factor()[t][k];
+    CHECK(F.rightCols(NT - r).cwiseAbs().maxCoeff() == 0);  // unused columns
+    const double tol = mf::Planner<Cfg>::kGrpRankTolerance * maxvar;
+    const Eigen::MatrixXd R = C - F * F.transpose();
+    CHECK(R.diagonal().maxCoeff() <= tol * (1 + 1e-9) + 1e-14);
+    CHECK(R.cwiseAbs().maxCoeff() <= tol * (1 + 1e-9) + 1e-14);
+    CHECK(R.diagonal().minCoeff() >= -1e-12);  // the residual is positive semidefinite (diagonal)
+    CHECK(pl.grp_rank_residual() <= mf::Planner<Cfg>::kGrpRankTolerance);
+    // The fewest columns: one fewer leaves more than the tolerance unexplained.
+    const Eigen::MatrixXd F1 = F.leftCols(r - 1);
+    CHECK((C - F1 * F1.transpose()).diagonal().maxCoeff() > tol);
+    // full_grp_factor draws through L (the previous stream): another plan than the default.
+    auto plan = std::make_unique<mf::Plan<Cfg>>();
+    auto full = std::make_unique<mf::Plan<Cfg>>();
+    auto rq = fx.observe(0, 0.6);
+    rq.reward_weight = 1;
+    REQUIRE(fx.planner->plan(rq, plan.get()) == mf::Status::kOk);
+    rq.full_grp_factor = true;
+    REQUIRE(fx.planner->plan(rq, full.get()) == mf::Status::kOk);
+    CHECK(max_diff(*plan, *full) > 1e-6);
   }
 }

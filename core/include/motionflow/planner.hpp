@@ -20,12 +20,15 @@
 //      obstacle (then the rounds below, scored by the barrier alone).
 //   6. Plan = sum_s w_s q_s (inside the limits: a convex combination); its FK paths.
 //
-// Cost of plan(): T IK solves (kPredicted, kDemo) + R rounds of S * T * (FK + 4 * obstacles
-// distances + N_U exponentials) + S * J * T^2 / 2 multiply-adds, R = 1 without obstacles and at
+// Cost of plan(): T IK solves (kPredicted, kDemo) + R rounds of S * T * (FK of the 4 arm points
+// + 4 * obstacles distances + at most N_U exponentials) + S * J * T * r multiply-adds and S * J * r
+// normals (r = grp_rank(); T (T + 1) / 2 and T with the full factor), R = 1 without obstacles and at
 // most PlanRequest::max_rounds (default 3, at most kMaxPlanRounds = 8) with them (a further round
-// only while the plan touches one);
+// only while the plan touches one; a round re-scored exactly after a failed bound check, below,
+// counts twice);
 // R = 0 with w_R = 0 while the prior mean clears every obstacle. N_U counts the inducing points
-// whose descriptor factor is not negligible (num_active(); all with PlanRequest::every_inducing).
+// kept by the bound below (num_active(); all with PlanRequest::every_inducing), each step's
+// exponentials only for the terms inside the cutoff.
 // The worst case (every inducing point, max_rounds rounds, kObstacles obstacles) and its
 // measured instruction bound: docs/architecture.md "Cost", `motionflow-bench --bound`.
 // If the last round's weighted plan still touches an obstacle, the plan is that round's
@@ -34,6 +37,48 @@
 // sizeof(Planner<Cfg>), dominated by the S x T x J samples (samples() are the last sampled
 // round's). Bad inputs give a status and a safe plan (hold q_now, or the rest posture if q_now is
 // not finite): never a non-finite or out-of-limit output.
+//
+// Skipped reward terms (the bound; eps = PlanRequest::reward_tolerance, default 1e-4). The reward
+// of a path is R = (1/T) sum_t sum_u c_u e^(-gamma_x |x_t - u|^2), c_u = alpha_u k_p(p, p_u)
+// constant within a plan, every exponential in (0, 1]. Per plan: the inducing points with the
+// smallest |c_u| (below a threshold) are dropped, their sum within B/2, B = eps sum_u |c_u| /
+// 1000; the kept ones, in Morton order, form n_b blocks of 4 (coefficients C_b in absolute
+// sum), and a step skips a block whose bounding box is at gamma_x d^2 > L_b = ln(2 n_b C_b / B)
+// from the hand: its terms sum to less than C_b e^-L_b = B / (2 n_b), the skipped blocks to
+// less than B/2. So every score w_R R_s moves by delta_s in [-w_R D, w_R D] with D = dropped +
+// B/2 (Plan::reward_skip = w_R D / tau). After a round's temperature tau is known
+// (kEss: found on the computed scores), the planner checks w_R D <= eps tau; where it fails
+// (tau below about sum|c| / 1000: nearly equal scores) that round is re-scored with every
+// term (the same samples; Plan::reward_fallbacks; the plan's later rounds stay exact). Then the
+// spread of the delta_s / tau is at most 2 eps, and for that round:
+//   - each weight is within a factor e^(+-2 eps) of softmax(exact scores / tau), so the weights'
+//     L1 distance is at most e^(2 eps) - 1 (2.0e-4 at the default), and each planned joint angle
+//     q[t][j] = sum_s w_s q_s[t][j] is within (e^(2 eps) - 1) (max_s - min_s of q_s[t][j]) / 2
+//     of the exact weights' plan at the same tau: at most 1.0e-4 of the samples' spread (below
+//     1e-4 rad for a spread under 1 rad);
+//   - kEss: the exact scores' effective sample size at that tau is within a factor e^(+-4 eps)
+//     of the target (tau is an ESS temperature of the exact scores to that tolerance);
+//   - Plan::reward (of the plan's path) is within D of its exact value.
+// Later rounds (with obstacles) sample around the previous round's plan, so their samples move
+// with it; the bound above holds for each round's weights given its samples. Measured on the
+// bundled models (12 requests each, reward weight 1, the same samples: full_grp_factor): plans
+// within 4e-9 rad of every_inducing's without obstacles, 1.4e-8 rad with a sphere (2 to 3
+// rounds); reward_skip at most 1.8e-5 (tests/planning/test_planner.cpp checks the bound). The
+// exponentials are portable_exp_kernel's (the bits of portable_exp above -708, 0 below, where
+// portable_exp is under 3.4e-308), summed over 4 lanes in a fixed order (lane l: the terms l of
+// the evaluated blocks in order; lanes added pairwise): the same bits on every target,
+// vectorised or not (AVX2, NEON; SSE2 double stays scalar). every_inducing (or eps
+// = 0) is the exact evaluation: every point, every term, D = 0, never a fallback.
+//
+// Low-rank sampling. At bind time the GRP covariance Sigma = L L^T (T x T, the model's factor)
+// is diagonalised (cyclic Jacobi, deterministic) and the fewest leading eigenpairs kept whose
+// residual Sigma - F F^T (positive semidefinite) has every diagonal entry at most
+// kGrpRankTolerance = 1e-5 of Sigma's largest variance (so every entry of the residual is, and
+// each step's sampled standard deviation is short of the GRP's by at most 0.32 % of the
+// largest): grp_rank() columns (11 of 50 on the bundled models). A sample then draws
+// grp_rank() normals a joint instead of T and costs T grp_rank() multiply-adds instead of
+// T (T + 1) / 2. This changes the random stream (and the sampled plans and their goldens) from
+// the full factor's; PlanRequest::full_grp_factor (and every_inducing) draws through L as before.
 #pragma once
 
 #include <cmath>
@@ -82,6 +127,11 @@ struct PlanRequest {
                                        ///< <= 0 means 1, above kMaxPlanRounds (8) kInvalidArgument
   bool every_inducing = false;         ///< evaluate every inducing point (the exact reward, no skipping of
                                        ///< negligible ones): the worst case of the cost, and the reference
+  bool full_grp_factor = false;        ///< draw the samples through the full Cholesky factor of the GRP
+                                       ///< covariance (T normals a joint; also with every_inducing), not the
+                                       ///< low-rank factor (file comment "Low-rank sampling")
+  T reward_tolerance = T(1e-4);        ///< eps of the reward's skipping bound (file comment "Skipped reward
+                                       ///< terms"): in [0, 0.1], else kInvalidArgument; 0 = every_inducing
 };
 
 /// The most sampling rounds a request may ask for (PlanRequest::max_rounds): the cost of a plan
@@ -145,6 +195,9 @@ struct Plan {
   int chosen_sample = -1;  ///< >= 0: the weighted plan touched an obstacle, so the plan is this
                            ///< sample of the last round (the best-scoring one that clears them all)
   int rounds = 0;          ///< sampling rounds used
+  T reward_skip = T(0);    ///< w_R D / tau of the last round (D: the skipped reward's bound, file comment);
+                           ///< at most the request's reward_tolerance, 0 when nothing was skipped
+  int reward_fallbacks = 0;  ///< rounds re-scored exactly because the bound did not hold for their tau
 };
 
 template <class Cfg>
@@ -168,8 +221,18 @@ class Planner {
     const Status s = chain_.bind(m);
     if (s != Status::kOk) return s;
     m_ = &m;
+    low_rank_factor();
     return Status::kOk;
   }
+  /// Columns of the low-rank GRP factor (file comment "Low-rank sampling"); NT with none.
+  int grp_rank() const noexcept { return rank_; }
+  /// Largest unexplained variance of the low-rank factor over the steps, relative to the
+  /// covariance's largest variance (at most kGrpRankTolerance).
+  T grp_rank_residual() const noexcept { return rank_residual_; }
+  static constexpr T kGrpRankTolerance = T(1e-5);
+  /// The low-rank factor F (NT rows; columns 0 .. grp_rank() - 1 used): F F^T is the GRP
+  /// covariance to within kGrpRankTolerance of its largest variance.
+  const T (*grp_factor() const noexcept)[NT] { return factor_; }
   const ChainT& chain() const noexcept { return chain_; }
 
   /// Plans; always writes a safe *out (see file comment). Returns out->status.
@@ -177,7 +240,8 @@ class Planner {
     if (out == nullptr) return Status::kInvalidArgument;
     Plan<Cfg>& P = *out;
     P.best_sample = P.chosen_sample = -1;
-    P.rounds = 0;
+    P.rounds = P.reward_fallbacks = 0;
+    P.reward_skip = T(0);
     P.entropy = P.ess = P.tau = P.reward = P.ik_error = T(0);
     if (m_ == nullptr) {
       P.status = Status::kNotReady;
@@ -210,7 +274,8 @@ class Planner {
       if (!all_finite(rq.obstacles[o].center, 3) || !std::isfinite(rq.obstacles[o].radius) || rq.obstacles[o].radius < T(0))
         return finish(P, Status::kNonFiniteInput);
     if ((rq.temperature == Temperature::kFixed && !(rq.tau > T(0) && std::isfinite(rq.tau))) ||
-        !std::isfinite(rq.reward_weight) || rq.reward_weight > T(1))
+        !std::isfinite(rq.reward_weight) || rq.reward_weight > T(1) ||
+        !(rq.reward_tolerance >= T(0) && rq.reward_tolerance <= T(0.1)))
       return finish(P, Status::kInvalidArgument);
     reward_weight_ = rq.reward_weight >= T(0) ? rq.reward_weight : m.reward_weight;
     // 1. Final pose and heading (normalised-time velocity): the predicted path's end, or the
@@ -286,28 +351,13 @@ class Planner {
     }
     for (int t = 0; t < NT; ++t) {
       chain_.clamp_to_limits(mean_[t]);
-      chain_.forward(mean_[t], frames_);
-      for (int c = 0; c < 3; ++c) P.prior_ee[t][c] = frames_[hand].p[c];
+      T pts[4][3];
+      chain_.points(mean_[t].data(), pts);  // as evaluate() computes a plan's paths (same bits)
+      for (int c = 0; c < 3; ++c) P.prior_ee[t][c] = pts[0][c];
     }
 
     // Reward: the descriptor part of the product kernel is constant during a plan.
-    const int nk = m.num_clusters;
-    const int nu = m.num_inducing;
-    T p_scaled[F];
-    for (int k = 0; k < K; ++k) p_scaled[k] = k < nk ? scale_feature(rq.descriptor[k], k) : T(0);
-    T coef_sum = T(0);
-    for (int u = 0; u < nu; ++u) {
-      const T* xu = m.reward_u + u * F;
-      T d2 = T(0);
-      for (int k = 0; k < K; ++k) d2 += sqr(p_scaled[k] - xu[k]);
-      coef_[u] = m.reward_alpha[u] * portable_exp(-d2 * m.reward_inv2l2_phi);
-      coef_sum += std::fabs(coef_[u]);
-    }
-    // Inducing points whose descriptor factor is negligible (other intentions) are skipped:
-    // the reward changes by at most 1e-12 of its scale; the worst case still visits all of them.
-    num_active_ = 0;
-    for (int u = 0; u < nu; ++u)
-      if (rq.every_inducing || std::fabs(coef_[u]) > T(1e-12) * coef_sum) active_[num_active_++] = u;
+    prepare_reward(rq);
 
     // Without a reward to weigh, the plan is the prior mean itself unless it touches an
     // obstacle (then the sampling rounds below, scored by the barrier, find a clearing plan).
@@ -327,7 +377,17 @@ class Planner {
     T gain_scale = T(1);
     const int rounds = rq.num_obstacles > 0 ? (rq.max_rounds > 0 ? rq.max_rounds : 1) : 1;
     for (int round = 0; round < rounds; ++round) {
+      const Rng rng_at_round = rng;
       sample_round(rq, rng, gain_scale, P);
+      if (skip_bound_ > T(0) && !(reward_weight_ * skip_bound_ <= rq.reward_tolerance * P.tau)) {
+        // The skipped reward could move a score by more than eps tau: this round (the same
+        // samples: the generator restarts where it was) and the later ones with every term.
+        exact_reward();
+        rng = rng_at_round;
+        sample_round(rq, rng, gain_scale, P);
+        ++P.reward_fallbacks;
+      }
+      P.reward_skip = reward_weight_ * skip_bound_ / P.tau;
       P.rounds = round + 1;
       if (rq.num_obstacles == 0 || P.min_clearance > T(0)) break;
       if (round + 1 == rounds) break;  // the last round's samples stay for the fallback below
@@ -400,6 +460,7 @@ class Planner {
     const Model<Cfg>& m = *m_;
     const int nj = chain_.joints();
     const T* Lc = m.grp_cov_l;
+    const bool full = rq.full_grp_factor || rq.every_inducing || rank_ >= NT;
     int feasible_count = 0;
     for (int s = 0; s < S; ++s) {
       for (int j = 0; j < J; ++j) {
@@ -407,13 +468,23 @@ class Planner {
           for (int t = 0; t < NT; ++t) samples_[s][t][j] = T(0);
           continue;
         }
-        for (int t = 0; t < NT; ++t) z_[t] = static_cast<T>(rng.normal());
         const T g = gain_scale * chain_.gain(j);
-        for (int t = 0; t < NT; ++t) {
-          const T* row = Lc + packed_index(t, 0);
-          T lz = T(0);
-          for (int k = 0; k <= t; ++k) lz += row[k] * z_[k];
-          samples_[s][t][j] = clamp(mean_[t][j] + g * lz, chain_.lower(j), chain_.upper(j));
+        if (full) {
+          for (int t = 0; t < NT; ++t) z_[t] = static_cast<T>(rng.normal());
+          for (int t = 0; t < NT; ++t) {
+            const T* row = Lc + packed_index(t, 0);
+            T lz = T(0);
+            for (int k = 0; k <= t; ++k) lz += row[k] * z_[k];
+            samples_[s][t][j] = clamp(mean_[t][j] + g * lz, chain_.lower(j), chain_.upper(j));
+          }
+        } else {
+          for (int k = 0; k < rank_; ++k) z_[k] = static_cast<T>(rng.normal());
+          for (int t = 0; t < NT; ++t) {
+            const T* row = factor_[t];
+            T lz = T(0);
+            for (int k = 0; k < rank_; ++k) lz += row[k] * z_[k];
+            samples_[s][t][j] = clamp(mean_[t][j] + g * lz, chain_.lower(j), chain_.upper(j));
+          }
         }
       }
       T reward = T(0), dmin = T(0);
@@ -474,12 +545,13 @@ class Planner {
   }
 
   void hold(const JointVec& q, Plan<Cfg>& P) noexcept {
-    chain_.forward(q, frames_);
+    T pts[4][3];
+    chain_.points(q.data(), pts);
     for (int t = 0; t < NT; ++t) {
       for (int j = 0; j < J; ++j) P.q[t][j] = q[j];
-      for (int c = 0; c < 3; ++c) P.ee[t][c] = P.prior_ee[t][c] = frames_[chain_.hand_frame()].p[c];
+      for (int c = 0; c < 3; ++c) P.ee[t][c] = P.prior_ee[t][c] = pts[0][c];
       for (int a = 0; a < 4; ++a)
-        for (int c = 0; c < 3; ++c) P.points[a][t][c] = frames_[chain_.point_frame(a)].p[c];
+        for (int c = 0; c < 3; ++c) P.points[a][t][c] = pts[a][c];
     }
     for (int j = 0; j < J; ++j) P.q_target[j] = q[j];
   }
@@ -489,30 +561,273 @@ class Planner {
     return s;
   }
 
+  /// The low-rank factor (bind time, file comment "Low-rank sampling"): Sigma = L L^T from the
+  /// packed factor, its eigenvectors by cyclic Jacobi rotations (IEEE +, -, *, /, sqrt only, a
+  /// fixed sweep order: the same bits on every target), worked in the samples' storage (free
+  /// at bind time); the fewest leading eigenpairs whose residual variance is at most
+  /// kGrpRankTolerance of the largest variance at every step, as factor_[t][k] = v_k[t]
+  /// sqrt(lambda_k). O(NT^3) a sweep, at most 40 sweeps.
+  void low_rank_factor() noexcept {
+    static_assert(S * NT * J >= 2 * NT * NT, "the samples' storage holds the Jacobi work matrices");
+    T* A = &samples_[0][0][0];  // NT x NT, row-major
+    T* V = A + NT * NT;
+    const T* L = m_->grp_cov_l;
+    T maxvar = T(0);
+    for (int i = 0; i < NT; ++i)
+      for (int j = 0; j < NT; ++j) {
+        T v = T(0);
+        const int n = i < j ? i : j;
+        for (int k = 0; k <= n; ++k) v += L[packed_index(i, k)] * L[packed_index(j, k)];
+        A[i * NT + j] = v;
+        V[i * NT + j] = i == j ? T(1) : T(0);
+        if (i == j && v > maxvar) maxvar = v;
+      }
+    for (int sweep = 0; sweep < 40; ++sweep) {
+      T off = T(0), diag = T(0);
+      for (int i = 0; i < NT; ++i) {
+        diag += A[i * NT + i] * A[i * NT + i];
+        for (int j = i + 1; j < NT; ++j) off += A[i * NT + j] * A[i * NT + j];
+      }
+      if (!(off > T(1e-30) * diag)) break;
+      for (int p = 0; p < NT - 1; ++p)
+        for (int q = p + 1; q < NT; ++q) {
+          const T apq = A[p * NT + q];
+          if (apq == T(0)) continue;
+          const T theta = (A[q * NT + q] - A[p * NT + p]) / (T(2) * apq);
+          const T t = (theta >= T(0) ? T(1) : T(-1)) / (std::fabs(theta) + std::sqrt(theta * theta + T(1)));
+          const T c = T(1) / std::sqrt(t * t + T(1)), sn = t * c;
+          for (int k = 0; k < NT; ++k) {  // columns p, q
+            const T akp = A[k * NT + p], akq = A[k * NT + q];
+            A[k * NT + p] = c * akp - sn * akq;
+            A[k * NT + q] = sn * akp + c * akq;
+          }
+          for (int k = 0; k < NT; ++k) {  // rows p, q
+            const T apk = A[p * NT + k], aqk = A[q * NT + k];
+            A[p * NT + k] = c * apk - sn * aqk;
+            A[q * NT + k] = sn * apk + c * aqk;
+          }
+          for (int k = 0; k < NT; ++k) {
+            const T vkp = V[k * NT + p], vkq = V[k * NT + q];
+            V[k * NT + p] = c * vkp - sn * vkq;
+            V[k * NT + q] = sn * vkp + c * vkq;
+          }
+        }
+    }
+    // Eigenpairs by decreasing eigenvalue (selection; ties by index), then the rank.
+    int order[NT];
+    bool used[NT] = {};
+    for (int k = 0; k < NT; ++k) {
+      int best = -1;
+      for (int i = 0; i < NT; ++i)
+        if (!used[i] && (best < 0 || A[i * NT + i] > A[best * NT + best])) best = i;
+      used[best] = true;
+      order[k] = best;
+    }
+    rank_ = NT;
+    rank_residual_ = T(0);
+    for (int r = 1; r < NT; ++r) {
+      T worst = T(0);
+      for (int t = 0; t < NT; ++t) {
+        T res = T(0);
+        for (int k = r; k < NT; ++k) {
+          const T lam = A[order[k] * NT + order[k]];
+          res += (lam > T(0) ? lam : T(0)) * sqr(V[t * NT + order[k]]);
+        }
+        worst = res > worst ? res : worst;
+      }
+      if (worst <= kGrpRankTolerance * maxvar) {
+        rank_ = r;
+        rank_residual_ = maxvar > T(0) ? worst / maxvar : T(0);
+        break;
+      }
+    }
+    for (int t = 0; t < NT; ++t)
+      for (int k = 0; k < NT; ++k) {
+        const T lam = k < rank_ ? A[order[k] * NT + order[k]] : T(0);
+        factor_[t][k] = k < rank_ && lam > T(0) ? V[t * NT + order[k]] * std::sqrt(lam) : T(0);
+      }
+    for (int i = 0; i < 2 * NT * NT; ++i) A[i] = T(0);
+  }
+
+  /// The reward's per-plan part (file comment "Skipped reward terms"): descriptor factor x
+  /// coefficient of every inducing point, the points kept (those above a threshold below which
+  /// the |c_u| sum to at most half the budget) gathered into the structure of arrays ux_, uy_, uz_, uc_
+  /// (positions times sqrt(gamma_x), padded with zeros to a multiple of kLanes), the distance
+  /// cutoff and the bound D. every_inducing or eps = 0: every point, no cutoff, D = 0.
+  void prepare_reward(const PlanRequest<Cfg>& rq) noexcept {
+    const Model<Cfg>& m = *m_;
+    const int nk = m.num_clusters;
+    const int nu = m.num_inducing;
+    T p_scaled[F];
+    for (int k = 0; k < K; ++k) p_scaled[k] = k < nk ? scale_feature(rq.descriptor[k], k) : T(0);
+    coef_sum_ = T(0);
+    for (int u = 0; u < nu; ++u) {
+      const T* xu = m.reward_u + u * F;
+      T d2 = T(0);
+      for (int k = 0; k < K; ++k) d2 += sqr(p_scaled[k] - xu[k]);
+      coef_[u] = m.reward_alpha[u] * portable_exp(-d2 * m.reward_inv2l2_phi);
+      coef_sum_ += std::fabs(coef_[u]);
+    }
+    sqrt_gx_ = std::sqrt(m.reward_inv2l2_x);
+    if (rq.every_inducing || !(rq.reward_tolerance > T(0)) || !(coef_sum_ > T(0))) {
+      exact_reward();
+      return;
+    }
+    // Budget D_max = eps sum|c| / kTauRatio: half for the dropped points, half for the cutoff.
+    const T budget = rq.reward_tolerance * coef_sum_ / kTauRatio;
+    // Drop the points with |c_u| below a threshold h, the largest h (bisection, 60 steps on
+    // [0, max |c_u|]) whose dropped |c_u| sum to at most budget / 2.
+    T cmax = T(0);
+    for (int u = 0; u < nu; ++u) cmax = std::fabs(coef_[u]) > cmax ? std::fabs(coef_[u]) : cmax;
+    T h_lo = T(0), h_hi = cmax;
+    for (int it = 0; it < 60; ++it) {
+      const T mid = T(0.5) * (h_lo + h_hi);
+      T sum = T(0);
+      for (int u = 0; u < nu; ++u) sum += std::fabs(coef_[u]) < mid ? std::fabs(coef_[u]) : T(0);
+      if (sum <= T(0.5) * budget) {
+        h_lo = mid;
+      } else {
+        h_hi = mid;
+      }
+    }
+    T dropped = T(0);
+    for (int u = 0; u < nu; ++u) {
+      dropped_[u] = std::fabs(coef_[u]) < h_lo;
+      if (dropped_[u]) dropped += std::fabs(coef_[u]);
+    }
+    T kept_sum = T(0);
+    for (int u = 0; u < nu; ++u)
+      if (!dropped_[u]) kept_sum += std::fabs(coef_[u]);
+    skip_bound_ = dropped + (kept_sum > T(0) ? T(0.5) * budget : T(0));
+    gather_active(false);
+    // Cutoffs: block b (coefficients summing to C_b in absolute value) is skipped at a step when
+    // gamma_x d^2 > L_b = ln(2 n_b C_b / budget) for d its box's distance from the hand, so its
+    // terms sum to less than C_b e^-L_b = budget / (2 n_b) and a step's skipped blocks to less
+    // than budget / 2 (n_b blocks). A block of zero coefficients is always skipped (exactly 0).
+    cut_ = kept_sum > T(0);
+    const int nb = num_padded_ / kLanes;
+    for (int b = 0; b < nb; ++b) {
+      T cb = T(0);
+      for (int l = 0; l < kLanes; ++l) cb += std::fabs(uc_[b * kLanes + l]);
+      const T arg = T(2) * static_cast<T>(nb) * cb / budget;
+      block_cut_[b] = cb > T(0) ? (arg > T(1) ? portable_log(arg) : T(0)) : T(-1);
+    }
+  }
+
+  /// Every inducing point, no cutoff (the exact reward; also the fallback).
+  void exact_reward() noexcept {
+    for (int u = 0; u < m_->num_inducing; ++u) dropped_[u] = false;
+    cut_ = false;
+    skip_bound_ = T(0);
+    gather_active(true);
+  }
+
+  /// The active points in Morton (Z-curve) order of their position (10 bits an axis of the
+  /// [0, 1] features; insertion sort, ties by index: deterministic), so each block of kLanes
+  /// consecutive points is spatially compact; each block's bounding box (scaled) for the cutoff.
+  /// Padding: coefficient 0 at the last point's position (the box stays the same).
+  void gather_active(bool all) noexcept {
+    const Model<Cfg>& m = *m_;
+    num_active_ = 0;
+    for (int u = 0; u < m.num_inducing; ++u) {
+      if (!all && dropped_[u]) continue;
+      const T* xu = m.reward_u + u * F + K;
+      std::uint32_t key = 0;
+      for (int c = 0; c < 3; ++c) {
+        const T v = xu[c] < T(0) ? T(0) : (xu[c] > T(1) ? T(1) : xu[c]);
+        const auto qv = static_cast<std::uint32_t>(v * T(1023));  // v in [0, 1] (NaN: 0)
+        for (int bit = 0; bit < 10; ++bit) key |= ((qv >> bit) & 1u) << (3 * bit + c);
+      }
+      // Insertion by key (stable: after equal keys).
+      int a = num_active_;
+      while (a > 0 && morton_[a - 1] > key) {
+        morton_[a] = morton_[a - 1];
+        order_[a] = order_[a - 1];
+        --a;
+      }
+      morton_[a] = key;
+      order_[a] = u;
+      ++num_active_;
+    }
+    for (int a = 0; a < num_active_; ++a) {
+      const T* xu = m.reward_u + order_[a] * F + K;
+      ux_[a] = xu[0] * sqrt_gx_;
+      uy_[a] = xu[1] * sqrt_gx_;
+      uz_[a] = xu[2] * sqrt_gx_;
+      uc_[a] = coef_[order_[a]];
+    }
+    num_padded_ = (num_active_ + kLanes - 1) / kLanes * kLanes;
+    for (int a = num_active_; a < num_padded_; ++a) {
+      ux_[a] = ux_[num_active_ - 1];
+      uy_[a] = uy_[num_active_ - 1];
+      uz_[a] = uz_[num_active_ - 1];
+      uc_[a] = T(0);
+    }
+    for (int b = 0; b < num_padded_ / kLanes; ++b) {
+      const T* cs[3] = {ux_ + b * kLanes, uy_ + b * kLanes, uz_ + b * kLanes};
+      for (int c = 0; c < 3; ++c) {
+        T lo = cs[c][0], hi = cs[c][0];
+        for (int l = 1; l < kLanes; ++l) {
+          lo = cs[c][l] < lo ? cs[c][l] : lo;
+          hi = cs[c][l] > hi ? cs[c][l] : hi;
+        }
+        box_lo_[b][c] = lo;
+        box_hi_[b][c] = hi;
+      }
+    }
+  }
+
+  /// sum_a c_a e^(-|x - u_a|^2) over the active points (x, u scaled by sqrt(gamma_x)), with
+  /// cut_ the blocks of kLanes points whose bounding box is farther than sqrt(block_cut_[b])
+  /// from x skipped (prepare_reward: together below budget / 2). kLanes accumulators, lane l
+  /// taking the terms a = l mod kLanes of the evaluated blocks in order, summed pairwise at the
+  /// end: the same order (and bits) on every target, vectorised or not.
+  T reward_step(const T* x) noexcept {
+    const T x0 = x[0], x1 = x[1], x2 = x[2];
+    const int nb = num_padded_ / kLanes;
+    const bool cut = cut_;
+    // The evaluated blocks' arguments and coefficients, contiguous (so the loop below is one
+    // the vectoriser takes: kLanes independent accumulators over a flat array).
+    int n = 0;
+    for (int b = 0; b < nb; ++b) {
+      if (cut) {
+        T d2 = T(0);
+        for (int c = 0; c < 3; ++c) {
+          const T lo = box_lo_[b][c] - x[c], hi = x[c] - box_hi_[b][c];
+          const T e = lo > T(0) ? lo : (hi > T(0) ? hi : T(0));
+          d2 += e * e;
+        }
+        if (d2 > block_cut_[b]) continue;
+      }
+      const int a0 = b * kLanes;
+      for (int l = 0; l < kLanes; ++l) {
+        const T dx = x0 - ux_[a0 + l], dy = x1 - uy_[a0 + l], dz = x2 - uz_[a0 + l];
+        karg_[n + l] = -(dx * dx + dy * dy + dz * dz);
+        kcoef_[n + l] = uc_[a0 + l];
+      }
+      n += kLanes;
+    }
+    T acc[kLanes] = {};
+    for (int a = 0; a < n; a += kLanes)
+      for (int l = 0; l < kLanes; ++l) acc[l] += kcoef_[a + l] * portable_exp_kernel(karg_[a + l]);
+    return (acc[0] + acc[1]) + (acc[2] + acc[3]);
+  }
+
   // Reward (mean over steps) and min clearance over the four arm points of a joint path;
   // optionally writes the paths into P.
   void evaluate(const T (*path)[J], const PlanRequest<Cfg>& rq, T* reward, T* dmin, Plan<Cfg>* P) noexcept {
-    const Model<Cfg>& m = *m_;
     T rsum = T(0);
     T best = T(0);
     bool first = true;
     for (int t = 0; t < NT; ++t) {
-      JointVec q;
-      for (int j = 0; j < J; ++j) q[j] = path[t][j];
-      chain_.forward(q, frames_);
-      const auto& pe = frames_[chain_.hand_frame()].p;
+      T pts[4][3];
+      chain_.points(path[t], pts);  // the folded chain: hand, wrist, elbow, shoulder only
+      const T* pe = pts[0];
       T xs[3];
-      for (int c = 0; c < 3; ++c) xs[c] = scale_feature(pe[c], K + c);
-      T r = T(0);
-      for (int a = 0; a < num_active_; ++a) {
-        const int u = active_[a];
-        const T* xu = m.reward_u + u * F + K;
-        const T d2 = sqr(xs[0] - xu[0]) + sqr(xs[1] - xu[1]) + sqr(xs[2] - xu[2]);
-        r += coef_[u] * portable_exp(-d2 * m.reward_inv2l2_x);
-      }
-      rsum += r;
+      for (int c = 0; c < 3; ++c) xs[c] = scale_feature(pe[c], K + c) * sqrt_gx_;
+      rsum += reward_step(xs);
       for (int a = 0; a < 4; ++a) {
-        const auto& p = frames_[chain_.point_frame(a)].p;
+        const T* p = pts[a];
         if (P)
           for (int c = 0; c < 3; ++c) P->points[a][t][c] = p[c];
         for (int o = 0; o < rq.num_obstacles; ++o) {
@@ -578,9 +893,34 @@ class Planner {
   T logit_[S] = {};
   T w_[S] = {};
   T z_[NT] = {};
+  // Reward, per plan: descriptor factor x coefficient of each inducing point, which are dropped;
+  // the active ones as a structure of arrays in Morton order (padded to kLanes), the blocks'
+  // bounding boxes.
+  static constexpr int kLanes = 4;
+  static constexpr int NUP = (NU + kLanes - 1) / kLanes * kLanes;
+  static constexpr T kTauRatio = T(1000);  // the budget assumes tau >= sum|c| / kTauRatio; else a fallback
+  T factor_[NT][NT] = {};  // the low-rank GRP factor, rank_ columns used
+  int rank_ = NT;
+  T rank_residual_ = T(0);
   T coef_[NU] = {};
-  int active_[NU] = {};
+  bool dropped_[NU] = {};
+  alignas(32) T ux_[NUP] = {};
+  alignas(32) T uy_[NUP] = {};
+  alignas(32) T uz_[NUP] = {};
+  alignas(32) T uc_[NUP] = {};
+  alignas(32) T karg_[NUP] = {};
+  alignas(32) T kcoef_[NUP] = {};
+  T box_lo_[NUP / kLanes][3] = {};
+  T box_hi_[NUP / kLanes][3] = {};
+  std::uint32_t morton_[NU] = {};
+  int order_[NU] = {};
+  T coef_sum_ = T(0);
+  T sqrt_gx_ = T(1);
+  bool cut_ = false;     // skip blocks past their cutoff (false: the exact reward)
+  T block_cut_[NUP / kLanes] = {};
+  T skip_bound_ = T(0);  // D: the bound on how far the skipped terms move a score's reward
   int num_active_ = 0;
+  int num_padded_ = 0;
   T reward_weight_ = T(1);
 };
 
