@@ -146,7 +146,8 @@ TEMPLATE_TEST_CASE("GP block: layout round trip, padding checked, the variance o
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (int n : {1, 2, 7, 8, 9, 13, 16, 17}) {
     for (int cap : {n, n + 5}) {
-      CAPTURE(n, cap);
+      CAPTURE(n);
+      CAPTURE(cap);
       MatrixXd X(n, 3), A(n, 3);
       for (int i = 0; i < n; ++i)
         for (int c = 0; c < 3; ++c) {
