@@ -211,6 +211,7 @@ int bound(const std::string& model_path, const mf::apps::DemoSet& demos, int pus
   // w_R = 1), c (every point, w_R = 0, no obstacle: the prior's evaluation only), d (every
   // point, w_R = 0, enclosing obstacles, 1 round: prior + S + 1 + fallback evaluations).
   auto rq = request(static_cast<std::size_t>(k_min));
+  rq.full_grp_factor = true;  // the worst case's sampling cost in every calibration call
   rq.reward_weight = T(1);
   const double ca = count_plan(rq);
   rq.every_inducing = true;

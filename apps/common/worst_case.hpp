@@ -19,13 +19,14 @@ namespace mf::apps {
 /// Radius (m) of the enclosing spheres: far beyond any arm's reach.
 constexpr double kEnclosingRadius = 100.0;
 
-/// Turns rq into the worst case of cost: every inducing point, a zero reward weight, every
+/// Turns rq into the worst case of cost: every inducing point, the full GRP factor, a zero reward weight, every
 /// obstacle slot filled with an enclosing sphere (so every round is taken: rq.max_rounds of them,
 /// 1 if it is <= 0).
 template <class Cfg>
 void make_worst_case(PlanRequest<Cfg>& rq) noexcept {
   using T = typename Cfg::Scalar;
   rq.every_inducing = true;
+  rq.full_grp_factor = true;  // T normals and T (T + 1) / 2 multiply-adds a sample path and joint
   rq.reward_weight = T(0);
   rq.num_obstacles = Cfg::kObstacles;
   for (int o = 0; o < Cfg::kObstacles; ++o) {

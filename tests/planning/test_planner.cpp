@@ -482,7 +482,7 @@ TEST_CASE("skipped reward terms: plans within the stated bound of every_inducing
       auto rq = fx.observe(i, 0.6);
       rq.reward_weight = 1;  // the paper's: sampled plans scored by the reward
       rq.seed = 11 + i;
-      rq.full_grp_factor = true;  // the samples every_inducing draws (the comparison is of the reward only)
+      rq.full_grp_factor = true;  // the same samples for both (the comparison is of the reward only)
       for (int obstacle = 0; obstacle < 2; ++obstacle) {
         if (obstacle) mf::apps::obstacle_on_path(*plan, rq, T(0.05));
         auto ex = rq;

@@ -78,7 +78,9 @@
 // largest): grp_rank() columns (11 of 50 on the bundled models). A sample then draws
 // grp_rank() normals a joint instead of T and costs T grp_rank() multiply-adds instead of
 // T (T + 1) / 2. This changes the random stream (and the sampled plans and their goldens) from
-// the full factor's; PlanRequest::full_grp_factor (and every_inducing) draws through L as before.
+// the full factor's; PlanRequest::full_grp_factor draws through L as before (the worst case of
+// cost, apps/common/worst_case.hpp, sets it). every_inducing changes only the reward: the same
+// samples, so a plan beside its exact reference differs by the reward bound alone.
 #pragma once
 
 #include <cmath>
@@ -128,7 +130,7 @@ struct PlanRequest {
   bool every_inducing = false;         ///< evaluate every inducing point (the exact reward, no skipping of
                                        ///< negligible ones): the worst case of the cost, and the reference
   bool full_grp_factor = false;        ///< draw the samples through the full Cholesky factor of the GRP
-                                       ///< covariance (T normals a joint; also with every_inducing), not the
+                                       ///< covariance (T normals a joint), not the
                                        ///< low-rank factor (file comment "Low-rank sampling")
   T reward_tolerance = T(1e-4);        ///< eps of the reward's skipping bound (file comment "Skipped reward
                                        ///< terms"): in [0, 0.1], else kInvalidArgument; 0 = every_inducing
@@ -460,7 +462,7 @@ class Planner {
     const Model<Cfg>& m = *m_;
     const int nj = chain_.joints();
     const T* Lc = m.grp_cov_l;
-    const bool full = rq.full_grp_factor || rq.every_inducing || rank_ >= NT;
+    const bool full = rq.full_grp_factor || rank_ >= NT;
     int feasible_count = 0;
     for (int s = 0; s < S; ++s) {
       for (int j = 0; j < J; ++j) {
