@@ -20,7 +20,7 @@
 # w_R = 1 takes about a minute). Needs qemu-aarch64, aarch64-linux-gnu-nm, awk; with a host cc,
 # no_fflush.c is preloaded into QEMU (5x faster: QEMU otherwise writes its log line by line).
 set -eu
-[ $# -ge 2 ] || { sed -n '12,14p' "$0" | sed 's/^# //' >&2; exit 2; }
+[ $# -ge 2 ] || { sed -n '11,14p' "$0" | sed 's/^#   //' >&2; exit 2; }
 bin=$1; shift
 what=$1
 here=$(cd "$(dirname "$0")" && pwd)
