@@ -53,6 +53,22 @@ inline double median_of(std::vector<double> v) {
 }
 inline double max_of(const std::vector<double>& v) { return v.empty() ? 0.0 : *std::max_element(v.begin(), v.end()); }
 
+/// A long stream at the model rate: the demos one after another, time continuing, `pushes`
+/// samples (times ts, hand positions ps).
+inline void model_rate_stream(const apps::DemoSet& demos, double rate, int pushes, std::vector<double>* ts,
+                              std::vector<Eigen::Vector3d>* ps) {
+  ts->clear();
+  ps->clear();
+  double t = 0;
+  while (static_cast<int>(ts->size()) < pushes)
+    for (const auto& d : demos.demos)
+      for (std::size_t i = 0; i < d.t.size() && static_cast<int>(ts->size()) < pushes; ++i) {
+        ts->push_back(t);
+        ps->push_back(d.h[i]);
+        t += 1.0 / rate;
+      }
+}
+
 // The run-time objects over one model file (large: on the heap).
 template <class Cfg>
 struct Runtime {

@@ -95,14 +95,7 @@ int run(const std::string& what, const std::string& model_path, const mf::apps::
     // The stream of motionflow-bench: the test demos one after another at the model rate.
     std::vector<double> ts;
     std::vector<Eigen::Vector3d> ps;
-    double t = 0;
-    while (static_cast<int>(ts.size()) < pushes)
-      for (const auto& d : demos.demos)
-        for (std::size_t i = 0; i < d.t.size() && static_cast<int>(ts.size()) < pushes; ++i) {
-          ts.push_back(t);
-          ps.push_back(d.h[i]);
-          t += 1.0 / model->rate;
-        }
+    mf::bench::model_rate_stream(demos, model->rate, pushes, &ts, &ps);
     mf::RecognizerOptions worst;
     worst.rest_gate = mf::RestGate::kOff;
     rec->bind(*model, worst);

@@ -76,6 +76,12 @@ class Chain {
   /// Frame index of arm point a: 0 hand, 1 wrist, 2 elbow, 3 shoulder.
   int point_frame(int a) const noexcept { return points_[a]; }
   int hand_frame() const noexcept { return points_[0]; }
+  // The origin rotation and translation of a frame's chain data (kChainR row-major, kChainP).
+  static void frame_origin(const T* c, Mat3* R, Vec3* p) noexcept {
+    for (int r = 0; r < 3; ++r)
+      for (int k = 0; k < 3; ++k) (*R)(r, k) = c[format::kChainR + r * 3 + k];
+    *p = Vec3(c[format::kChainP], c[format::kChainP + 1], c[format::kChainP + 2]);
+  }
   const T* frame_data(int f) const noexcept { return data_ + f * format::kChainStride; }
   T lower(int j) const noexcept { return frame_data(frame_of_joint_[j])[format::kChainLower]; }
   T upper(int j) const noexcept { return frame_data(frame_of_joint_[j])[format::kChainUpper]; }
@@ -99,9 +105,8 @@ class Chain {
     for (int f = 0; f < nf_; ++f) {
       const T* c = frame_data(f);
       Mat3 Ro;
-      for (int r = 0; r < 3; ++r)
-        for (int k = 0; k < 3; ++k) Ro(r, k) = c[format::kChainR + r * 3 + k];
-      const Vec3 po(c[format::kChainP], c[format::kChainP + 1], c[format::kChainP + 2]);
+      Vec3 po;
+      frame_origin(c, &Ro, &po);
       p = p + R * po;
       R = R * Ro;
       const int j = joint_of_frame_[f];
@@ -280,9 +285,8 @@ class Chain {
     for (int f = 0; f < nf_; ++f) {
       const T* c = frame_data(f);
       Mat3 Ro;
-      for (int r = 0; r < 3; ++r)
-        for (int k = 0; k < 3; ++k) Ro(r, k) = c[format::kChainR + r * 3 + k];
-      const Vec3 po(c[format::kChainP], c[format::kChainP + 1], c[format::kChainP + 2]);
+      Vec3 po;
+      frame_origin(c, &Ro, &po);
       pf = pf + Rf * po;
       Rf = Rf * Ro;
       const int j = joint_of_frame_[f];
