@@ -1,4 +1,4 @@
-# motionflow-count: regions between marker calls whose instructions toolchains/count-aarch64.sh
+# motionflow-count: regions between marker calls whose instructions toolchains/count/count-aarch64.sh
 # counts under qemu-user (count_main.cpp). Built wherever the apps' libraries are (also the cross
 # presets, which build no other tool); linked statically when cross-compiling, so libm and libc
 # run at fixed addresses inside the one image.
