@@ -62,7 +62,7 @@ int exercise(const unsigned char* bytes, std::size_t size, const char* name) {
   // Recognition: a short straight motion through the first training point of cluster 0, at the
   // model's rate (clamped to sane times; the recognizer handles any grid step).
   if (s.rec.bind(m) != mf::Status::kOk) finding(name, "Recognizer::bind failed", -1);
-  const T* x0 = m.cluster[0].X;
+  const T x0[3] = {mf::gp_point(m.cluster[0], 0, 0), mf::gp_point(m.cluster[0], 0, 1), mf::gp_point(m.cluster[0], 0, 2)};
   double dt = m.dt;
   if (!(dt > 1e-6 && dt < 1e3)) dt = 0.1;
   for (int i = 0; i < 12; ++i) {

@@ -75,7 +75,7 @@ void Node<Cfg>::set_workspace(const Model<Cfg>& model) noexcept {
     const auto& g = model.demo[i];
     for (int n = 0; n < g.n; ++n)
       for (int c = 0; c < 3; ++c) {
-        const double v = static_cast<double>(g.X[n * Cfg::kDim + c]);
+        const double v = static_cast<double>(gp_point(g, n, c));
         lo[c] = any ? std::fmin(lo[c], v) : v;
         hi[c] = any ? std::fmax(hi[c], v) : v;
       }

@@ -77,6 +77,12 @@ struct GpView {
   const T* quads = nullptr;  ///< the quads' columns below them (file comment)
 };
 
+/// Coordinate c of training point i (i < n): X is stored as structure of arrays. O(1).
+template <typename T, int D>
+T gp_point(const GpView<T, D>& g, int i, int c) noexcept {
+  return g.X[c * g.ld + i];
+}
+
 /// The view of a GP block of capacity cap holding n points (n <= cap; no checks: the model
 /// loader validates the block first).
 template <typename T, int D>
