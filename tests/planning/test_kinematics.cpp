@@ -255,6 +255,9 @@ TEST_CASE("the trainer's arm-sized IK equals the core's IK at the arm's size and
     CHECK(moved >= 30);  // the IK did work: not a comparison of unchanged starts
     CHECK(worst_own <= 1e-9);
     CHECK(worst_32 <= 1e-9);
-    CHECK(worst_out <= 1e-3);
+    // Out of reach the distance has a flat minimum: IKs that differ in the last bit (Eigen's dynamic
+    // vs fixed-size solves, -O2 vs -O3) can stop at slightly different distances (0.23 % seen in the
+    // ASan build); 1 % still catches a trainer IK that does not minimise the same distance.
+    CHECK(worst_out <= 1e-2);
   }
 }
