@@ -198,10 +198,8 @@ TEST_CASE("portable math special values", "[portable_math]") {
 TEST_CASE("portable_exp_kernel gives portable_exp's bits on its range and 0 below", "[portable_math]") {
   mf::Rng rng(11);
   int differ = 0, differ_f = 0;
-  double x[256];
-  double y[256];
-  float xf[256];
-  float yf[256];
+  static double x[256], y[256];  // static: 6 KB off the Cortex-M7 test image's stack
+  static float xf[256], yf[256];
   for (int rep = 0; rep < 400; ++rep) {
     for (int i = 0; i < 256; ++i) {
       const double u = rng.uniform();

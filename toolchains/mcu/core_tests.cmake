@@ -70,7 +70,7 @@ if(MF_QEMU_SYSTEM_ARM)
   # The core tests in MF_MCU_TEST_SHARDS runs of the image (ctest -j runs them side by side);
   # shard i runs the test cases at positions i, i + N, ... (the runner's --shard-* arguments,
   # passed by semihosting). Every case runs in exactly one shard.
-  set(MF_MCU_TEST_SHARDS 3 CACHE STRING "Runs the Cortex-M7 core tests are split into")
+  set(MF_MCU_TEST_SHARDS 5 CACHE STRING "Runs the Cortex-M7 core tests are split into")
   math(EXPR _last "${MF_MCU_TEST_SHARDS} - 1")
   foreach(i RANGE ${_last})
     add_test(NAME mcu_core_tests_${i}
