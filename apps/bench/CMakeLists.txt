@@ -1,7 +1,8 @@
 # motionflow-count: regions between marker calls whose instructions toolchains/count/count-aarch64.sh
-# counts under qemu-user (count_main.cpp). Built wherever the apps' libraries are (also the cross
-# presets, which build no other tool); linked statically when cross-compiling, so libm and libc
-# run at fixed addresses inside the one image.
+# counts under qemu-user (count_main.cpp). Built natively (so the ci stage compiles it) and in the
+# aarch64 cross preset, which builds no other tool, linked statically there so libm and libc run
+# at fixed addresses inside the one image; not for armhf, where nothing counts it.
+if(NOT CMAKE_CROSSCOMPILING OR CMAKE_SYSTEM_PROCESSOR STREQUAL "aarch64")
 add_executable(motionflow-count count_main.cpp)
 target_link_libraries(motionflow-count PRIVATE motionflow_port motionflow_apps_common motionflow_build_options)
 target_compile_definitions(motionflow-count PRIVATE MF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -18,6 +19,7 @@ if(MF_BUILD_TESTS AND CMAKE_CROSSCOMPILING AND CMAKE_SYSTEM_PROCESSOR STREQUAL "
 set_tests_properties(count:aarch64-calibration PROPERTIES LABELS count SKIP_RETURN_CODE 77 TIMEOUT 60)
 ")
   set_property(DIRECTORY ${PROJECT_SOURCE_DIR} APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_BINARY_DIR}/count_tests.cmake)
+endif()
 endif()
 
 # motionflow-bench: figures for the run-time path (not a test).
