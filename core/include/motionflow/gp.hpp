@@ -157,7 +157,7 @@ bool gp_padding_ok(const GpView<T, D>& g) noexcept {
   return true;
 }
 
-/// Entry L(i, j) (j <= i < n) of a bound block's factor. O(j): for validation and tests, not
+/// Entry L(i, j) (j <= i < n) of a bound block's factor. O(j): for tests and tools, not
 /// for hot loops.
 template <typename T, int D>
 T gp_factor_entry(const GpView<T, D>& g, int i, int j) noexcept {
