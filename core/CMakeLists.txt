@@ -13,6 +13,10 @@ target_compile_definitions(motionflow_core PUBLIC EIGEN_MPL2_ONLY)
 # The core's own sources without exceptions and RTTI; its header templates are checked the same
 # way for every preset by header_check/ (a consumer may build with or without them).
 target_compile_options(motionflow_core PRIVATE -fno-exceptions -fno-rtti)
+# Lanes (lanes.hpp) of 4 doubles are 32-byte vectors. Every function on them is always inlined,
+# so no call passes one, and GCC's -Wpsabi note (such a call's convention differs without AVX)
+# does not apply: off for the core and its consumers.
+target_compile_options(motionflow_core PUBLIC $<$<CXX_COMPILER_ID:GNU>:-Wno-psabi>)
 # The deterministic configuration reaches a consumer compiling the core's headers too.
 if(MF_DETERMINISTIC)
   target_compile_options(motionflow_core PUBLIC -ffp-contract=off)

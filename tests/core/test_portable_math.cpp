@@ -235,6 +235,91 @@ TEST_CASE("portable_exp_kernel gives portable_exp's bits on its range and 0 belo
   CHECK(std::isnan(mf::portable_exp_kernel(std::numeric_limits<float>::quiet_NaN())));
 }
 
+// The kernels' lanes (lanes.hpp): each lane of portable_exp_lanes gives portable_exp_kernel's bits.
+TEST_CASE("portable_exp_lanes gives portable_exp_kernel's bits in every lane", "[portable_math][lanes]") {
+  mf::Rng rng(12);
+  int differ = 0, differ_f = 0;
+  for (int rep = 0; rep < 20000; ++rep) {
+    double x[4];
+    float xf[4];
+    for (int l = 0; l < 4; ++l) {
+      const double u = rng.uniform();
+      x[l] = rep % 3 == 0 ? -800.0 + 1509.0 * u : -40.0 * u;  // below -708 and above 0 included
+      xf[l] = static_cast<float>(rep % 3 == 0 ? -100.0 + 188.0 * u : -20.0 * u);
+    }
+    if (rep == 0) x[1] = std::numeric_limits<double>::quiet_NaN();
+    double y[4];
+    float yf[4];
+    mf::lanes_store(y, mf::portable_exp_lanes<double, 4>(mf::lanes_load<mf::Lanes<double, 4>>(x)));
+    mf::lanes_store(yf, mf::portable_exp_lanes<float, 4>(mf::lanes_load<mf::Lanes<float, 4>>(xf)));
+    for (int l = 0; l < 4; ++l) {
+      const double r = mf::portable_exp_kernel(x[l]);
+      const float rf = mf::portable_exp_kernel(xf[l]);
+      differ += std::memcmp(&r, &y[l], sizeof r) != 0;
+      differ_f += std::memcmp(&rf, &yf[l], sizeof rf) != 0;
+    }
+  }
+  CHECK(differ == 0);
+  CHECK(differ_f == 0);
+}
+
+// The branch-free sincos of the kernels: portable_sincos's bits where that takes one reduction
+// step, within 2.3e-16 next to multiples of pi/2, the same bits in lanes of 4, NaN for NaN and inf.
+TEST_CASE("portable_sincos_kernel gives portable_sincos's bits but next to multiples of pi/2", "[portable_math][lanes]") {
+  mf::Rng rng(13);
+  int differ = 0, lanes_differ = 0, near = 0;
+  double worst = 0;
+  const double half_pi = 1.57079632679489661923;
+  for (int rep = 0; rep < 25000; ++rep) {
+    double x[4];
+    for (int l = 0; l < 4; ++l) {
+      const double u = rng.uniform();
+      switch ((rep + l) % 4) {
+        case 0: x[l] = -7.0 + 14.0 * u; break;                                            // joint angles
+        case 1: x[l] = (u - 0.5) * 2.0 * 823549.0; break;                                 // the whole range
+        case 2: x[l] = std::floor((u - 0.5) * 2000.0) * half_pi + (rng.uniform() - 0.5) * 1e-6; break;  // next to n pi/2
+        default: x[l] = std::floor((u - 0.5) * 16.0) * half_pi; break;                     // at n pi/2 (rounded)
+      }
+    }
+    double s4[4], c4[4];
+    mf::Lanes<double, 4> sv, cv;
+    mf::portable_sincos_kernel(mf::lanes_load<mf::Lanes<double, 4>>(x), &sv, &cv);
+    mf::lanes_store(s4, sv);
+    mf::lanes_store(c4, cv);
+    for (int l = 0; l < 4; ++l) {
+      double s, c, ks, kc;
+      mf::portable_sincos(x[l], &s, &c);
+      mf::portable_sincos_kernel(x[l], &ks, &kc);
+      lanes_differ += std::memcmp(&ks, &s4[l], sizeof ks) != 0 || std::memcmp(&kc, &c4[l], sizeof kc) != 0;
+      const bool same = std::memcmp(&ks, &s, sizeof s) == 0 && std::memcmp(&kc, &c, sizeof c) == 0;
+      if (!same) {
+        // Only where portable_sincos takes a further reduction step: x within 2^-16 relative of n pi/2.
+        const double n = std::nearbyint(x[l] / half_pi);
+        const bool near_multiple = n != 0 && std::fabs(x[l] - n * half_pi) <= std::ldexp(std::fabs(x[l]), -15);
+        near += near_multiple;
+        differ += !near_multiple;
+        worst = std::max({worst, std::fabs(ks - s), std::fabs(kc - c)});
+      }
+    }
+  }
+  INFO("differing next to multiples of pi/2: " << near << ", worst |kernel - portable_sincos| " << worst);
+  CHECK(differ == 0);
+  CHECK(lanes_differ == 0);
+  CHECK(worst <= 2.3e-16);
+  CHECK(near > 0);  // the test reaches the case it bounds
+  for (double v : {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(),
+                   -std::numeric_limits<double>::infinity()}) {
+    double s, c;
+    mf::portable_sincos_kernel(v, &s, &c);
+    CHECK(std::isnan(s));
+    CHECK(std::isnan(c));
+  }
+  double s, c;
+  mf::portable_sincos_kernel(0.0, &s, &c);
+  CHECK(s == 0.0);
+  CHECK(c == 1.0);
+}
+
 // The same arguments give the same bits on every target: an FNV-1a hash of the results' bits over
 // fixed arguments, recorded on x86-64 (the cross stages and the Cortex-M7 runner check it).
 TEST_CASE("portable math gives the same bits on every target", "[portable_math]") {

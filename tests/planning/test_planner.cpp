@@ -580,13 +580,18 @@ TEST_CASE("skipped reward terms: where eps tau is below the bound the round is r
 
 namespace {
 // Largest |points(q) - forward(q)| over the four arm points and `n` random configurations
-// within the limits (uniform in each joint's range).
+// within the limits (uniform in each joint's range); also the largest |hand_jacobian -
+// position_jacobian of the hand| (the folded chain's Jacobian) and how many of points_lanes<4>'s
+// values differ in any bit from points() of the same configuration (the lanes' contract).
 template <class ChainT>
-double fold_error(const ChainT& ch, int n, unsigned seed) {
+double fold_error(const ChainT& ch, int n, unsigned seed, double* jacobian_error = nullptr, int* lanes_differ = nullptr) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(0, 1);
   mf::FramePose<T> fr[Cfg::kFrames];
-  double worst = 0;
+  double worst = 0, jworst = 0;
+  int differ = 0;
+  constexpr int J = Cfg::kJoints;
+  T qs[4][J] = {};
   for (int k = 0; k < n; ++k) {
     typename ChainT::JointVec q = ChainT::JointVec::Zero();
     for (int j = 0; j < ch.joints(); ++j) q[j] = ch.lower(j) + (ch.upper(j) - ch.lower(j)) * u(rng);
@@ -595,7 +600,26 @@ double fold_error(const ChainT& ch, int n, unsigned seed) {
     ch.points(q.data(), pts);
     for (int a = 0; a < 4; ++a)
       for (int c = 0; c < 3; ++c) worst = std::max(worst, std::fabs(pts[a][c] - fr[ch.point_frame(a)].p[c]));
+    typename ChainT::Jacobian Jf, Jh;
+    typename ChainT::Vec3 hand;
+    ch.position_jacobian(fr, ch.hand_frame(), Jf);
+    ch.hand_jacobian(q, hand, Jh);
+    jworst = std::max(jworst, (Jf - Jh).cwiseAbs().maxCoeff());
+    jworst = std::max(jworst, (hand - fr[ch.hand_frame()].p).cwiseAbs().maxCoeff());
+    for (int j = 0; j < J; ++j) qs[k % 4][j] = q[j];
+    if (k % 4 == 3) {
+      T lanes[4][3][4];
+      ch.template points_lanes<4>(qs, lanes);
+      for (int l = 0; l < 4; ++l) {
+        T one[4][3];
+        ch.points(qs[l], one);
+        for (int a = 0; a < 4; ++a)
+          for (int c = 0; c < 3; ++c) differ += std::memcmp(&one[a][c], &lanes[a][c][l], sizeof(T)) != 0;
+      }
+    }
   }
+  if (jacobian_error) *jacobian_error = jworst;
+  if (lanes_differ) *lanes_differ = differ;
   return worst;
 }
 }  // namespace
@@ -603,10 +627,15 @@ double fold_error(const ChainT& ch, int n, unsigned seed) {
 TEST_CASE("the folded chain's arm points equal the unfolded forward kinematics within 1e-12 m", "[kinematics][fold]") {
   for (const char* model : {"baxter-sbc-double.mfm", "manipulator-x-sbc-double.mfm"}) {
     mf::test::PlanningFixture<> fx(model);
-    const double err = fold_error(fx.planner->chain(), 2000, 5);
-    INFO(model << ": worst |points - forward| " << err << " m");
+    double jerr = -1;
+    int differ = -1;
+    const double err = fold_error(fx.planner->chain(), 2000, 5, &jerr, &differ);
+    INFO(model << ": worst |points - forward| " << err << " m, |hand_jacobian - position_jacobian| " << jerr);
     CHECK(err < 1e-12);
     CHECK(err >= 0);
+    CHECK(jerr < 1e-12);
+    CHECK(jerr >= 0);
+    CHECK(differ == 0);
   }
   // A chain with every case: fixed frames first and between joints (rotated), revolute joints
   // about z, -z and an oblique axis, a prismatic joint, points on the base, on a fixed frame and
@@ -635,9 +664,14 @@ TEST_CASE("the folded chain's arm points equal the unfolded forward kinematics w
   mf::Chain<T, Cfg::kJoints, Cfg::kFrames> ch;
   REQUIRE(ch.bind(types, data, nf, points) == mf::Status::kOk);
   REQUIRE(ch.joints() == 4);
-  const double err = fold_error(ch, 2000, 7);
-  INFO("synthetic chain: worst |points - forward| " << err << " m");
+  double jerr = -1;
+  int differ = -1;
+  const double err = fold_error(ch, 2000, 7, &jerr, &differ);
+  INFO("synthetic chain: worst |points - forward| " << err << " m, |hand_jacobian - position_jacobian| " << jerr);
   CHECK(err < 1e-12);
+  CHECK(jerr < 1e-12);
+  CHECK(jerr >= 0);
+  CHECK(differ == 0);
 }
 
 TEST_CASE("the low-rank GRP factor reproduces the covariance within its tolerance with the fewest columns",
@@ -657,7 +691,7 @@ TEST_CASE("the low-rank GRP factor reproduces the covariance within its toleranc
     CHECK(r < NT / 2);  // a real saving on the bundled models
     Eigen::MatrixXd F = Eigen::MatrixXd::Zero(NT, NT);
     for (int t = 0; t < NT; ++t)
-      for (int k = 0; k < NT; ++k) F(t, k) = pl.grp_factor()[t][k];
+      for (int k = 0; k < NT; ++k) F(t, k) = pl.grp_factor()[k][t];
     CHECK(F.rightCols(NT - r).cwiseAbs().maxCoeff() == 0);  // unused columns
     const double tol = mf::Planner<Cfg>::kGrpRankTolerance * maxvar;
     const Eigen::MatrixXd R = C - F * F.transpose();

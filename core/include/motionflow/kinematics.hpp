@@ -15,6 +15,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
+#include "motionflow/lanes.hpp"
 #include "motionflow/model.hpp"
 #include "motionflow/portable_math.hpp"
 #include "motionflow/status.hpp"
@@ -126,44 +127,97 @@ class Chain {
   /// The four arm points (0 hand, 1 wrist, 2 elbow, 3 shoulder; point_frame(a)'s origins) at q,
   /// in the robot base: what forward() gives for those frames, within rounding (about 1e-15 m
   /// for a 1 m arm), from the folded chain (see fold()): per joint one 3x3 times 3x3 product, a
-  /// translation and a rotation about z (one sincos), then one offset per point. About 1,100
-  /// instructions for 7 revolute joints against forward()'s 2,800 over 16 frames.
+  /// translation and a rotation about z (one portable_sincos_kernel), then one offset per point.
+  /// The same bits as lane 0 of points_lanes (one code path).
   void points(const T* q, T out[4][3]) const noexcept {
-    // R by columns, each padded to 4 rows (R[k][3] = 0), so every update is a 4-lane loop the
-    // vectoriser takes (SSE2: 2 x 2 lanes, AVX2: 4); the folded rotation (see fold()).
-    alignas(32) T R[3][4] = {{T(1), T(0), T(0), T(0)}, {T(0), T(1), T(0), T(0)}, {T(0), T(0), T(1), T(0)}};
-    alignas(32) T p[4] = {T(0), T(0), T(0), T(0)};
+    T o[4][3][1];
+    points_lanes<1>(reinterpret_cast<const T(*)[J]>(q), o);
     for (int a = 0; a < 4; ++a)
-      if (pjoint_[a] < 0) point_at(R, p, a, out);
+      for (int c = 0; c < 3; ++c) out[a][c] = o[a][c][0];
+  }
+
+  /// points() for L configurations at once (q[l], l < L; out[a][c][l]): the chain's values are
+  /// Lanes<T, L> (lanes.hpp: one vector register on AVX2 for 4 doubles, SSE2 and NEON for 4
+  /// floats), each lane with points()'s operations in its order (the same bits), the sines and
+  /// cosines by portable_sincos_kernel on double lanes. Joint angles within 2^19 pi/2 (that
+  /// kernel's range; the planner's are clamped to the limits). Cost for L = 4 and 7 revolute
+  /// joints: `motionflow-bench --callgrind` (docs/architecture.md "Vectorised kernels").
+  template <int L>
+  void points_lanes(const T (*q)[J], T (*out)[3][L]) const noexcept {
+    points_lanes<L>(q, out, nullptr, nullptr);
+  }
+
+  /// The hand (point 0, point_frame(0)'s origin) and its position Jacobian at q, from the folded
+  /// chain: what forward() and position_jacobian(frames, hand_frame(), Jm) give, within rounding,
+  /// for about a third of their cost (ik() and velocity_ik() take it for the hand frame).
+  void hand_jacobian(const JointVec& q, Vec3& hand, Jacobian& Jm) const noexcept {
+    T pts[4][3][1], axis[J][3][1], origin[J][3][1];
+    points_lanes<1>(reinterpret_cast<const T(*)[J]>(q.data()), pts, axis, origin);
+    Jm.setZero();
+    for (int c = 0; c < 3; ++c) hand[c] = pts[0][c][0];
+    for (int j = 0; j <= pjoint_[0] && j < nj_; ++j) {
+      const Vec3 z(axis[j][0][0], axis[j][1][0], axis[j][2][0]);
+      if (revolute_[j]) {
+        const Vec3 o(origin[j][0][0], origin[j][1][0], origin[j][2][0]);
+        Jm.col(j) = z.cross(hand - o);
+      } else {
+        Jm.col(j) = z;
+      }
+    }
+  }
+
+ private:
+  /// points_lanes, and with axis and origin not null each joint's axis and origin in the base.
+  template <int L>
+  void points_lanes(const T (*q)[J], T (*out)[3][L], T (*axis)[3][L], T (*origin)[3][L]) const noexcept {
+    using V = Lanes<T, L>;
+    using VD = Lanes<double, L>;
+    const V one = lanes_splat<V>(T(1)), zero = lanes_splat<V>(T(0));
+    V R[3][3];  // R[column][row]
+    V p[3] = {zero, zero, zero};
+    for (int c = 0; c < 3; ++c)
+      for (int r = 0; r < 3; ++r) R[c][r] = c == r ? one : zero;
+    for (int a = 0; a < 4; ++a)
+      if (pjoint_[a] < 0) point_at<L>(R, p, a, out);
     for (int j = 0; j < nj_; ++j) {
       const T* M = fm_[j];
       const T* po = fp_[j];
-      for (int r = 0; r < 4; ++r) p[r] += (R[0][r] * po[0] + R[1][r] * po[1]) + R[2][r] * po[2];
-      alignas(32) T Rn[3][4];
+      T qv[L];
+      for (int l = 0; l < L; ++l) qv[l] = q[l][j];
+      const V qj = lanes_load<V>(qv);
+      for (int r = 0; r < 3; ++r) p[r] += (R[0][r] * po[0] + R[1][r] * po[1]) + R[2][r] * po[2];
+      V Rn[3][3];
       for (int c = 0; c < 3; ++c)
-        for (int r = 0; r < 4; ++r) Rn[c][r] = (R[0][r] * M[c] + R[1][r] * M[3 + c]) + R[2][r] * M[6 + c];
+        for (int r = 0; r < 3; ++r) Rn[c][r] = (R[0][r] * M[c] + R[1][r] * M[3 + c]) + R[2][r] * M[6 + c];
+      if (axis != nullptr)
+        for (int r = 0; r < 3; ++r) {
+          lanes_store(axis[j][r], Rn[2][r]);  // the folded frame's z is the joint's axis
+          lanes_store(origin[j][r], p[r]);
+        }
       if (revolute_[j]) {
-        T sn, cs;
-        portable_sincos(q[j], &sn, &cs);
-        for (int r = 0; r < 4; ++r) {  // R = Rn Rz(q): columns 0 and 1 rotate, 2 stays
+        VD sd, cd;
+        portable_sincos_kernel(lanes_convert<VD>(qj), &sd, &cd);  // float: rounded once
+        const V sn = lanes_convert<V>(sd), cs = lanes_convert<V>(cd);
+        for (int r = 0; r < 3; ++r) {  // R = Rn Rz(q): columns 0 and 1 rotate, 2 stays
           R[0][r] = Rn[0][r] * cs + Rn[1][r] * sn;
           R[1][r] = Rn[1][r] * cs - Rn[0][r] * sn;
           R[2][r] = Rn[2][r];
         }
       } else {
-        const T d = q[j];
-        for (int r = 0; r < 4; ++r) {  // p += Rn z q
-          p[r] += Rn[2][r] * d;
+        for (int r = 0; r < 3; ++r) {  // p += Rn z q
+          p[r] += Rn[2][r] * qj;
           R[0][r] = Rn[0][r];
           R[1][r] = Rn[1][r];
           R[2][r] = Rn[2][r];
         }
       }
       for (int a = 0; a < 4; ++a)
-        if (pjoint_[a] == j) point_at(R, p, a, out);
+        if (pjoint_[a] == j) point_at<L>(R, p, a, out);
     }
   }
 
+
+ public:
   /// Position Jacobian of frame `e`'s origin, from poses computed by forward(). Columns of
   /// joints after e and unused columns are zero.
   void position_jacobian(const FramePose<T>* frames, int e, Jacobian& Jm) const noexcept {
@@ -206,9 +260,16 @@ class Chain {
     const JointVec rest = rest_posture();
     const T fade = T(0.75) * static_cast<T>(iterations > 0 ? iterations : 1);
     Jacobian Jm;
+    const bool folded = e == points_[0];  // the hand: hand_jacobian, not forward()
     for (int it = 0; it <= iterations; ++it) {
-      forward(q, scratch);
-      const Vec3 err = target - scratch[e].p;
+      Vec3 pe;
+      if (folded) {
+        hand_jacobian(q, pe, Jm);
+      } else {
+        forward(q, scratch);
+        pe = scratch[e].p;
+      }
+      const Vec3 err = target - pe;
       const T en = err.norm();
       if (best_err < T(0) || en < best_err) {
         best_err = en;
@@ -217,14 +278,16 @@ class Chain {
       if (it == iterations) break;
       Vec3 step = err;
       if (en > step_max) step *= step_max / en;
-      position_jacobian(scratch, e, Jm);
+      if (!folded) position_jacobian(scratch, e, Jm);
       T w = T(1) - static_cast<T>(it) / fade;
       w = w > T(0) ? w * damping : T(0);
       JointMat H = Jm.transpose() * Jm;
       H.diagonal().array() += damping * damping + w * w;
       JointVec g = Jm.transpose() * step + (w * w) * (rest - q);
       for (int j = nj_; j < J; ++j) g[j] = T(0);
-      q += H.ldlt().solve(g);
+      JointMat Hf = H;
+      if (!solve_spd(Hf, g)) g = H.ldlt().solve(g);  // a pivot not positive (damping near 0): Eigen's pivoted LDLT
+      q += g;
       clamp_to_limits(q);
     }
     q = best;
@@ -235,9 +298,14 @@ class Chain {
 
   /// Damped pseudo-inverse velocity: qdot = J^T (J J^T + l^2 I)^-1 xdot at q for frame e.
   JointVec velocity_ik(const JointVec& q, int e, const Vec3& xdot, T damping, FramePose<T>* scratch) const noexcept {
-    forward(q, scratch);
     Jacobian Jm;
-    position_jacobian(scratch, e, Jm);
+    if (e == points_[0]) {
+      Vec3 pe;
+      hand_jacobian(q, pe, Jm);
+    } else {
+      forward(q, scratch);
+      position_jacobian(scratch, e, Jm);
+    }
     Mat3 A = Jm * Jm.transpose();
     A.diagonal().array() += damping * damping;
     return Jm.transpose() * A.ldlt().solve(xdot);
@@ -266,9 +334,43 @@ class Chain {
   }
 
  private:
-  void point_at(const T (*R)[4], const T* p, int a, T out[4][3]) const noexcept {
+  /// g = H^-1 g by a Cholesky factor of H (J x J, symmetric; the lower triangle read, H
+  /// overwritten): J^3 / 6 multiply-adds, J square roots, in a fixed order. False (g unchanged)
+  /// if a pivot is not positive and finite: H is not numerically positive definite.
+  static bool solve_spd(Eigen::Matrix<T, J, J>& H, JointVec& g) noexcept {
+    T inv[J];
+    for (int k = 0; k < J; ++k) {
+      T d = H(k, k);
+      for (int i = 0; i < k; ++i) d -= H(k, i) * H(k, i);
+      if (!(d > T(0)) || !std::isfinite(d)) return false;
+      const T lkk = std::sqrt(d);
+      H(k, k) = lkk;
+      inv[k] = T(1) / lkk;
+      for (int r = k + 1; r < J; ++r) {
+        T v = H(r, k);
+        for (int i = 0; i < k; ++i) v -= H(r, i) * H(k, i);
+        H(r, k) = v * inv[k];
+      }
+    }
+    JointVec y;
+    for (int r = 0; r < J; ++r) {  // L y = g
+      T v = g[r];
+      for (int i = 0; i < r; ++i) v -= H(r, i) * y[i];
+      y[r] = v * inv[r];
+    }
+    for (int r = J - 1; r >= 0; --r) {  // L^T x = y
+      T v = y[r];
+      for (int i = r + 1; i < J; ++i) v -= H(i, r) * y[i];
+      y[r] = v * inv[r];
+    }
+    g = y;
+    return true;
+  }
+
+  template <int L>
+  void point_at(const Lanes<T, L> (*R)[3], const Lanes<T, L>* p, int a, T (*out)[3][L]) const noexcept {
     const T* o = poff_[a];
-    for (int r = 0; r < 3; ++r) out[a][r] = p[r] + ((R[0][r] * o[0] + R[1][r] * o[1]) + R[2][r] * o[2]);
+    for (int r = 0; r < 3; ++r) lanes_store(out[a][r], p[r] + ((R[0][r] * o[0] + R[1][r] * o[1]) + R[2][r] * o[2]));
   }
 
   /// Folds the chain for points() (bind time, O(nf)): the fixed frames between two joints and

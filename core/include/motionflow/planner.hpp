@@ -28,7 +28,11 @@
 // counts twice);
 // R = 0 with w_R = 0 while the prior mean clears every obstacle. N_U counts the inducing points
 // kept by the bound below (num_active(); all with PlanRequest::every_inducing), each step's
-// exponentials only for the terms inside the cutoff.
+// exponentials only for the terms inside the cutoff, none in rounds scored with w_R = 0 (the
+// barrier alone). The steps of a path are evaluated kStepLanes = 4 at a time (one vector of
+// lanes: forward kinematics by Chain::points_lanes, the reward's exponentials by
+// portable_exp_lanes); the IK solves use the folded chain's hand Jacobian (Chain::hand_jacobian)
+// and a Cholesky factor. Measured instructions: docs/architecture.md "Vectorised kernels".
 // The worst case (every inducing point, max_rounds rounds, kObstacles obstacles) and its
 // measured instruction bound: docs/architecture.md "Cost", `motionflow-bench --bound`.
 // If the last round's weighted plan still touches an obstacle, the plan is that round's
@@ -44,7 +48,8 @@
 // smallest |c_u| (below a threshold) are dropped, their sum within B/2, B = eps sum_u |c_u| /
 // 1000; the kept ones, in Morton order, form n_b blocks of 4 (coefficients C_b in absolute
 // sum), and a step skips a block whose bounding box is at gamma_x d^2 > L_b = ln(2 n_b C_b / B)
-// from the hand: its terms sum to less than C_b e^-L_b = B / (2 n_b), the skipped blocks to
+// from the box around the hand positions of its group of kStepLanes steps (so from its own
+// hand): its terms sum to less than C_b e^-L_b = B / (2 n_b), the skipped blocks to
 // less than B/2. So every score w_R R_s moves by delta_s in [-w_R D, w_R D] with D = dropped +
 // B/2 (Plan::reward_skip = w_R D / tau). After a round's temperature tau is known
 // (kEss: found on the computed scores), the planner checks w_R D <= eps tau; where it fails
@@ -65,9 +70,10 @@
 // within 4e-9 rad of every_inducing's without obstacles, 1.4e-8 rad with a sphere (2 to 3
 // rounds); reward_skip at most 1.8e-5 (tests/planning/test_planner.cpp checks the bound). The
 // exponentials are portable_exp_kernel's (the bits of portable_exp above -708, 0 below, where
-// portable_exp is under 3.4e-308), summed over 4 lanes in a fixed order (lane l: the terms l of
-// the evaluated blocks in order; lanes added pairwise): the same bits on every target,
-// vectorised or not (AVX2, NEON; SSE2 double stays scalar). every_inducing (or eps
+// portable_exp is under 3.4e-308), each step's summed in one accumulator in a fixed order (the
+// evaluated blocks in order, each block's points in order; the steps side by side as lanes):
+// the same bits on every target, vectorised or not (AVX2 double in one vector; SSE2, NEON:
+// two; the Cortex-M7: scalar). every_inducing (or eps
 // = 0) is the exact evaluation: every point, every term, D = 0, never a fallback.
 //
 // Low-rank sampling. At bind time the GRP covariance Sigma = L L^T (T x T, the model's factor)
@@ -214,6 +220,8 @@ class Planner {
   static constexpr int F = Cfg::kFeatures;
   static constexpr int NU = Cfg::kInducing;
   static constexpr int NF = Cfg::kFrames;
+  /// Steps of a path evaluated side by side (forward kinematics and reward, one lane each).
+  static constexpr int kStepLanes = 4;
   using ChainT = Chain<T, J, NF>;
   using JointVec = typename ChainT::JointVec;
   using Vec3 = Eigen::Matrix<T, 3, 1>;
@@ -232,8 +240,9 @@ class Planner {
   /// covariance's largest variance (at most kGrpRankTolerance).
   T grp_rank_residual() const noexcept { return rank_residual_; }
   static constexpr T kGrpRankTolerance = T(1e-5);
-  /// The low-rank factor F (NT rows; columns 0 .. grp_rank() - 1 used): F F^T is the GRP
-  /// covariance to within kGrpRankTolerance of its largest variance.
+  /// The low-rank factor F, stored by columns: grp_factor()[k][t] = F(t, k), columns 0 ..
+  /// grp_rank() - 1 used (the rest 0); F F^T is the GRP covariance to within kGrpRankTolerance of
+  /// its largest variance.
   const T (*grp_factor() const noexcept)[NT] { return factor_; }
   const ChainT& chain() const noexcept { return chain_; }
 
@@ -481,16 +490,19 @@ class Planner {
           }
         } else {
           for (int k = 0; k < rank_; ++k) z_[k] = static_cast<T>(rng.normal());
-          for (int t = 0; t < NT; ++t) {
-            const T* row = factor_[t];
-            T lz = T(0);
-            for (int k = 0; k < rank_; ++k) lz += row[k] * z_[k];
-            samples_[s][t][j] = clamp(mean_[t][j] + g * lz, chain_.lower(j), chain_.upper(j));
+          // F z by columns of F (rows of factor_): a loop over the steps the vectoriser takes,
+          // each step's sum in the order k = 0, 1, ... (as a row times z).
+          alignas(32) T lz[NT] = {};
+          for (int k = 0; k < rank_; ++k) {
+            const T zk = z_[k];
+            const T* col = factor_[k];
+            for (int t = 0; t < NT; ++t) lz[t] += col[t] * zk;
           }
+          for (int t = 0; t < NT; ++t) samples_[s][t][j] = clamp(mean_[t][j] + g * lz[t], chain_.lower(j), chain_.upper(j));
         }
       }
       T reward = T(0), dmin = T(0);
-      evaluate(samples_[s], rq, &reward, &dmin, nullptr);
+      evaluate(samples_[s], rq, reward_weight_ > T(0), &reward, &dmin, nullptr);  // w_R = 0: the barrier alone
       const T cost = rq.num_obstacles > 0 ? barrier(dmin) : T(0);
       feasible_[s] = cost < kInfeasible;
       score_[s] = feasible_[s] ? reward_weight_ * reward - cost : dmin;  // infeasible: keep the depth for a fallback
@@ -518,12 +530,19 @@ class Planner {
     }
     P.entropy = ent;
     P.ess = w2 > T(0) ? T(1) / w2 : T(0);
-    // Weighted plan.
+    // Weighted plan: sum_s w_s q_s, each entry's terms in the order s = 0, 1, ... (one flat loop
+    // over the NT x J entries a sample, which the vectoriser takes; unused joints stay 0).
+    T* acc = &P.q[0][0];
+    for (int i = 0; i < NT * J; ++i) acc[i] = T(0);
+    for (int s = 0; s < S; ++s)
+      if (w_[s] > T(0)) {
+        const T ws = w_[s];
+        const T* q = &samples_[s][0][0];
+        for (int i = 0; i < NT * J; ++i) acc[i] += ws * q[i];
+      }
     for (int t = 0; t < NT; ++t) {
-      JointVec q = JointVec::Zero();
-      for (int s = 0; s < S; ++s)
-        if (w_[s] > T(0))
-          for (int j = 0; j < nj; ++j) q[j] += w_[s] * samples_[s][t][j];
+      JointVec q;
+      for (int j = 0; j < J; ++j) q[j] = P.q[t][j];
       chain_.clamp_to_limits(q);  // rounding only: a convex combination is inside the limits
       for (int j = 0; j < J; ++j) P.q[t][j] = q[j];
     }
@@ -533,7 +552,7 @@ class Planner {
   /// P.reward and P.min_clearance of the joint path P.q; its FK paths into P when write_paths.
   void score_plan(const PlanRequest<Cfg>& rq, Plan<Cfg>& P, bool write_paths) noexcept {
     T reward = T(0), dmin = T(0);
-    evaluate(P.q, rq, &reward, &dmin, write_paths ? &P : nullptr);
+    evaluate(P.q, rq, true, &reward, &dmin, write_paths ? &P : nullptr);
     P.reward = reward;
     P.min_clearance = rq.num_obstacles > 0 ? dmin : T(0);
   }
@@ -646,7 +665,7 @@ class Planner {
     for (int t = 0; t < NT; ++t)
       for (int k = 0; k < NT; ++k) {
         const T lam = k < rank_ ? A[order[k] * NT + order[k]] : T(0);
-        factor_[t][k] = k < rank_ && lam > T(0) ? V[t * NT + order[k]] * std::sqrt(lam) : T(0);
+        factor_[k][t] = k < rank_ && lam > T(0) ? V[t * NT + order[k]] * std::sqrt(lam) : T(0);
       }
     for (int i = 0; i < 2 * NT * NT; ++i) A[i] = T(0);
   }
@@ -654,7 +673,7 @@ class Planner {
   /// The reward's per-plan part (file comment "Skipped reward terms"): descriptor factor x
   /// coefficient of every inducing point, the points kept (those above a threshold below which
   /// the |c_u| sum to at most half the budget) gathered into the structure of arrays ux_, uy_, uz_, uc_
-  /// (positions times sqrt(gamma_x), padded with zeros to a multiple of kLanes), the distance
+  /// (positions times sqrt(gamma_x), padded with zeros to a multiple of kBlock), the distance
   /// cutoff and the bound D. every_inducing or eps = 0: every point, no cutoff, D = 0.
   void prepare_reward(const PlanRequest<Cfg>& rq) noexcept {
     const Model<Cfg>& m = *m_;
@@ -707,10 +726,10 @@ class Planner {
     // terms sum to less than C_b e^-L_b = budget / (2 n_b) and a step's skipped blocks to less
     // than budget / 2 (n_b blocks). A block of zero coefficients is always skipped (exactly 0).
     cut_ = kept_sum > T(0);
-    const int nb = num_padded_ / kLanes;
+    const int nb = num_padded_ / kBlock;
     for (int b = 0; b < nb; ++b) {
       T cb = T(0);
-      for (int l = 0; l < kLanes; ++l) cb += std::fabs(uc_[b * kLanes + l]);
+      for (int l = 0; l < kBlock; ++l) cb += std::fabs(uc_[b * kBlock + l]);
       const T arg = T(2) * static_cast<T>(nb) * cb / budget;
       block_cut_[b] = cb > T(0) ? (arg > T(1) ? portable_log(arg) : T(0)) : T(-1);
     }
@@ -725,7 +744,7 @@ class Planner {
   }
 
   /// The active points in Morton (Z-curve) order of their position (10 bits an axis of the
-  /// [0, 1] features; insertion sort, ties by index: deterministic), so each block of kLanes
+  /// [0, 1] features; insertion sort, ties by index: deterministic), so each block of kBlock
   /// consecutive points is spatially compact; each block's bounding box (scaled) for the cutoff.
   /// Padding: coefficient 0 at the last point's position (the box stays the same).
   void gather_active(bool all) noexcept {
@@ -758,94 +777,123 @@ class Planner {
       uz_[a] = xu[2] * sqrt_gx_;
       uc_[a] = coef_[order_[a]];
     }
-    num_padded_ = (num_active_ + kLanes - 1) / kLanes * kLanes;
+    num_padded_ = (num_active_ + kBlock - 1) / kBlock * kBlock;
     for (int a = num_active_; a < num_padded_; ++a) {
       ux_[a] = ux_[num_active_ - 1];
       uy_[a] = uy_[num_active_ - 1];
       uz_[a] = uz_[num_active_ - 1];
       uc_[a] = T(0);
     }
-    for (int b = 0; b < num_padded_ / kLanes; ++b) {
-      const T* cs[3] = {ux_ + b * kLanes, uy_ + b * kLanes, uz_ + b * kLanes};
+    for (int a = 0; a < num_padded_; ++a)
+      for (int l = 0; l < kStepLanes; ++l) {
+        splat_[a][0][l] = ux_[a];
+        splat_[a][1][l] = uy_[a];
+        splat_[a][2][l] = uz_[a];
+        splat_[a][3][l] = uc_[a];
+      }
+    for (int b = 0; b < num_padded_ / kBlock; ++b) {
+      const T* cs[3] = {ux_ + b * kBlock, uy_ + b * kBlock, uz_ + b * kBlock};
       for (int c = 0; c < 3; ++c) {
         T lo = cs[c][0], hi = cs[c][0];
-        for (int l = 1; l < kLanes; ++l) {
+        for (int l = 1; l < kBlock; ++l) {
           lo = cs[c][l] < lo ? cs[c][l] : lo;
           hi = cs[c][l] > hi ? cs[c][l] : hi;
         }
-        box_lo_[b][c] = lo;
-        box_hi_[b][c] = hi;
+        box_lo_[c][b] = lo;
+        box_hi_[c][b] = hi;
       }
     }
   }
 
-  /// sum_a c_a e^(-|x - u_a|^2) over the active points (x, u scaled by sqrt(gamma_x)), with
-  /// cut_ the blocks of kLanes points whose bounding box is farther than sqrt(block_cut_[b])
-  /// from x skipped (prepare_reward: together below budget / 2). kLanes accumulators, lane l
-  /// taking the terms a = l mod kLanes of the evaluated blocks in order, summed pairwise at the
-  /// end: the same order (and bits) on every target, vectorised or not.
-  T reward_step(const T* x) noexcept {
-    const T x0 = x[0], x1 = x[1], x2 = x[2];
-    const int nb = num_padded_ / kLanes;
-    const bool cut = cut_;
-    // The evaluated blocks' arguments and coefficients, contiguous (so the loop below is one
-    // the vectoriser takes: kLanes independent accumulators over a flat array).
-    int n = 0;
-    for (int b = 0; b < nb; ++b) {
-      if (cut) {
-        T d2 = T(0);
+  /// For each of kStepLanes hand positions x[.][l] (scaled by sqrt(gamma_x), consecutive steps
+  /// of one path): sum_a c_a e^(-|x - u_a|^2) over the active points (u scaled too), with cut_
+  /// the blocks of kBlock points skipped whose bounding box is farther than sqrt(block_cut_[b])
+  /// from the box around the kStepLanes positions (so from each of them: prepare_reward's bound
+  /// holds for every step). One accumulator a step, taking the evaluated blocks' terms in order
+  /// (block, then point): the steps are the lanes, so the same order and bits on every target,
+  /// vectorised (AVX2 double: one vector; NEON and SSE2 float) or not.
+  void reward_lanes(const T (*x)[kStepLanes], T* r) noexcept {
+    constexpr int L = kStepLanes;
+    const int nb = num_padded_ / kBlock;
+    T lo[3], hi[3];
+    for (int c = 0; c < 3; ++c) {
+      lo[c] = hi[c] = x[c][0];
+      for (int l = 1; l < L; ++l) {
+        lo[c] = x[c][l] < lo[c] ? x[c][l] : lo[c];
+        hi[c] = x[c][l] > hi[c] ? x[c][l] : hi[c];
+      }
+    }
+    // The blocks' squared distances from that box, kBoxLanes blocks at a time (padding blocks
+    // have empty boxes at 0 and are never read).
+    alignas(32) T d2b[NBB];
+    if (cut_) {
+      using VB = Lanes<T, kBoxLanes>;
+      for (int b0 = 0; b0 < nb; b0 += kBoxLanes) {
+        VB d2 = lanes_splat<VB>(T(0));
         for (int c = 0; c < 3; ++c) {
-          const T lo = box_lo_[b][c] - x[c], hi = x[c] - box_hi_[b][c];
-          const T e = lo > T(0) ? lo : (hi > T(0) ? hi : T(0));
+          const VB below = lanes_load<VB>(box_lo_[c] + b0) - hi[c], above = lo[c] - lanes_load<VB>(box_hi_[c] + b0);
+          const VB zero = lanes_splat<VB>(T(0));
+          const VB e = below > zero ? below : (above > zero ? above : zero);  // at most one is positive
           d2 += e * e;
         }
-        if (d2 > block_cut_[b]) continue;
+        lanes_store(d2b + b0, d2);
       }
-      const int a0 = b * kLanes;
-      for (int l = 0; l < kLanes; ++l) {
-        const T dx = x0 - ux_[a0 + l], dy = x1 - uy_[a0 + l], dz = x2 - uz_[a0 + l];
-        karg_[n + l] = -(dx * dx + dy * dy + dz * dz);
-        kcoef_[n + l] = uc_[a0 + l];
-      }
-      n += kLanes;
     }
-    T acc[kLanes] = {};
-    for (int a = 0; a < n; a += kLanes)
-      for (int l = 0; l < kLanes; ++l) acc[l] += kcoef_[a + l] * portable_exp_kernel(karg_[a + l]);
-    return (acc[0] + acc[1]) + (acc[2] + acc[3]);
+    using V = Lanes<T, L>;
+    const V x0 = lanes_load<V>(x[0]), x1 = lanes_load<V>(x[1]), x2 = lanes_load<V>(x[2]);
+    V acc = lanes_splat<V>(T(0));
+    for (int b = 0; b < nb; ++b) {
+      if (cut_ && d2b[b] > block_cut_[b]) continue;
+      for (int k = 0; k < kBlock; ++k) {
+        const T(*u)[L] = splat_[b * kBlock + k];  // x, y, z, c in every lane
+        const V dx = x0 - lanes_load<V>(u[0]), dy = x1 - lanes_load<V>(u[1]), dz = x2 - lanes_load<V>(u[2]);
+        acc += lanes_load<V>(u[3]) * portable_exp_lanes<T, L>((-(dx * dx) - dy * dy) - dz * dz);  // -(dx^2 + dy^2 + dz^2)
+      }
+    }
+    lanes_store(r, acc);
   }
 
-  // Reward (mean over steps) and min clearance over the four arm points of a joint path;
-  // optionally writes the paths into P.
-  void evaluate(const T (*path)[J], const PlanRequest<Cfg>& rq, T* reward, T* dmin, Plan<Cfg>* P) noexcept {
+  // Reward (mean over steps; with_reward false: 0, not computed) and min clearance over the four
+  // arm points of a joint path (0 without obstacles); optionally writes the paths into P. The
+  // steps in groups of kStepLanes (the last group's missing steps repeat its last one, their
+  // results unused): one points_lanes and one reward_lanes a group.
+  void evaluate(const T (*path)[J], const PlanRequest<Cfg>& rq, bool with_reward, T* reward, T* dmin,
+                Plan<Cfg>* P) noexcept {
+    constexpr int L = kStepLanes;
     T rsum = T(0);
-    T best = T(0);
-    bool first = true;
-    for (int t = 0; t < NT; ++t) {
-      T pts[4][3];
-      chain_.points(path[t], pts);  // the folded chain: hand, wrist, elbow, shoulder only
-      const T* pe = pts[0];
-      T xs[3];
-      for (int c = 0; c < 3; ++c) xs[c] = scale_feature(pe[c], K + c) * sqrt_gx_;
-      rsum += reward_step(xs);
-      for (int a = 0; a < 4; ++a) {
-        const T* p = pts[a];
-        if (P)
-          for (int c = 0; c < 3; ++c) P->points[a][t][c] = p[c];
+    T best = std::numeric_limits<T>::infinity();
+    for (int t0 = 0; t0 < NT; t0 += L) {
+      const int n = NT - t0 < L ? NT - t0 : L;
+      alignas(32) T q[L][J];
+      for (int l = 0; l < L; ++l)
+        for (int j = 0; j < J; ++j) q[l][j] = path[t0 + (l < n ? l : n - 1)][j];
+      alignas(32) T pts[4][3][L];
+      chain_.template points_lanes<L>(q, pts);  // the folded chain: hand, wrist, elbow, shoulder only
+      if (with_reward) {
+        alignas(32) T xs[3][L], r[L];
+        for (int c = 0; c < 3; ++c)
+          for (int l = 0; l < L; ++l) xs[c][l] = scale_feature(pts[0][c][l], K + c) * sqrt_gx_;
+        reward_lanes(xs, r);
+        for (int l = 0; l < n; ++l) rsum += r[l];
+      }
+      for (int a = 0; a < 4; ++a)
         for (int o = 0; o < rq.num_obstacles; ++o) {
           const auto& ob = rq.obstacles[o];
-          const T d = std::sqrt(sqr(p[0] - ob.center[0]) + sqr(p[1] - ob.center[1]) + sqr(p[2] - ob.center[2])) - ob.radius;
-          if (first || d < best) {
-            best = d;
-            first = false;
-          }
+          alignas(32) T d[L];
+          for (int l = 0; l < L; ++l)
+            d[l] = std::sqrt(sqr(pts[a][0][l] - ob.center[0]) + sqr(pts[a][1][l] - ob.center[1]) +
+                             sqr(pts[a][2][l] - ob.center[2])) - ob.radius;
+          for (int l = 0; l < n; ++l) best = d[l] < best ? d[l] : best;
         }
-      }
       if (P)
-        for (int c = 0; c < 3; ++c) P->ee[t][c] = pe[c];
+        for (int l = 0; l < n; ++l)
+          for (int c = 0; c < 3; ++c) {
+            for (int a = 0; a < 4; ++a) P->points[a][t0 + l][c] = pts[a][c][l];
+            P->ee[t0 + l][c] = pts[0][c][l];
+          }
     }
     *reward = rsum / static_cast<T>(NT);
-    *dmin = best;
+    *dmin = rq.num_obstacles > 0 ? best : T(0);
   }
 
   void softmax_scores(T tau) noexcept {
@@ -896,12 +944,12 @@ class Planner {
   T w_[S] = {};
   T z_[NT] = {};
   // Reward, per plan: descriptor factor x coefficient of each inducing point, which are dropped;
-  // the active ones as a structure of arrays in Morton order (padded to kLanes), the blocks'
+  // the active ones as a structure of arrays in Morton order (padded to kBlock), the blocks'
   // bounding boxes.
-  static constexpr int kLanes = 4;
-  static constexpr int NUP = (NU + kLanes - 1) / kLanes * kLanes;
+  static constexpr int kBlock = 4;  // inducing points a block (the cutoff's unit)
+  static constexpr int NUP = (NU + kBlock - 1) / kBlock * kBlock;
   static constexpr T kTauRatio = T(1000);  // the budget assumes tau >= sum|c| / kTauRatio; else a fallback
-  T factor_[NT][NT] = {};  // the low-rank GRP factor, rank_ columns used
+  alignas(32) T factor_[NT][NT] = {};  // the low-rank GRP factor by columns (factor_[k][t] = F(t, k)), rank_ used
   int rank_ = NT;
   T rank_residual_ = T(0);
   T coef_[NU] = {};
@@ -910,16 +958,17 @@ class Planner {
   alignas(32) T uy_[NUP] = {};
   alignas(32) T uz_[NUP] = {};
   alignas(32) T uc_[NUP] = {};
-  alignas(32) T karg_[NUP] = {};
-  alignas(32) T kcoef_[NUP] = {};
-  T box_lo_[NUP / kLanes][3] = {};
-  T box_hi_[NUP / kLanes][3] = {};
+  alignas(32) T splat_[NUP][4][kStepLanes] = {};  // ux_, uy_, uz_, uc_ in every lane (reward_lanes' operands)
+  static constexpr int kBoxLanes = 4;  // block boxes tested side by side
+  static constexpr int NBB = (NUP / kBlock + kBoxLanes - 1) / kBoxLanes * kBoxLanes;
+  alignas(32) T box_lo_[3][NBB] = {};  // per axis, per block (structure of arrays)
+  alignas(32) T box_hi_[3][NBB] = {};
   std::uint32_t morton_[NU] = {};
   int order_[NU] = {};
   T coef_sum_ = T(0);
   T sqrt_gx_ = T(1);
   bool cut_ = false;     // skip blocks past their cutoff (false: the exact reward)
-  T block_cut_[NUP / kLanes] = {};
+  T block_cut_[NBB] = {};
   T skip_bound_ = T(0);  // D: the bound on how far the skipped terms move a score's reward
   int num_active_ = 0;
   int num_padded_ = 0;

@@ -40,6 +40,9 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#include <type_traits>
+
+#include "motionflow/lanes.hpp"
 
 // Every function here is inlined at each call (always_inline), so it is compiled with the flags
 // of the translation unit that calls it: the RNG (compiled without contraction in every build)
@@ -67,9 +70,9 @@ MF_PORTABLE_INLINE int biased_exponent(double v) noexcept {
 }
 
 /// c[0] r^(N-1) + ... + c[N-1] by Horner's rule, in this order (the same roundings everywhere).
-template <typename T, int N>
-MF_PORTABLE_INLINE T horner(T r, const T (&c)[N]) noexcept {
-  T q = c[0];
+template <typename V, typename E, int N>  // V: E, or Lanes of E
+MF_PORTABLE_INLINE V horner(const V& r, const E (&c)[N]) noexcept {
+  V q = c[0] - V{};  // c[0] in every lane
   for (int i = 1; i < N; ++i) q = q * r + c[i];
   return q;
 }
@@ -86,20 +89,24 @@ MF_PORTABLE_INLINE double round_to_integer(double x) noexcept {
 
 // sin and cos of x + y, |x + y| <= pi/4, y the tail of the argument reduction: fdlibm's
 // __kernel_sin and __kernel_cos (the cos in FreeBSD's more accurate form).
-MF_PORTABLE_INLINE double kernel_sin(double x, double y) noexcept {
+// Templates on the type of x and y: double, or Lanes of doubles (lanes.hpp; the same operations
+// on each lane).
+template <class V>
+MF_PORTABLE_INLINE V kernel_sin(const V& x, const V& y) noexcept {
   const double S1 = -1.66666666666666324348e-01, S2 = 8.33333333332248946124e-03, S3 = -1.98412698298579493134e-04,
                S4 = 2.75573137070700676789e-06, S5 = -2.50507602534068634195e-08, S6 = 1.58969099521155010221e-10;
-  const double z = x * x, v = z * x;
-  const double r = S2 + z * (S3 + z * (S4 + z * (S5 + z * S6)));
+  const V z = x * x, v = z * x;
+  const V r = S2 + z * (S3 + z * (S4 + z * (S5 + z * S6)));
   return x - ((z * (0.5 * y - v * r) - y) - v * S1);
 }
 
-MF_PORTABLE_INLINE double kernel_cos(double x, double y) noexcept {
+template <class V>
+MF_PORTABLE_INLINE V kernel_cos(const V& x, const V& y) noexcept {
   const double C1 = 4.16666666666666019037e-02, C2 = -1.38888888888741095749e-03, C3 = 2.48015872894767294178e-05,
                C4 = -2.75573143513906633035e-07, C5 = 2.08757232129817482790e-09, C6 = -1.13596475577881948265e-11;
-  const double z = x * x;
-  const double r = z * (C1 + z * (C2 + z * (C3 + z * (C4 + z * (C5 + z * C6)))));
-  const double hz = 0.5 * z, w = 1.0 - hz;
+  const V z = x * x;
+  const V r = z * (C1 + z * (C2 + z * (C3 + z * (C4 + z * (C5 + z * C6)))));
+  const V hz = 0.5 * z, w = 1.0 - hz;
   return w + (((1.0 - w) - hz) + (z * r - x * y));
 }
 
@@ -107,12 +114,13 @@ MF_PORTABLE_INLINE double kernel_cos(double x, double y) noexcept {
 // whose low mantissa bits hold k (kd = t - 1.5 2^52 exactly). ln2_hi has 32 significant bits, so
 // k ln2_hi is exact. e^r = 1 + (r + r^2 q(r)), q the Taylor polynomial of (e^r - 1 - r) / r^2 to
 // degree 11 (truncation below 2^-57 on |r| <= 0.347), Horner; the 1 is added last.
-MF_PORTABLE_INLINE double exp_reduced(double x, double* t) noexcept {
+template <class V>  // double, or Lanes of doubles (lanes.hpp): each lane as the double
+MF_PORTABLE_INLINE V exp_reduced(const V& x, V* t) noexcept {
   const double ln2_hi = 6.93147180369123816490e-01, ln2_lo = 1.90821492927058770002e-10;
   const double shifter = 6755399441055744.0;  // 1.5 * 2^52
   *t = x * 1.44269504088896338700e+00 + shifter;
-  const double kd = *t - shifter;
-  const double r = (x - kd * ln2_hi) - kd * ln2_lo;
+  const V kd = *t - shifter;
+  const V r = (x - kd * ln2_hi) - kd * ln2_lo;
   static constexpr double c[] = {1.0 / 6227020800.0, 1.0 / 479001600.0, 1.0 / 39916800.0, 1.0 / 3628800.0,
                                  1.0 / 362880.0,     1.0 / 40320.0,     1.0 / 5040.0,      1.0 / 720.0,
                                  1.0 / 120.0,        1.0 / 24.0,        1.0 / 6.0,         0.5};  // 1/13! .. 1/2!
@@ -122,14 +130,17 @@ MF_PORTABLE_INLINE double exp_reduced(double x, double* t) noexcept {
 // The float reduction: fdlibm's e_expf.c constants (ln2_hi: 16 significant bits), t = x log2(e)
 // + 1.5 2^23, e^r by its Taylor polynomial of degree 7 (truncation below 2^-27 relative on
 // |r| <= 0.347).
-MF_PORTABLE_INLINE float exp_reduced(float x, float* t) noexcept {
+template <class V>  // float, or Lanes of floats
+MF_PORTABLE_INLINE V exp_reduced_f(const V& x, V* t) noexcept {
   const float ln2_hi = 6.9314575195e-01f, ln2_lo = 1.4286067653e-06f;
   *t = x * 1.44269502162933349609f + 12582912.0f;
-  const float kd = *t - 12582912.0f;
-  const float r = (x - kd * ln2_hi) - kd * ln2_lo;
+  const V kd = *t - 12582912.0f;
+  const V r = (x - kd * ln2_hi) - kd * ln2_lo;
   static constexpr float c[] = {1.0f / 5040.0f, 1.0f / 720.0f, 1.0f / 120.0f, 1.0f / 24.0f, 1.0f / 6.0f, 0.5f};
   return 1.0f + (r + (r * r) * horner(r, c));
 }
+
+MF_PORTABLE_INLINE float exp_reduced(float x, float* t) noexcept { return exp_reduced_f(x, t); }
 
 MF_PORTABLE_INLINE float from_bits_f(std::uint32_t b) noexcept {
   float f;
@@ -267,28 +278,62 @@ MF_PORTABLE_INLINE float portable_exp(float x) noexcept {
 /// with -fopt-info-vec: AVX2 double and float, SSE2 float, aarch64 NEON double and float; SSE2
 /// double and armhf stay scalar). Cost per lane: portable_exp's normal path (13 multiply-adds in
 /// double, 7 in float, and 8 other operations) plus a compare and an and.
-MF_PORTABLE_INLINE double portable_exp_kernel(double x) noexcept {
+template <typename T, int L>
+MF_PORTABLE_INLINE Lanes<T, L> portable_exp_lanes(const Lanes<T, L>& x) noexcept;
+
+MF_PORTABLE_INLINE double portable_exp_kernel(double x) noexcept { return portable_exp_lanes<double, 1>(x); }
+MF_PORTABLE_INLINE float portable_exp_kernel(float x) noexcept { return portable_exp_lanes<float, 1>(x); }
+
+/// portable_exp_kernel on each of L lanes (lanes.hpp), T double or float: for kernels whose loop
+/// the vectoriser does not take as written (the planner's reward, with the steps as lanes). The
+/// same bits as portable_exp_kernel in every lane; portable_exp_kernel is this with L = 1.
+template <typename T, int L>
+MF_PORTABLE_INLINE Lanes<T, L> portable_exp_lanes(const Lanes<T, L>& x) noexcept {
   using namespace portable_detail;
-  double t;
-  const double p = exp_reduced(x, &t);
-  std::uint64_t tb, eb;
-  std::memcpy(&tb, &t, sizeof tb);
-  const double e = p * from_bits((tb + 1023u) << 52);  // 2^k: (k + 1023) mod 2^12 in the exponent field
-  std::memcpy(&eb, &e, sizeof eb);
-  const std::uint64_t keep = x < -708.0 ? std::uint64_t{0} : ~std::uint64_t{0};  // also clears a garbage e
-  return from_bits(eb & keep);
+  using V = Lanes<T, L>;
+  if constexpr (std::is_same_v<T, double>) {
+    using U = Lanes<std::uint64_t, L>;
+    V t;
+    const V p = exp_reduced(x, &t);
+    // 2^k: (k + 1023) mod 2^12 in the exponent field; below -708 every bit cleared (also a garbage 2^k)
+    const V e = p * lanes_bits<V>((lanes_bits<U>(t) + std::uint64_t{1023}) << 52);
+    return lanes_bits<V>(lanes_bits<U>(e) & ~lanes_less_mask<U>(x, -708.0));
+  } else {
+    static_assert(std::is_same_v<T, float>, "double or float lanes");
+    using U = Lanes<std::uint32_t, L>;
+    V t;
+    const V p = exp_reduced_f(x, &t);
+    const V e = p * lanes_bits<V>((lanes_bits<U>(t) + std::uint32_t{127}) << 23);
+    return lanes_bits<V>(lanes_bits<U>(e) & ~lanes_less_mask<U>(x, -86.5f));
+  }
 }
 
-MF_PORTABLE_INLINE float portable_exp_kernel(float x) noexcept {
+/// sin x and cos x for the kernels' loops (the planner's forward kinematics of 4 configurations
+/// at once): portable_sincos with one reduction step always (pi/2 in 33 + 33 + 53 bits, n pi/2_1
+/// exact for |n| < 2^20) and the quadrant chosen by bit masks, no branch, so a loop of these
+/// vectorises (AVX2, NEON; SSE2 in 2 lanes). For |x| <= 2^19 pi/2 the same bits as
+/// portable_sincos wherever that one takes one reduction step too (x not within 2^-16 relative
+/// of a multiple of pi/2: every joint angle in practice), and within 2.3e-16 absolute of it next
+/// to a multiple (its extra steps keep 1 ulp relative to a result near 0; the absolute error
+/// stays that of one step). NaN and +-inf give NaN; beyond 2^19 pi/2 the result is not sin x
+/// (callers pass joint angles clamped to their limits). Cost per lane: portable_sincos's
+/// polynomials, the first reduction step and 8 bit operations.
+template <class V>  // double, or Lanes of doubles (lanes.hpp): each lane as the double
+MF_PORTABLE_INLINE void portable_sincos_kernel(const V& x, V* s, V* c) noexcept {
   using namespace portable_detail;
-  float t;
-  const float p = exp_reduced(x, &t);
-  std::uint32_t tb, eb;
-  std::memcpy(&tb, &t, sizeof tb);
-  const float e = p * from_bits_f((tb + 127u) << 23);
-  std::memcpy(&eb, &e, sizeof eb);
-  const std::uint32_t keep = x < -86.5f ? 0u : ~0u;
-  return from_bits_f(eb & keep);
+  using U = LanesBits64<V>;
+  const double pio2_1 = 1.57079632673412561417e+00, pio2_1t = 6.07710050650619224932e-11;
+  const double shifter = 6755399441055744.0;  // 1.5 * 2^52: t's low mantissa bits hold n
+  const V t = x * 6.36619772367581382433e-01 + shifter;
+  const V nd = t - shifter;
+  const V r = x - nd * pio2_1, w = nd * pio2_1t, y = r - w;
+  const V y_tail = (r - y) - w;
+  const V ks = kernel_sin(y, y_tail), kc = kernel_cos(y, y_tail);
+  const U tb = lanes_bits<U>(t), sb = lanes_bits<U>(ks), cb = lanes_bits<U>(kc);
+  const U odd = U{} - (tb & std::uint64_t{1});  // n mod 4 in {1, 3}: sin and cos swap
+  const U s_sign = (tb & std::uint64_t{2}) << 62, c_sign = ((tb + std::uint64_t{1}) & std::uint64_t{2}) << 62;
+  *s = lanes_bits<V>(((cb & odd) | (sb & ~odd)) ^ s_sign);
+  *c = lanes_bits<V>(((sb & odd) | (cb & ~odd)) ^ c_sign);
 }
 
 // The other float overloads compute in double and round once (called a few times a plan).
