@@ -174,7 +174,7 @@ int bound(const std::string& model_path, const mf::apps::DemoSet& demos, int pus
   if (uw > update_bound) fail("the worst-case update exceeds its bound");
 
   if (plans <= 0) return ok || !opt.check ? 0 : 1;
-  // ---- One replan: F + R V + E T (u N_A + o O), E = [w_R = 0] + R (S + 1) + [O > 0]. ----
+  // ---- One replan: F + R V + E T (u N_A + o O), E = R (S + 1) + [O > 0] (w_R > 0). ----
   auto request = [&](std::size_t k) { return replan_request(*rec, *predictor, *prediction, *planner, demos, k, w); };
   const auto count_plan = [&](const mf::PlanRequest<Cfg>& rq) {
     return static_cast<double>(counter.count([&] { planner->plan(rq, plan.get()); }));
@@ -208,8 +208,8 @@ int bound(const std::string& model_path, const mf::apps::DemoSet& demos, int pus
   }
   // Calibration on the request with the fewest active points, rounds and evaluations set by the
   // reward weight and the obstacles: a (its own active set, w_R = 1: 1 round), b (every point,
-  // w_R = 1), c (every point, w_R = 0, no obstacle: the prior's evaluation only), d (every
-  // point, w_R = 0, enclosing obstacles, 1 round: prior + S + 1 + fallback evaluations).
+  // w_R = 1), c (every point, w_R = 0, no obstacle: the prior's evaluation only), d (the worst
+  // case, w_R = 1, with 1 round: S + 1 + fallback evaluations).
   auto rq = request(static_cast<std::size_t>(k_min));
   rq.full_grp_factor = true;  // the worst case's sampling cost in every calibration call
   rq.reward_weight = T(1);
@@ -225,12 +225,12 @@ int bound(const std::string& model_path, const mf::apps::DemoSet& demos, int pus
   const double u = na_min < NU ? (cb - ca) / (static_cast<double>(S + 1) * NT * (NU - na_min)) : 0.0;
   const double F = cc - NT * u * NU;
   const double V = cb - cc - static_cast<double>(S) * NT * u * NU;
-  const double o = (cd - F - V - static_cast<double>(S + 3) * NT * u * NU) / (static_cast<double>(S + 3) * NT * NO);
-  const auto formula = [&](int na, int obstacles, int rounds, bool zero_weight) {
-    const double E = (zero_weight ? 1.0 : 0.0) + static_cast<double>(rounds) * (S + 1) + (obstacles > 0 ? 1.0 : 0.0);
+  const double o = (cd - F - V - static_cast<double>(S + 2) * NT * u * NU) / (static_cast<double>(S + 2) * NT * NO);
+  const auto formula = [&](int na, int obstacles, int rounds) {
+    const double E = static_cast<double>(rounds) * (S + 1) + (obstacles > 0 ? 1.0 : 0.0);
     return F + rounds * V + E * NT * (u * na + o * obstacles);
   };
-  const double plan_formula = formula(NU, NO, R, true), plan_bound = f * plan_formula;
+  const double plan_formula = formula(NU, NO, R), plan_bound = f * plan_formula;
   // The worst case on the first few requests (its cost still varies a little with the data).
   double cw = 0;
   bool worst_ok = true;
@@ -241,15 +241,15 @@ int bound(const std::string& model_path, const mf::apps::DemoSet& demos, int pus
     cw = std::max(cw, count_plan(wq));
     worst_ok = worst_ok && planner->num_active() == NU && plan->rounds == R && plan->status == mf::Status::kObstacleNotCleared;
   }
-  std::printf("\nreplan, worst case: every inducing point (N_A = N_U = %d), w_R = 0, %d enclosing obstacles, %d rounds, "
+  std::printf("\nreplan, worst case: every inducing point (N_A = N_U = %d), w_R = 1, %d enclosing obstacles, %d rounds, "
               "fallback hold\n", NU, NO, R);
-  std::printf("  formula F + R V + E T (u N_A + o O), E = [w_R = 0] + R (S + 1) + [O > 0] path evaluations of T steps:\n");
+  std::printf("  formula F + R V + E T (u N_A + o O), E = R (S + 1) + [O > 0] path evaluations of T steps:\n");
   std::printf("    u = %.1f per active inducing point per evaluated step (replan %d: N_A %d vs %d)\n", u, k_min, na_min, NU);
   std::printf("    o = %.1f per obstacle per evaluated step (4 arm points), V = %.0f per round (S sample paths drawn, FK of "
               "S x T steps, weights), F = %.0f fixed (IK of the target and the prior path)\n", o, V, F);
   std::printf("    measured from replan %d: own active set, w_R = 1: %.0f; every point, w_R = 1: %.0f; w_R = 0: %.0f; "
-              "w_R = 0 with %d enclosing obstacles, 1 round: %.0f\n", k_min, ca, cb, cc, NO, cd);
-  std::printf("  formula at N_A = %d, O = %d, R = %d, w_R = 0: %.0f; bound (x %.2f): %.0f\n", NU, NO, R, plan_formula, f,
+              "w_R = 1 with %d enclosing obstacles, 1 round: %.0f\n", k_min, ca, cb, cc, NO, cd);
+  std::printf("  formula at N_A = %d, O = %d, R = %d: %.0f; bound (x %.2f): %.0f\n", NU, NO, R, plan_formula, f,
               plan_bound);
   std::printf("  measured worst (max over %d requests): %.0f (%.2f %% of the formula; the bound is %.1f %% above it)\n", nw, cw,
               100.0 * cw / plan_formula, 100.0 * (plan_bound - cw) / cw);

@@ -180,15 +180,15 @@ class Chain {
     for (int a = 0; a < 4; ++a)
       if (pjoint_[a] < 0) point_at<L>(R, p, a, out);
     for (int j = 0; j < nj_; ++j) {
-      const T* M = fm_[j];
-      const T* po = fp_[j];
       T qv[L];
       for (int l = 0; l < L; ++l) qv[l] = q[l][j];
       const V qj = lanes_load<V>(qv);
-      for (int r = 0; r < 3; ++r) p[r] += (R[0][r] * po[0] + R[1][r] * po[1]) + R[2][r] * po[2];
+      for (int r = 0; r < 3; ++r)
+        p[r] += (R[0][r] * folded<L>(j, 9) + R[1][r] * folded<L>(j, 10)) + R[2][r] * folded<L>(j, 11);
       V Rn[3][3];
       for (int c = 0; c < 3; ++c)
-        for (int r = 0; r < 3; ++r) Rn[c][r] = (R[0][r] * M[c] + R[1][r] * M[3 + c]) + R[2][r] * M[6 + c];
+        for (int r = 0; r < 3; ++r)
+          Rn[c][r] = (R[0][r] * folded<L>(j, c) + R[1][r] * folded<L>(j, 3 + c)) + R[2][r] * folded<L>(j, 6 + c);
       if (axis != nullptr)
         for (int r = 0; r < 3; ++r) {
           lanes_store(axis[j][r], Rn[2][r]);  // the folded frame's z is the joint's axis
@@ -211,8 +211,20 @@ class Chain {
           R[2][r] = Rn[2][r];
         }
       }
-      for (int a = 0; a < 4; ++a)
-        if (pjoint_[a] == j) point_at<L>(R, p, a, out);
+      if (joint_points_[j] != 0)
+        for (int a = 0; a < 4; ++a)
+          if ((joint_points_[j] >> a) & 1u) point_at<L>(R, p, a, out);
+    }
+  }
+
+  /// Entry i of joint j's folded transform (0-8 fm_, 9-11 fp_) in every lane: for kFoldedLanes
+  /// lanes read from its copy in lanes (an operand from memory, no broadcast), else broadcast.
+  template <int L>
+  Lanes<T, L> folded(int j, int i) const noexcept {
+    if constexpr (L == kFoldedLanes) {
+      return lanes_load<Lanes<T, L>>(folded_lanes_[j][i]);
+    } else {
+      return lanes_splat<Lanes<T, L>>(i < 9 ? fm_[j][i] : fp_[j][i - 9]);
     }
   }
 
@@ -421,6 +433,13 @@ class Chain {
           pjoint_[a] = last_joint;
         }
     }
+    for (int j = 0; j < J; ++j) {
+      joint_points_[j] = 0;
+      for (int a = 0; a < 4; ++a)
+        if (pjoint_[a] == j) joint_points_[j] |= 1u << a;
+      for (int i = 0; i < 12; ++i)
+        for (int l = 0; l < kFoldedLanes; ++l) folded_lanes_[j][i][l] = i < 9 ? fm_[j][i] : fp_[j][i - 9];
+    }
   }
 
   const std::uint32_t* types_ = nullptr;
@@ -437,6 +456,9 @@ class Chain {
   bool revolute_[J] = {};
   int pjoint_[4] = {};
   T poff_[4][3] = {};
+  std::uint32_t joint_points_[J] = {};  // bit a: point a's last joint is j
+  static constexpr int kFoldedLanes = 4;  // points_lanes' lanes in the planner
+  alignas(32) T folded_lanes_[J][12][kFoldedLanes] = {};  // fm_, fp_ per joint, each in every lane
 };
 
 }  // namespace mf

@@ -823,9 +823,11 @@ class Planner {
         hi[c] = x[c][l] > hi[c] ? x[c][l] : hi[c];
       }
     }
-    // The blocks' squared distances from that box, kBoxLanes blocks at a time (padding blocks
-    // have empty boxes at 0 and are never read).
+    // The blocks to evaluate, in order: with cut_ those whose squared distance from that box
+    // (kBoxLanes blocks at a time; padding blocks' values are never read) is within their cutoff.
     alignas(32) T d2b[NBB];
+    int blocks[NBB];
+    int ne = 0;
     if (cut_) {
       using VB = Lanes<T, kBoxLanes>;
       for (int b0 = 0; b0 < nb; b0 += kBoxLanes) {
@@ -838,12 +840,18 @@ class Planner {
         }
         lanes_store(d2b + b0, d2);
       }
+      for (int b = 0; b < nb; ++b) {  // branch-free compaction
+        blocks[ne] = b;
+        ne += d2b[b] > block_cut_[b] ? 0 : 1;
+      }
+    } else {
+      for (int b = 0; b < nb; ++b) blocks[ne++] = b;
     }
     using V = Lanes<T, L>;
     const V x0 = lanes_load<V>(x[0]), x1 = lanes_load<V>(x[1]), x2 = lanes_load<V>(x[2]);
     V acc = lanes_splat<V>(T(0));
-    for (int b = 0; b < nb; ++b) {
-      if (cut_ && d2b[b] > block_cut_[b]) continue;
+    for (int i = 0; i < ne; ++i) {
+      const int b = blocks[i];
       for (int k = 0; k < kBlock; ++k) {
         const T(*u)[L] = splat_[b * kBlock + k];  // x, y, z, c in every lane
         const V dx = x0 - lanes_load<V>(u[0]), dy = x1 - lanes_load<V>(u[1]), dz = x2 - lanes_load<V>(u[2]);
