@@ -4,32 +4,6 @@
 //   motionflow-bench [--model FILE] [--float | --mcu] [--demos FILE] [--pushes N] [--plans N] --bound
 //                    [--margin X] [--check]
 //
-// Prints: per-sample recognizer update (push + descriptor + demo weights) in ns (median, p99,
-// max), one partner prediction (mf::Predictor, the rest of the motion, duration estimated) and
-// one replan on it (GRP sampling + reward + softmax) in ns with and without an obstacle (median,
-// p99, worst over the runs), and the memory of the run-time objects. With --callgrind, runs a
-// fixed workload between CALLGRIND_TOGGLE_COLLECT marks, for
-//   valgrind --tool=callgrind --collect-atstart=no motionflow-bench --callgrind
-// which counts instructions (repeatable, unlike time on a shared machine): one dump per region
-// (callgrind.out.N.1 recognizer updates, .2 a replan, .3 a replan with an obstacle, .4 a
-// prediction); read the totals with callgrind_annotate.
-//
-// With --bound (no timing): the worst-case instruction bound of one recognizer update and one
-// replan for the model (docs/architecture.md "Cost"): the formula's constants measured on
-// calibration calls, its value for the model's sizes, the bound (formula x (1 + margin), margin
-// 0.10 unless --margin), next to the measured worst case (a push of a whole window of grid
-// samples; a replan with every inducing point, every obstacle slot and every round,
-// apps/common/worst_case.hpp) and the median / maximum of --pushes typical updates and --plans
-// typical replans. It runs itself under valgrind --tool=callgrind (needs valgrind on PATH: exit
-// 77 with the reason when it is missing) and reads each region's count from its dump. --check:
-// exit 1 if a measured worst case exceeds its bound or is not the worst case it should be.
-// Exit 2 for bad arguments or files.
-// motionflow-bench: cost of the run-time path at a preset, as figures (not a pass/fail test).
-//
-//   motionflow-bench [--model FILE] [--float | --mcu] [--demos FILE] [--pushes N] [--plans N] [--callgrind]
-//   motionflow-bench [--model FILE] [--float | --mcu] [--demos FILE] [--pushes N] [--plans N] --bound
-//                    [--margin X] [--check]
-//
 // Prints: the model's GP sizes (min / median / max points of its cluster and demo GPs: the work
 // is proportional to these, not to the preset's capacities), per-sample recognizer update (push +
 // descriptor + demo weights) in ns (median, p99, max) beside its arithmetic work
@@ -43,8 +17,8 @@
 //   valgrind --tool=callgrind --collect-atstart=no motionflow-bench --callgrind
 // which counts instructions (repeatable, unlike time on a shared machine): one dump per region
 // (callgrind.out.N.1 recognizer updates, .2 a replan, .3 a replan with an obstacle, .4 a
-// prediction, .5 a replan at w_R = 1, .6 the same with every inducing point); read the totals
-// with callgrind_annotate.
+// prediction, .5 a replan at w_R = 1, .6 the same with every inducing point, .7 a replan at
+// w_R = 1 with a sphere on its path); read the totals with callgrind_annotate.
 //
 // With --bound (no timing; bound.cpp): the worst-case instruction bound of one recognizer update
 // and one replan for the model (docs/architecture.md "Cost") next to the measured worst case and
@@ -178,6 +152,14 @@ int run(const std::string& model_path, const mf::apps::DemoSet& demos, int pushe
     CALLGRIND_DUMP_STATS_AT("replan w_R = 1, every inducing point");
     std::printf("callgrind dumps 5, 6: one replan at w_R = 1 (N_A = %d of %d inducing points), the same with every inducing "
                 "point (the exact reference)\n", na, model->num_inducing);
+    rq.every_inducing = false;
+    planner->plan(rq, plan.get());  // uncounted: the w_R = 1 plan, to place the sphere on its path
+    mf::apps::obstacle_on_path(*plan, rq, static_cast<T>(0.05));
+    CALLGRIND_TOGGLE_COLLECT;
+    planner->plan(rq, plan.get());
+    CALLGRIND_TOGGLE_COLLECT;
+    CALLGRIND_DUMP_STATS_AT("replan w_R = 1 with obstacle");
+    std::printf("callgrind dump 7: one replan at w_R = 1 with a sphere on its path (%d rounds)\n", plan->rounds);
     return 0;
   }
   {

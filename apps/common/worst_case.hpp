@@ -8,7 +8,7 @@
 // without the exponentials; the prior mean's one evaluation before the rounds does not make up
 // for that). The costs that remain data-dependent are
 // small (the barrier's log for feasible samples, the fallback's path write, the argument
-// ranges of exp, LDLT pivoting, the normal draws' rejections); docs/architecture.md "Cost"
+// ranges of exp, the IK's rare fallback to a pivoted LDLT, the normal draws' rejections); docs/architecture.md "Cost"
 // states them and the margin.
 // Header only, no allocation, O(kObstacles).
 #pragma once

@@ -124,6 +124,10 @@ Eigen::Vector3d stored_partner(const mf::Model<Cfg>& m, int i, double phi) {
 
 }  // namespace
 
+// Not on the Cortex-M7 test image (MF_TEST_SMALL_RAM): its models and the trainer's need more
+// than the board's 4 MB of RAM; run alone there, an allocation fails (and in a shard after other
+// cases the heap ran into the painted stack). The hosted builds run it, the cross builds too.
+#ifndef MF_TEST_SMALL_RAM
 TEST_CASE("predictor statuses: not bound, no planning, bad arguments, empty observation, status always written",
           "[predictor][bad-input]") {
   using Cfg = mf::test::TestDouble;
@@ -218,6 +222,7 @@ TEST_CASE("predictor statuses: not bound, no planning, bad arguments, empty obse
     CHECK(lone.predict(rq) == Status::kOk);
   }
 }
+#endif  // MF_TEST_SMALL_RAM
 
 TEST_CASE("predictor span: whole motion over [0, D], the remaining motion from now, at least max(2 dt, M / 10)",
           "[predictor]") {

@@ -69,8 +69,12 @@ endforeach()
 if(MF_QEMU_SYSTEM_ARM)
   # The core tests in MF_MCU_TEST_SHARDS runs of the image (ctest -j runs them side by side);
   # shard i runs the test cases at positions i, i + N, ... (the runner's --shard-* arguments,
-  # passed by semihosting). Every case runs in exactly one shard.
-  set(MF_MCU_TEST_SHARDS 5 CACHE STRING "Runs the Cortex-M7 core tests are split into")
+  # passed by semihosting). Every case runs in exactly one shard. 15 shards of about 5 cases: the
+  # cases' trained models take up to about 3.4 MB of the board's 4 MB of heap and newlib-nano's
+  # heap fragments over a run, so longer runs grew it into the stack (found as the painted stack
+  # overwritten at 32 and 64 KiB alike, every case passing: 5 shards of 15 failed so after two
+  # cases were added); 5-case runs peak well inside it. A qemu start costs about 0.3 s.
+  set(MF_MCU_TEST_SHARDS 15 CACHE STRING "Runs the Cortex-M7 core tests are split into")
   math(EXPR _last "${MF_MCU_TEST_SHARDS} - 1")
   foreach(i RANGE ${_last})
     add_test(NAME mcu_core_tests_${i}

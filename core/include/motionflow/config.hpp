@@ -53,6 +53,8 @@ struct McuCapacity {
   static constexpr int kFrames = 12;
   static constexpr int kInducing = 48;
   static constexpr int kObstacles = 2;
+  /// Planner steps evaluated side by side (Config::kStepLanes): 1 on a scalar FPU.
+  static constexpr int kStepLanes = 1;
 };
 
 /// Capacities of the fuzzing preset: a model of 2 clusters and 4 demos on the 7-joint Baxter arm
@@ -72,6 +74,17 @@ struct FuzzCapacity {
   static constexpr int kInducing = 8;
   static constexpr int kObstacles = 1;
 };
+
+namespace config_detail {
+template <class Cap, class = void>
+struct StepLanes {
+  static constexpr int value = 4;
+};
+template <class Cap>
+struct StepLanes<Cap, std::void_t<decltype(Cap::kStepLanes)>> {
+  static constexpr int value = Cap::kStepLanes;
+};
+}  // namespace config_detail
 
 /// Number of capacity fields a model file records (order of Config::capacities()).
 constexpr int kCapacityFieldCount = 13;
@@ -95,6 +108,11 @@ struct Config {
   static constexpr int kObstacles = Cap::kObstacles;
   /// Reward feature dimension: descriptor (K) + robot end-effector position (3).
   static constexpr int kFeatures = kClusters + 3;
+  /// Steps of a path the planner evaluates side by side (forward kinematics and reward, one lane
+  /// each: planner.hpp): the preset's kStepLanes if it has one, else 4 (one AVX2 vector of
+  /// doubles, one SSE2 or NEON vector of floats). Not a capacity (no model file records it), but
+  /// a result's bits depend on it: the same preset gives the same bits on every target.
+  static constexpr int kStepLanes = config_detail::StepLanes<Cap>::value;
 
   static_assert(std::is_same<Scalar, float>::value || std::is_same<Scalar, double>::value,
                 "motionflow: Scalar must be float or double");
@@ -112,6 +130,8 @@ struct Config {
   static_assert(kFrames >= kJoints + 1 && kFrames <= 64, "motionflow: kFrames must be in [kJoints + 1, 64]");
   static_assert(kInducing >= 1 && kInducing <= 8192, "motionflow: kInducing must be in [1, 8192]");
   static_assert(kObstacles >= 0 && kObstacles <= 64, "motionflow: kObstacles must be in [0, 64]");
+  static_assert(kStepLanes == 1 || kStepLanes == 2 || kStepLanes == 4 || kStepLanes == 8,
+                "motionflow: kStepLanes must be 1, 2, 4 or 8");
 
   /// The capacities in the order a model file records them.
   static constexpr std::uint32_t capacity(int i) {

@@ -4,9 +4,12 @@
 //
 // URDF convention per frame: T_f = T_{f-1} * Origin_f * Motion_f(q), Motion = Rot(axis, q) for
 // revolute, Trans(axis q) for prismatic, identity for fixed; frame -1 is the robot base.
-// Costs (nf frames, nj joints): forward_kinematics O(nf) (one 3x3 product per frame, one sin
-// and cos per revolute joint); position_jacobian O(nj); ik_position: a fixed number of
-// iterations, each FK + Jacobian + one 3x3 Cholesky solve: deterministic cost.
+// Costs (nf frames, nj joints): forward() O(nf) (one 3x3 product per frame, one sin and cos per
+// revolute joint); position_jacobian O(nj); points() and hand_jacobian() O(nj) on the chain
+// folded at bind time (one 3x3 product and one sincos per joint); points_lanes the same for L
+// configurations side by side (Lanes: one vector register for 4 doubles with AVX2); ik(): a
+// fixed number of iterations, each hand_jacobian (the hand frame) or forward() + Jacobian, and
+// one J x J Cholesky solve: deterministic cost.
 // Fixed-size Eigen only: no allocation.
 #pragma once
 
@@ -260,7 +263,10 @@ class Chain {
   /// Cholesky): the posture weight w starts at l and falls to zero at 3/4 of the iterations, so
   /// redundancy is resolved toward the rest posture without biasing the final position.
   /// Returns the best iterate; kUnreachable if its error exceeds `tolerance` (q is then the
-  /// closest pose found).
+  /// closest pose found). For the hand frame each iteration is one hand_jacobian (`scratch` is
+  /// not used), for another frame a forward() into `scratch` and its position_jacobian; a
+  /// Cholesky pivot that is not positive (damping near its lower limit) falls back to Eigen's
+  /// pivoted LDLT for that step.
   IkResult ik(const Vec3& target, int e, JointVec& q, int iterations, T damping, T tolerance,
               FramePose<T>* scratch) const noexcept {
     using JointMat = Eigen::Matrix<T, J, J>;

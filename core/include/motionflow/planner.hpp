@@ -29,8 +29,8 @@
 // R = 0 with w_R = 0 while the prior mean clears every obstacle. N_U counts the inducing points
 // kept by the bound below (num_active(); all with PlanRequest::every_inducing), each step's
 // exponentials only for the terms inside the cutoff, none in rounds scored with w_R = 0 (the
-// barrier alone). The steps of a path are evaluated kStepLanes = 4 at a time (one vector of
-// lanes: forward kinematics by Chain::points_lanes, the reward's exponentials by
+// barrier alone). The steps of a path are evaluated kStepLanes (Cfg::kStepLanes: 4, the MCU
+// preset 1) at a time (one vector of lanes: forward kinematics by Chain::points_lanes, the reward's exponentials by
 // portable_exp_lanes); the IK solves use the folded chain's hand Jacobian (Chain::hand_jacobian)
 // and a Cholesky factor. Measured instructions: docs/architecture.md "Vectorised kernels".
 // The worst case (every inducing point, max_rounds rounds, kObstacles obstacles) and its
@@ -220,8 +220,9 @@ class Planner {
   static constexpr int F = Cfg::kFeatures;
   static constexpr int NU = Cfg::kInducing;
   static constexpr int NF = Cfg::kFrames;
-  /// Steps of a path evaluated side by side (forward kinematics and reward, one lane each).
-  static constexpr int kStepLanes = 4;
+  /// Steps of a path evaluated side by side (forward kinematics and reward, one lane each):
+  /// Cfg::kStepLanes (4; 1 for the MCU preset, whose FPU is scalar).
+  static constexpr int kStepLanes = Cfg::kStepLanes;
   using ChainT = Chain<T, J, NF>;
   using JointVec = typename ChainT::JointVec;
   using Vec3 = Eigen::Matrix<T, 3, 1>;
