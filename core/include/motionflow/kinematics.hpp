@@ -223,7 +223,7 @@ class Chain {
   /// Entry i of joint j's folded transform (0-8 fm_, 9-11 fp_) in every lane: for kFoldedLanes
   /// lanes read from its copy in lanes (an operand from memory, no broadcast), else broadcast.
   template <int L>
-  Lanes<T, L> folded(int j, int i) const noexcept {
+  MF_LANES_INLINE Lanes<T, L> folded(int j, int i) const noexcept {  // always inlined (lanes.hpp)
     if constexpr (L == kFoldedLanes) {
       return lanes_load<Lanes<T, L>>(folded_lanes_[j][i]);
     } else {
