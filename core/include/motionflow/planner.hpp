@@ -673,7 +673,7 @@ class Planner {
 
   /// The reward's per-plan part (file comment "Skipped reward terms"): descriptor factor x
   /// coefficient of every inducing point, the points kept (those above a threshold below which
-  /// the |c_u| sum to at most half the budget) gathered into the structure of arrays ux_, uy_, uz_, uc_
+  /// the |c_u| sum to at most half the budget) gathered into splat_
   /// (positions times sqrt(gamma_x), padded with zeros to a multiple of kBlock), the distance
   /// cutoff and the bound D. every_inducing or eps = 0: every point, no cutoff, D = 0.
   void prepare_reward(const PlanRequest<Cfg>& rq) noexcept {
@@ -730,7 +730,7 @@ class Planner {
     const int nb = num_padded_ / kBlock;
     for (int b = 0; b < nb; ++b) {
       T cb = T(0);
-      for (int l = 0; l < kBlock; ++l) cb += std::fabs(uc_[b * kBlock + l]);
+      for (int l = 0; l < kBlock; ++l) cb += std::fabs(splat_[b * kBlock + l][3][0]);
       const T arg = T(2) * static_cast<T>(nb) * cb / budget;
       block_cut_[b] = cb > T(0) ? (arg > T(1) ? portable_log(arg) : T(0)) : T(-1);
     }
@@ -771,34 +771,21 @@ class Planner {
       order_[a] = u;
       ++num_active_;
     }
-    for (int a = 0; a < num_active_; ++a) {
-      const T* xu = m.reward_u + order_[a] * F + K;
-      ux_[a] = xu[0] * sqrt_gx_;
-      uy_[a] = xu[1] * sqrt_gx_;
-      uz_[a] = xu[2] * sqrt_gx_;
-      uc_[a] = coef_[order_[a]];
-    }
     num_padded_ = (num_active_ + kBlock - 1) / kBlock * kBlock;
-    for (int a = num_active_; a < num_padded_; ++a) {
-      ux_[a] = ux_[num_active_ - 1];
-      uy_[a] = uy_[num_active_ - 1];
-      uz_[a] = uz_[num_active_ - 1];
-      uc_[a] = T(0);
+    for (int a = 0; a < num_padded_; ++a) {
+      const int u = order_[a < num_active_ ? a : num_active_ - 1];
+      const T* xu = m.reward_u + u * F + K;
+      const T v[4] = {xu[0] * sqrt_gx_, xu[1] * sqrt_gx_, xu[2] * sqrt_gx_, a < num_active_ ? coef_[u] : T(0)};
+      for (int i = 0; i < 4; ++i)
+        for (int l = 0; l < kStepLanes; ++l) splat_[a][i][l] = v[i];
     }
-    for (int a = 0; a < num_padded_; ++a)
-      for (int l = 0; l < kStepLanes; ++l) {
-        splat_[a][0][l] = ux_[a];
-        splat_[a][1][l] = uy_[a];
-        splat_[a][2][l] = uz_[a];
-        splat_[a][3][l] = uc_[a];
-      }
     for (int b = 0; b < num_padded_ / kBlock; ++b) {
-      const T* cs[3] = {ux_ + b * kBlock, uy_ + b * kBlock, uz_ + b * kBlock};
       for (int c = 0; c < 3; ++c) {
-        T lo = cs[c][0], hi = cs[c][0];
+        T lo = splat_[b * kBlock][c][0], hi = lo;
         for (int l = 1; l < kBlock; ++l) {
-          lo = cs[c][l] < lo ? cs[c][l] : lo;
-          hi = cs[c][l] > hi ? cs[c][l] : hi;
+          const T x = splat_[b * kBlock + l][c][0];
+          lo = x < lo ? x : lo;
+          hi = x > hi ? x : hi;
         }
         box_lo_[c][b] = lo;
         box_hi_[c][b] = hi;
@@ -963,11 +950,9 @@ class Planner {
   T rank_residual_ = T(0);
   T coef_[NU] = {};
   bool dropped_[NU] = {};
-  alignas(32) T ux_[NUP] = {};
-  alignas(32) T uy_[NUP] = {};
-  alignas(32) T uz_[NUP] = {};
-  alignas(32) T uc_[NUP] = {};
-  alignas(32) T splat_[NUP][4][kStepLanes] = {};  // ux_, uy_, uz_, uc_ in every lane (reward_lanes' operands)
+  // Per active point a (Morton order, padded to kBlock): its scaled position x, y, z and
+  // coefficient c, each in every lane (reward_lanes' operands; lane 0 for the boxes and cutoffs).
+  alignas(32) T splat_[NUP][4][kStepLanes] = {};
   static constexpr int kBoxLanes = 4;  // block boxes tested side by side
   static constexpr int NBB = (NUP / kBlock + kBoxLanes - 1) / kBoxLanes * kBoxLanes;
   alignas(32) T box_lo_[3][NBB] = {};  // per axis, per block (structure of arrays)
