@@ -144,7 +144,7 @@ TEMPLATE_TEST_CASE("GP block: layout round trip, padding checked, the variance o
   using T = TestType;
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  for (int n : {1, 2, 7, 8, 9, 13, 16, 17}) {
+  for (int n : {1, 2, 4, 5, 7, 8, 9, 12, 13, 16, 17, 20, 28, 33}) {  // every position in an octet of columns
     for (int cap : {n, n + 5}) {
       CAPTURE(n);
       CAPTURE(cap);

@@ -47,18 +47,27 @@ using Lanes = typename lanes_detail::Vec<T, L>::type;
 template <typename V>
 using LanesBits64 = Lanes<std::uint64_t, static_cast<int>(sizeof(V) / sizeof(double))>;
 
-/// L values from p[0 .. L-1] (any alignment).
+/// L values from p[0 .. L-1] (any alignment). One lane (V = T) is a plain load: GCC's memcpy of
+/// a float goes through an integer register on the Cortex-M7.
 template <typename V, typename T>
 MF_LANES_INLINE V lanes_load(const T* p) noexcept {
-  V v;
-  std::memcpy(&v, p, sizeof v);
-  return v;
+  if constexpr (std::is_same_v<V, T>) {
+    return *p;
+  } else {
+    V v;
+    std::memcpy(&v, p, sizeof v);
+    return v;
+  }
 }
 
-/// The L values to p[0 .. L-1].
+/// The L values to p[0 .. L-1] (one lane: a plain store).
 template <typename V, typename T>
 MF_LANES_INLINE void lanes_store(T* p, const V& v) noexcept {
-  std::memcpy(p, &v, sizeof v);
+  if constexpr (std::is_same_v<V, T>) {
+    *p = v;
+  } else {
+    std::memcpy(p, &v, sizeof v);
+  }
 }
 
 /// Every lane s (s - 0 is s for every s, -0 and NaN included).
