@@ -202,9 +202,8 @@ constexpr int kVecBytes = 0;
 #define MF_GP_UNROLL
 #endif
 template <typename T>
-constexpr int kVec = kVecBytes / static_cast<int>(sizeof(T)) > kGpLanes  ? kGpLanes
-                     : kVecBytes / static_cast<int>(sizeof(T)) > 1       ? kVecBytes / static_cast<int>(sizeof(T))
-                                                                         : 1;
+constexpr int kVec = kVecBytes / static_cast<int>(sizeof(T)) > 1 ? kVecBytes / static_cast<int>(sizeof(T)) : 1;
+static_assert(kVec<float> <= kGpLanes, "a vector register holds at most one block");
 
 // 0, 1, .., kGpLanes - 1: a block's lane numbers.
 template <typename T>
@@ -295,14 +294,14 @@ inline void gp_predict(const GpView<T, D>& view, const T* x, T* mean, T* var, T*
   // The kernel vector and the mean in one pass (each block of kernel values used while it is in
   // registers), lane l of a block of kGpLanes summed in acc[c][l / W] lane l % W. Padding points
   // give a finite k times alpha = 0: +0 in every lane, as a zeroed k would; k is zeroed there
-  // afterwards for the substitution. One value at a time (W = 1), the kernel vector first, then
+  // afterwards for the substitution. One value at a time (W = 1), gp_kernel_vector first, then
   // the mean of each coordinate over it: the 8 accumulators of one coordinate fit in registers,
   // the 8 D of one pass would not.
   V acc[D][S];
   for (int c = 0; c < D; ++c)
     for (int s = 0; s < S; ++s) acc[c][s] = lanes_splat<V>(T(0));
   if constexpr (W == 1) {
-    for (int i = 0; i < np; ++i) k[i] = gp_detail::kernel_lanes<V>(g, xq, i);
+    gp_kernel_vector(g, xq, k);
     for (int c = 0; c < D; ++c) {
       const T* a = g.alpha + c * ld;
       for (int b = 0; b < np; b += kGpLanes)
@@ -317,14 +316,14 @@ inline void gp_predict(const GpView<T, D>& view, const T* x, T* mean, T* var, T*
         for (int c = 0; c < D; ++c) acc[c][s] = acc[c][s] + kv * lanes_load<V>(g.alpha + c * ld + b + s * W);
       }
     }
-  }
-  if (n < np) {  // the last block's padding lanes zeroed by a mask (no call to memset)
-    using U = Lanes<std::conditional_t<sizeof(T) == 8, std::uint64_t, std::uint32_t>, W>;
-    const T valid = static_cast<T>(n - (np - kGpLanes));
-    for (int s = 0; s < S; ++s) {
-      T* kb = k + np - kGpLanes + s * W;
-      const U keep = lanes_less_mask<U>(lanes_load<V>(gp_detail::kIota<T> + s * W), valid);
-      lanes_store(kb, lanes_bits<V>(lanes_bits<U>(lanes_load<V>(kb)) & keep));
+    if (n < np) {  // the last block's padding lanes zeroed by a mask (no call to memset)
+      using U = Lanes<std::conditional_t<sizeof(T) == 8, std::uint64_t, std::uint32_t>, W>;
+      const T valid = static_cast<T>(n - (np - kGpLanes));
+      for (int s = 0; s < S; ++s) {
+        T* kb = k + np - kGpLanes + s * W;
+        const U keep = lanes_less_mask<U>(lanes_load<V>(gp_detail::kIota<T> + s * W), valid);
+        lanes_store(kb, lanes_bits<V>(lanes_bits<U>(lanes_load<V>(kb)) & keep));
+      }
     }
   }
   for (int c = 0; c < D; ++c) {
@@ -346,13 +345,10 @@ inline void gp_predict(const GpView<T, D>& view, const T* x, T* mean, T* var, T*
     if (j + 4 >= n) break;  // the last octet holds no second quad: nothing below it either
     // Rows j + 4 .. j + 7 by the first quad's columns, stored from row j. With 8 lanes the whole
     // block: rows j .. j + 3 are 0 there, and k's rows j .. j + 3 are used up.
-    constexpr int s0 = W < kGpLanes ? 4 / W : 0;
-    for (int s = s0; s < S; ++s) {
+    for (int m = 0; m < 4; ++m) zv[m] = lanes_splat<V>(z[m]);
+    for (int s = W < kGpLanes ? 4 / W : 0; s < S; ++s) {
       V kv = lanes_load<V>(kj + s * W);
-      for (int m = 0; m < 4; ++m) {
-        if (s == s0) zv[m] = lanes_splat<V>(z[m]);
-        kv = kv - lanes_load<V>(col + m * la + s * W) * zv[m];
-      }
+      for (int m = 0; m < 4; ++m) kv = kv - lanes_load<V>(col + m * la + s * W) * zv[m];
       lanes_store(kj + s * W, kv);
     }
     gp_detail::solve_quad(kj + 4, t + 6, dg + 4, z + 4, q);
