@@ -48,14 +48,20 @@ class Writer {
  public:
   explicit Writer(int scalar_bytes) : sb_(scalar_bytes) {}
 
-  void begin(format::SectionId id, std::uint32_t elem) {
-    pad_to(format::kAlign);
-    cur_.id = static_cast<std::uint32_t>(id);
-    cur_.elem = elem;
+  /// Starts the section of `s` (its offset aligned as the table says).
+  void begin(const format::SectionSpec& s) {
+    pad_to(s.align);
+    cur_.id = static_cast<std::uint32_t>(s.id);
+    cur_.elem = format::elem_bytes(s.elem, static_cast<std::uint32_t>(sb_));
     cur_.offset = payload_.size();
+    cur_name_ = s.name;
   }
-  void end() {
+  /// Ends it; its size must be the table's (`elements` of the section's element size).
+  void end(std::uint64_t elements) {
     cur_.size = payload_.size() - cur_.offset;
+    if (cur_.size != elements * cur_.elem)
+      throw ModelError(std::string("model writer: section ") + cur_name_ + " has " + std::to_string(cur_.size) +
+                       " bytes, the format's table says " + std::to_string(elements * cur_.elem));
     sections_.push_back(cur_);
   }
   void u32(std::uint32_t v) {
@@ -131,6 +137,7 @@ class Writer {
   std::vector<unsigned char> payload_;
   std::vector<Sec> sections_;
   Sec cur_;
+  const char* cur_name_ = "";
 };
 
 void check_cap(bool ok, const std::string& what) {
@@ -145,13 +152,161 @@ void write_gp_block(Writer& w, const GpData& g, int cap) {
   for (double v : block) w.scalar(v);
 }
 
+// What every section of the file holds, from the trained model: one case per format::SectionId
+// (the layout, order and sizes are format::kSections'). Built after serialize_model's checks.
+struct SectionWriter {
+  const TrainedModel& m;
+  const Capacities& caps;
+  int K, N, M, ND, W, Steps, F, NU, NF;  // capacities
+  int nk, nd, w;                         // clusters, demos and velocity window used
+  std::uint32_t counts[format::kCountFields];
+  double params[format::kParamFields];
+
+  void write(format::SectionId id, Writer& wr) const {
+    using namespace format;
+    switch (id) {
+      case SectionId::kCounts:
+        for (std::uint32_t c : counts) wr.u32(c);
+        break;
+      case SectionId::kParams:
+        for (double p : params) wr.f64(p);
+        break;
+      case SectionId::kVelocityFir:
+        for (int r = 0; r < W; ++r)
+          for (int c = 0; c < W; ++c) wr.scalar(r < w && c < w ? m.vel_fir(r, c) : 0.0);
+        break;
+      case SectionId::kClusterSizes:
+        for (int k = 0; k < K; ++k) wr.u32(k < nk ? static_cast<std::uint32_t>(m.clusters[static_cast<std::size_t>(k)].n()) : 0u);
+        break;
+      case SectionId::kClusterGp: {
+        const GpData empty;
+        for (int k = 0; k < K; ++k) write_gp_block(wr, k < nk ? m.clusters[static_cast<std::size_t>(k)] : empty, N);
+        break;
+      }
+      case SectionId::kDemoSizes:
+        for (int i = 0; i < M; ++i) wr.u32(i < nd ? static_cast<std::uint32_t>(m.demos[static_cast<std::size_t>(i)].n()) : 0u);
+        break;
+      case SectionId::kDemoGp: {
+        const GpData empty;
+        for (int i = 0; i < M; ++i) write_gp_block(wr, i < nd ? m.demos[static_cast<std::size_t>(i)] : empty, ND);
+        break;
+      }
+      case SectionId::kDemoRobot:
+        for (int i = 0; i < M; ++i) {
+          if (i < nd) {
+            const auto& p = m.demo_robot_path[static_cast<std::size_t>(i)];
+            for (int t = 0; t < Steps; ++t)
+              for (int c = 0; c < 3; ++c) wr.scalar(p(t, c));
+            for (int c = 0; c < 3; ++c) wr.scalar(m.demo_final_pos[static_cast<std::size_t>(i)](c));
+            for (int c = 0; c < 3; ++c) wr.scalar(m.demo_final_vel[static_cast<std::size_t>(i)](c));
+          } else {
+            wr.zeros(static_cast<std::size_t>(3 * Steps + 6));
+          }
+        }
+        break;
+      case SectionId::kDemoCluster:
+        for (int i = 0; i < M; ++i) {
+          const int c = i < nd ? m.demo_cluster[static_cast<std::size_t>(i)] : 0;
+          check_cap(c >= 0 && c < nk, "demo cluster index out of range");
+          wr.u32(static_cast<std::uint32_t>(c));
+        }
+        break;
+      case SectionId::kClusterLabels:
+        for (int k = 0; k < K; ++k)
+          write_name(wr, k < static_cast<int>(m.cluster_labels.size()) ? m.cluster_labels[static_cast<std::size_t>(k)] : "",
+                     "cluster label");
+        break;
+      case SectionId::kRewardScale:
+        for (int f = 0; f < F; ++f) wr.scalar(m.reward_min(f));
+        for (int f = 0; f < F; ++f) wr.scalar(m.reward_max(f));
+        break;
+      case SectionId::kRewardInducing: {
+        const int nu = static_cast<int>(m.reward_inducing.rows());
+        for (int u = 0; u < NU; ++u)
+          for (int f = 0; f < F; ++f) wr.scalar(u < nu ? m.reward_inducing(u, f) : 0.0);
+        break;
+      }
+      case SectionId::kRewardAlpha: {
+        const int nu = static_cast<int>(m.reward_inducing.rows());
+        for (int u = 0; u < NU; ++u) wr.scalar(u < nu ? m.reward_alpha(u) : 0.0);
+        break;
+      }
+      case SectionId::kGrpMeanWeights:
+        for (int t = 0; t < Steps; ++t)
+          for (int a = 0; a < 3; ++a) wr.scalar(m.grp_mean_weights(t, a));
+        break;
+      case SectionId::kGrpCovFactor:
+        for (int i = 0; i < Steps; ++i)
+          for (int j = 0; j <= i; ++j) wr.scalar(m.grp_cov_factor(i, j));
+        break;
+      case SectionId::kChainTypes:
+        for (int f = 0; f < NF; ++f)
+          wr.u32(f < static_cast<int>(m.chain.size()) ? static_cast<std::uint32_t>(m.chain[static_cast<std::size_t>(f)].type) : 0u);
+        break;
+      case SectionId::kChainData:
+        for (int f = 0; f < NF; ++f) {
+          ChainFrame fr;
+          if (f < static_cast<int>(m.chain.size())) fr = m.chain[static_cast<std::size_t>(f)];
+          double v[kChainStride];
+          pack_chain_frame(fr, v);
+          for (double x : v) wr.scalar(x);
+        }
+        break;
+      case SectionId::kJointNames: {
+        std::vector<std::string> names;
+        for (const auto& f : m.chain)
+          if (f.type != FrameType::kFixed) names.push_back(f.joint_name.empty() ? f.name : f.joint_name);
+        for (int j = 0; j < caps.joints(); ++j)
+          write_name(wr, j < static_cast<int>(names.size()) ? names[static_cast<std::size_t>(j)] : "", "joint name");
+        break;
+      }
+      case SectionId::kDemoHumanMotion:
+      case SectionId::kDemoRobotMotion: {
+        const auto& paths = id == SectionId::kDemoHumanMotion ? m.demo_human_motion : m.demo_robot_motion;
+        for (int i = 0; i < M; ++i)
+          for (int t = 0; t < Steps; ++t)
+            for (int c = 0; c < 3; ++c) wr.scalar(i < nd ? paths[static_cast<std::size_t>(i)](t, c) : 0.0);
+        break;
+      }
+      case SectionId::kDemoTiming:
+        for (int i = 0; i < M; ++i) {
+          wr.scalar(i < nd ? m.demo_onset[static_cast<std::size_t>(i)] : 0.0);
+          wr.scalar(i < nd ? m.demo_motion_duration[static_cast<std::size_t>(i)] : 1.0);
+          const double whole = i < nd && static_cast<std::size_t>(i) < m.demo_duration.size()
+                                   ? m.demo_duration[static_cast<std::size_t>(i)]
+                                   : (i < nd ? m.demo_onset[static_cast<std::size_t>(i)] +
+                                                   m.demo_motion_duration[static_cast<std::size_t>(i)]
+                                             : 1.0);
+          wr.scalar(whole);
+        }
+        break;
+#ifdef MF_MODEL_TEST_SECTION
+      case SectionId::kTestSection:  // test builds: TrainedModel::test_section, zeros after it
+        for (int i = 0; i < 2 * K; ++i)
+          wr.scalar(static_cast<std::size_t>(i) < m.test_section.size() ? m.test_section[static_cast<std::size_t>(i)] : 0.0);
+        break;
+#endif
+    }
+  }
+
+  // A NUL-padded name of kLabelBytes (at most kLabelBytes - 1 bytes).
+  static void write_name(Writer& wr, const std::string& s, const char* what) {
+    using format::kLabelBytes;
+    check_cap(s.size() <= static_cast<std::size_t>(kLabelBytes - 1),
+              std::string(what) + " '" + s + "' has " + std::to_string(s.size()) + " bytes, a model stores at most " +
+                  std::to_string(kLabelBytes - 1));
+    for (int i = 0; i < kLabelBytes; ++i)
+      wr.byte(i < static_cast<int>(s.size()) ? static_cast<unsigned char>(s[static_cast<std::size_t>(i)]) : 0);
+  }
+};
+
 }  // namespace
 
 std::vector<unsigned char> serialize_model(const TrainedModel& m, const Capacities& caps, int sb) {
   using namespace format;
   if (sb != 4 && sb != 8) throw ModelError("scalar size must be 4 (float) or 8 (double)");
   const int K = caps.clusters(), N = caps.cluster_points(), M = caps.demos(), ND = caps.demo_points(),
-            W = caps.vel_window(), S = caps.steps(), F = caps.features(), NU = caps.inducing(), NF = caps.frames();
+            W = caps.vel_window(), Steps = caps.steps(), F = caps.features(), NU = caps.inducing(), NF = caps.frames();
   const int nk = static_cast<int>(m.clusters.size()), nd = static_cast<int>(m.demos.size());
   const std::string pre = "preset '" + caps.name + "' cannot hold this model: ";
   check_cap(nk >= 1, "model has no clusters");
@@ -173,9 +328,8 @@ std::vector<unsigned char> serialize_model(const TrainedModel& m, const Capaciti
                 m.demo_final_pos.size() == static_cast<std::size_t>(nd) && m.demo_final_vel.size() == static_cast<std::size_t>(nd),
             "model demo arrays differ in length");
   for (const auto& p : m.demo_robot_path)
-    check_cap(p.rows() == S && p.cols() == 3, pre + "robot demo paths must have " + std::to_string(S) + " steps");
+    check_cap(p.rows() == Steps && p.cols() == 3, pre + "robot demo paths must have " + std::to_string(Steps) + " steps");
 
-  Writer wr(sb);
   // Counts.
   std::uint32_t counts[kCountFields] = {};
   counts[kNumClusters] = static_cast<std::uint32_t>(nk);
@@ -194,9 +348,9 @@ std::vector<unsigned char> serialize_model(const TrainedModel& m, const Capaciti
       if (f.type != FrameType::kFixed) ++joints;
     check_cap(joints <= caps.joints(), pre + "robot has " + std::to_string(joints) + " joints > capacity " +
                                            std::to_string(caps.joints()));
-    check_cap(m.grp_mean_weights.rows() == S && m.grp_mean_weights.cols() == 3 && m.grp_cov_factor.rows() == S &&
-                  m.grp_cov_factor.cols() == S,
-              pre + "GRP matrices must have " + std::to_string(S) + " steps");
+    check_cap(m.grp_mean_weights.rows() == Steps && m.grp_mean_weights.cols() == 3 && m.grp_cov_factor.rows() == Steps &&
+                  m.grp_cov_factor.cols() == Steps,
+              pre + "GRP matrices must have " + std::to_string(Steps) + " steps");
     counts[kNumInducing] = static_cast<std::uint32_t>(nu);
     counts[kNumFrames] = static_cast<std::uint32_t>(nf);
     counts[kNumJoints] = static_cast<std::uint32_t>(joints);
@@ -210,13 +364,9 @@ std::vector<unsigned char> serialize_model(const TrainedModel& m, const Capaciti
                   m.demo_motion_duration.size() == static_cast<std::size_t>(nd),
               "model prediction arrays differ in length from the demos");
     for (std::size_t i = 0; i < m.demo_human_motion.size(); ++i)
-      check_cap(m.demo_human_motion[i].rows() == S && m.demo_robot_motion[i].rows() == S,
-                pre + "demo motion paths must have " + std::to_string(S) + " steps");
+      check_cap(m.demo_human_motion[i].rows() == Steps && m.demo_robot_motion[i].rows() == Steps,
+                pre + "demo motion paths must have " + std::to_string(Steps) + " steps");
   }
-  wr.begin(SectionId::kCounts, 4);
-  for (std::uint32_t c : counts) wr.u32(c);
-  wr.end();
-
   double params[kParamFields] = {};
   params[kRate] = m.rate;
   params[kGpLengthscale] = m.gp_lengthscale;
@@ -259,125 +409,17 @@ std::vector<unsigned char> serialize_model(const TrainedModel& m, const Capaciti
   params[kSwitchWindow] = m.switch_window;
   for (double p : params)
     if (!std::isfinite(p)) throw ModelError("model parameter is not finite");
-  wr.begin(SectionId::kParams, 8);
-  for (double p : params) wr.f64(p);
-  wr.end();
 
-  const auto usb = static_cast<std::uint32_t>(sb);
-  wr.begin(SectionId::kVelocityFir, usb);
-  for (int r = 0; r < W; ++r)
-    for (int c = 0; c < W; ++c) wr.scalar(r < w && c < w ? m.vel_fir(r, c) : 0.0);
-  wr.end();
-
-  wr.begin(SectionId::kClusterSizes, 4);
-  for (int k = 0; k < K; ++k) wr.u32(k < nk ? static_cast<std::uint32_t>(m.clusters[static_cast<std::size_t>(k)].n()) : 0u);
-  wr.end();
-  wr.begin(SectionId::kClusterGp, usb);
-  GpData empty;
-  for (int k = 0; k < K; ++k) write_gp_block(wr, k < nk ? m.clusters[static_cast<std::size_t>(k)] : empty, N);
-  wr.end();
-  wr.begin(SectionId::kDemoSizes, 4);
-  for (int i = 0; i < M; ++i) wr.u32(i < nd ? static_cast<std::uint32_t>(m.demos[static_cast<std::size_t>(i)].n()) : 0u);
-  wr.end();
-  wr.begin(SectionId::kDemoGp, usb);
-  for (int i = 0; i < M; ++i) write_gp_block(wr, i < nd ? m.demos[static_cast<std::size_t>(i)] : empty, ND);
-  wr.end();
-  wr.begin(SectionId::kDemoRobot, usb);
-  for (int i = 0; i < M; ++i) {
-    if (i < nd) {
-      const auto& p = m.demo_robot_path[static_cast<std::size_t>(i)];
-      for (int t = 0; t < S; ++t)
-        for (int c = 0; c < 3; ++c) wr.scalar(p(t, c));
-      for (int c = 0; c < 3; ++c) wr.scalar(m.demo_final_pos[static_cast<std::size_t>(i)](c));
-      for (int c = 0; c < 3; ++c) wr.scalar(m.demo_final_vel[static_cast<std::size_t>(i)](c));
-    } else {
-      wr.zeros(static_cast<std::size_t>(3 * S + 6));
-    }
-  }
-  wr.end();
-  wr.begin(SectionId::kDemoCluster, 4);
-  for (int i = 0; i < M; ++i) {
-    const int c = i < nd ? m.demo_cluster[static_cast<std::size_t>(i)] : 0;
-    check_cap(c >= 0 && c < nk, "demo cluster index out of range");
-    wr.u32(static_cast<std::uint32_t>(c));
-  }
-  wr.end();
-  wr.begin(SectionId::kClusterLabels, 1);
-  for (int k = 0; k < K; ++k) {
-    std::string s = k < static_cast<int>(m.cluster_labels.size()) ? m.cluster_labels[static_cast<std::size_t>(k)] : "";
-    check_cap(s.size() <= static_cast<std::size_t>(kLabelBytes - 1),
-              "cluster label '" + s + "' has " + std::to_string(s.size()) + " bytes, a model stores at most " +
-                  std::to_string(kLabelBytes - 1));
-    for (int i = 0; i < kLabelBytes; ++i) wr.byte(i < static_cast<int>(s.size()) ? static_cast<unsigned char>(s[static_cast<std::size_t>(i)]) : 0);
-  }
-  wr.end();
-
-  if (m.has_planning) {
-    const int nu = static_cast<int>(m.reward_inducing.rows());
-    wr.begin(SectionId::kRewardScale, usb);
-    for (int f = 0; f < F; ++f) wr.scalar(m.reward_min(f));
-    for (int f = 0; f < F; ++f) wr.scalar(m.reward_max(f));
-    wr.end();
-    wr.begin(SectionId::kRewardInducing, usb);
-    for (int u = 0; u < NU; ++u)
-      for (int f = 0; f < F; ++f) wr.scalar(u < nu ? m.reward_inducing(u, f) : 0.0);
-    wr.end();
-    wr.begin(SectionId::kRewardAlpha, usb);
-    for (int u = 0; u < NU; ++u) wr.scalar(u < nu ? m.reward_alpha(u) : 0.0);
-    wr.end();
-    wr.begin(SectionId::kGrpMeanWeights, usb);
-    for (int t = 0; t < S; ++t)
-      for (int a = 0; a < 3; ++a) wr.scalar(m.grp_mean_weights(t, a));
-    wr.end();
-    wr.begin(SectionId::kGrpCovFactor, usb);
-    for (int i = 0; i < S; ++i)
-      for (int j = 0; j <= i; ++j) wr.scalar(m.grp_cov_factor(i, j));
-    wr.end();
-    wr.begin(SectionId::kChainTypes, 4);
-    for (int f = 0; f < NF; ++f)
-      wr.u32(f < static_cast<int>(m.chain.size()) ? static_cast<std::uint32_t>(m.chain[static_cast<std::size_t>(f)].type) : 0u);
-    wr.end();
-    wr.begin(SectionId::kChainData, usb);
-    for (int f = 0; f < NF; ++f) {
-      ChainFrame fr;
-      if (f < static_cast<int>(m.chain.size())) fr = m.chain[static_cast<std::size_t>(f)];
-      double v[kChainStride];
-      pack_chain_frame(fr, v);
-      for (double x : v) wr.scalar(x);
-    }
-    wr.end();
-    wr.begin(SectionId::kJointNames, 1);
-    std::vector<std::string> names;
-    for (const auto& f : m.chain)
-      if (f.type != FrameType::kFixed) names.push_back(f.joint_name.empty() ? f.name : f.joint_name);
-    for (int j = 0; j < caps.joints(); ++j) {
-      std::string s = j < static_cast<int>(names.size()) ? names[static_cast<std::size_t>(j)] : "";
-      check_cap(s.size() <= static_cast<std::size_t>(kLabelBytes - 1),
-                "joint name '" + s + "' has " + std::to_string(s.size()) + " bytes, a model stores at most " +
-                    std::to_string(kLabelBytes - 1));
-      for (int i = 0; i < kLabelBytes; ++i)
-        wr.byte(i < static_cast<int>(s.size()) ? static_cast<unsigned char>(s[static_cast<std::size_t>(i)]) : 0);
-    }
-    wr.end();
-    for (const SectionId id : {SectionId::kDemoHumanMotion, SectionId::kDemoRobotMotion}) {
-      const auto& paths = id == SectionId::kDemoHumanMotion ? m.demo_human_motion : m.demo_robot_motion;
-      wr.begin(id, usb);
-      for (int i = 0; i < M; ++i)
-        for (int t = 0; t < S; ++t)
-          for (int c = 0; c < 3; ++c) wr.scalar(i < nd ? paths[static_cast<std::size_t>(i)](t, c) : 0.0);
-      wr.end();
-    }
-    wr.begin(SectionId::kDemoTiming, usb);
-    for (int i = 0; i < M; ++i) {
-      wr.scalar(i < nd ? m.demo_onset[static_cast<std::size_t>(i)] : 0.0);
-      wr.scalar(i < nd ? m.demo_motion_duration[static_cast<std::size_t>(i)] : 1.0);
-      const double whole = i < nd && static_cast<std::size_t>(i) < m.demo_duration.size()
-                               ? m.demo_duration[static_cast<std::size_t>(i)]
-                               : (i < nd ? m.demo_onset[static_cast<std::size_t>(i)] + m.demo_motion_duration[static_cast<std::size_t>(i)]
-                                         : 1.0);
-      wr.scalar(whole);
-    }
-    wr.end();
+  SectionWriter sw{m, caps, K, N, M, ND, W, Steps, F, NU, NF, nk, nd, w, {}, {}};
+  std::memcpy(sw.counts, counts, sizeof counts);
+  std::memcpy(sw.params, params, sizeof params);
+  const SectionDims dims = section_dims(caps.v.data());
+  Writer wr(sb);
+  for (const SectionSpec& s : kSections) {
+    if (s.planning && !m.has_planning) continue;
+    wr.begin(s);
+    sw.write(s.id, wr);
+    wr.end(s.count(dims));
   }
   return wr.finish(caps);
 }

@@ -85,6 +85,9 @@ struct TrainedModel {
   double predict_ridge = 1.0, predict_temp = 1.0, predict_shape = 0.0;
   int motion_pause = 0;  ///< grid samples; 0: a pause never starts a new motion
   int switch_window = 0;  ///< grid samples of the change-of-intention rule; 0 off
+#ifdef MF_MODEL_TEST_SECTION
+  std::vector<double> test_section;  ///< test builds: format::SectionId::kTestSection (2 K values)
+#endif
 };
 
 /// Serialises for the given capacities and scalar size (4 = float, 8 = double). Throws

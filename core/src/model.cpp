@@ -39,12 +39,8 @@ std::uint32_t crc32(const void* data, std::size_t size, std::uint32_t crc) noexc
 namespace detail {
 
 const char* section_name(std::uint32_t id) noexcept {
-  static const char* const kNames[format::kSectionIdMax + 1] = {
-      "?",           "counts",        "params",         "velocity_fir",     "cluster_sizes",   "cluster_gp",
-      "demo_sizes",  "demo_gp",       "demo_robot",     "demo_cluster",     "cluster_labels",  "reward_scale",
-      "reward_inducing", "reward_alpha", "grp_mean_weights", "grp_cov_factor", "chain_types",  "chain_data",
-      "joint_names", "demo_human_motion", "demo_robot_motion", "demo_timing"};
-  return id <= static_cast<std::uint32_t>(format::kSectionIdMax) ? kNames[id] : "?";
+  const format::SectionSpec* s = format::section_spec(id);
+  return s ? s->name : "?";
 }
 
 Status check_container(const unsigned char* b, std::size_t size, std::uint32_t scalar_bytes,
@@ -102,7 +98,8 @@ Status check_container(const unsigned char* b, std::size_t size, std::uint32_t s
     if (id < 1 || id > static_cast<std::uint32_t>(kSectionIdMax) || refs[id].present)
       return fail(diag, Status::kModelBadSectionTable, id, static_cast<int>(i));
     if (elem != 1 && elem != 4 && elem != 8) return fail(diag, Status::kModelSectionSize, id, static_cast<int>(i));
-    if (off % kAlign != 0) return fail(diag, Status::kModelSectionMisaligned, id, static_cast<int>(i), kAlign, off % kAlign);
+    const std::uint32_t align = section_spec(id)->align;
+    if (off % align != 0) return fail(diag, Status::kModelSectionMisaligned, id, static_cast<int>(i), align, off % align);
     if (off < table_end || off > size || sz > size - off || sz % elem != 0)
       return fail(diag, Status::kModelSectionOutOfRange, id, static_cast<int>(i), size, off + sz);
     refs[id].offset = off;

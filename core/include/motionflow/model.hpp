@@ -1,4 +1,5 @@
-// A trained model as a const view over the bytes of a model file (docs/model-format.md).
+// A trained model as a const view over the bytes of a model file (docs/model-format.md; the
+// sections' layout is the table format::kSections, model_format.hpp).
 //
 // load_model() validates the bytes completely and then fills a Model<Cfg> whose pointers point
 // into those bytes: nothing is copied and nothing is allocated, so a file read or mapped into
@@ -105,6 +106,9 @@ struct Model {
   T predict_ridge = T(0), predict_temp = T(0), predict_shape = T(0);
   int motion_pause = 0;  ///< grid samples (recognition; 0 = a pause never starts a new motion)
   int switch_window = 0;  ///< grid samples of the change-of-intention rule (recognizer.hpp); 0 off
+#ifdef MF_MODEL_TEST_SECTION
+  const T* test_section = nullptr;  ///< test builds: format::SectionId::kTestSection, 2 K values
+#endif
 
   /// Majority label of cluster k ("" if none); never null.
   const char* cluster_label(int k) const noexcept {
@@ -153,7 +157,7 @@ inline Status fail_value(LoadDiagnostics* d, Status s, std::uint32_t section, in
 
 inline bool in_range(double v, double lo, double hi) noexcept { return v >= lo && v <= hi; }
 
-/// Name of a scalar section's values, for messages ("cluster_gp", ...); "?" for others.
+/// Name of a section, for messages ("cluster_gp", ...: format::kSections); "?" for another id.
 const char* section_name(std::uint32_t id) noexcept;
 
 /// Checks the header, CRC and section table common to every Config; fills the section refs.
@@ -169,7 +173,7 @@ Status load_model(const void* bytes, std::size_t size, Model<Cfg>* out, LoadDiag
   using T = typename Cfg::Scalar;
   using namespace format;
   constexpr int D = Cfg::kDim, K = Cfg::kClusters, N = Cfg::kClusterPoints, M = Cfg::kDemos, ND = Cfg::kDemoPoints,
-                W = Cfg::kVelWindow, NT = Cfg::kSteps, F = Cfg::kFeatures, NU = Cfg::kInducing, NF = Cfg::kFrames;
+                W = Cfg::kVelWindow, Steps = Cfg::kSteps, F = Cfg::kFeatures, NU = Cfg::kInducing, NF = Cfg::kFrames;
   if (diag) *diag = LoadDiagnostics{};
   if (out == nullptr || bytes == nullptr) return Status::kInvalidArgument;
   if (reinterpret_cast<std::uintptr_t>(bytes) % 8 != 0) return Status::kModelUnaligned;
@@ -181,60 +185,34 @@ Status load_model(const void* bytes, std::size_t size, Model<Cfg>* out, LoadDiag
   Status st = detail::check_container(b, size, static_cast<std::uint32_t>(sizeof(T)), caps, sec, diag);
   if (st != Status::kOk) return st;
 
-  // Expected element types and counts per section for this Cfg.
-  struct Expect {
-    SectionId id;
-    std::uint32_t elem;
-    std::uint64_t count;
-    bool planning;
-  };
+  // Every section of the table (model_format.hpp): present (planning sections only with
+  // planning), with this Cfg's element size and count.
   const std::uint32_t sb = static_cast<std::uint32_t>(sizeof(T));
-  const Expect expect[] = {
-      {SectionId::kCounts, 4, kCountFields, false},
-      {SectionId::kParams, 8, kParamFields, false},
-      {SectionId::kVelocityFir, sb, static_cast<std::uint64_t>(W) * W, false},
-      {SectionId::kClusterSizes, 4, K, false},
-      {SectionId::kClusterGp, sb, K * gp_block_size(N, D), false},
-      {SectionId::kDemoSizes, 4, M, false},
-      {SectionId::kDemoGp, sb, M * gp_block_size(ND, D), false},
-      {SectionId::kDemoRobot, sb, static_cast<std::uint64_t>(M) * (3 * NT + 6), false},
-      {SectionId::kDemoCluster, 4, M, false},
-      {SectionId::kClusterLabels, 1, static_cast<std::uint64_t>(K) * kLabelBytes, false},
-      {SectionId::kRewardScale, sb, 2 * F, true},
-      {SectionId::kRewardInducing, sb, static_cast<std::uint64_t>(NU) * F, true},
-      {SectionId::kRewardAlpha, sb, NU, true},
-      {SectionId::kGrpMeanWeights, sb, static_cast<std::uint64_t>(NT) * 3, true},
-      {SectionId::kGrpCovFactor, sb, static_cast<std::uint64_t>(NT) * (NT + 1) / 2, true},
-      {SectionId::kChainTypes, 4, NF, true},
-      {SectionId::kChainData, sb, static_cast<std::uint64_t>(NF) * kChainStride, true},
-      {SectionId::kJointNames, 1, static_cast<std::uint64_t>(Cfg::kJoints) * kLabelBytes, true},
-      {SectionId::kDemoHumanMotion, sb, static_cast<std::uint64_t>(M) * 3 * NT, true},
-      {SectionId::kDemoRobotMotion, sb, static_cast<std::uint64_t>(M) * 3 * NT, true},
-      {SectionId::kDemoTiming, sb, static_cast<std::uint64_t>(M) * Model<Cfg>::kDemoTimingStride, true},
-  };
+  const SectionDims dims = section_dims(caps);
   auto ref = [&](SectionId id) -> const detail::SectionRef& { return sec[static_cast<int>(id)]; };
-  if (!ref(SectionId::kCounts).present)
-    return detail::fail(diag, Status::kModelSectionMissing, static_cast<std::uint32_t>(SectionId::kCounts));
   {
-    const auto& c = ref(SectionId::kCounts);
-    if (c.elem != 4 || c.size != 4ull * kCountFields)
-      return detail::fail(diag, Status::kModelSectionSize, static_cast<std::uint32_t>(SectionId::kCounts), -1,
-                          4ull * kCountFields, c.size);
+    const SectionSpec& c = section_spec(SectionId::kCounts);
+    const auto& r = ref(SectionId::kCounts);
+    const std::uint64_t want = c.count(dims) * elem_bytes(c.elem, sb);
+    if (!r.present) return detail::fail(diag, Status::kModelSectionMissing, static_cast<std::uint32_t>(c.id));
+    if (r.elem != elem_bytes(c.elem, sb) || r.size != want)
+      return detail::fail(diag, Status::kModelSectionSize, static_cast<std::uint32_t>(c.id), -1, want, r.size);
   }
   const auto* counts = reinterpret_cast<const std::uint32_t*>(b + ref(SectionId::kCounts).offset);
   const bool planning = counts[kHasPlanning] != 0;
   if (counts[kHasPlanning] > 1)
     return detail::fail(diag, Status::kModelBadCounts, static_cast<std::uint32_t>(SectionId::kCounts), kHasPlanning, 1,
                         counts[kHasPlanning]);
-  for (const Expect& e : expect) {
-    const auto& r = ref(e.id);
-    const auto sid = static_cast<std::uint32_t>(e.id);
+  for (const SectionSpec& s : kSections) {
+    const auto& r = sec[static_cast<int>(s.id)];
+    const auto sid = static_cast<std::uint32_t>(s.id);
     if (!r.present) {
-      if (e.planning && !planning) continue;
+      if (s.planning && !planning) continue;
       return detail::fail(diag, Status::kModelSectionMissing, sid);
     }
-    if (r.elem != e.elem || r.size != e.count * e.elem)
-      return detail::fail(diag, Status::kModelSectionSize, sid, -1, e.count * e.elem, r.size);
+    const std::uint32_t elem = elem_bytes(s.elem, sb);
+    if (r.elem != elem || r.size != s.count(dims) * elem)
+      return detail::fail(diag, Status::kModelSectionSize, sid, -1, s.count(dims) * elem, r.size);
   }
   auto sptr = [&](SectionId id) { return reinterpret_cast<const T*>(b + ref(id).offset); };
   auto uptr = [&](SectionId id) { return reinterpret_cast<const std::uint32_t*>(b + ref(id).offset); };
@@ -247,15 +225,15 @@ Status load_model(const void* bytes, std::size_t size, Model<Cfg>* out, LoadDiag
       return detail::fail_value(diag, Status::kModelNonFinite, ps, i, i < kParamRangeCount ? kParamRanges[i].name : "reserved",
                                 params[i], i < kParamRangeCount ? kParamRanges[i].lo : 0.0,
                                 i < kParamRangeCount ? kParamRanges[i].hi : 0.0);
-  for (const Expect& e : expect) {
-    if (e.elem != sb || e.id == SectionId::kParams || !ref(e.id).present) continue;  // params: f64, ranges below
-    const T* p = sptr(e.id);
-    const auto sid = static_cast<std::uint32_t>(e.id);
-    for (std::uint64_t i = 0; i < e.count; ++i)
+  for (const SectionSpec& s : kSections) {
+    if (!(s.checks & kValues) || elem_bytes(s.elem, sb) != sb || !sec[static_cast<int>(s.id)].present) continue;
+    const auto sid = static_cast<std::uint32_t>(s.id);
+    const T* p = reinterpret_cast<const T*>(b + sec[static_cast<int>(s.id)].offset);
+    const std::uint64_t n = s.count(dims);
+    for (std::uint64_t i = 0; i < n; ++i)
       if (!(std::fabs(p[i]) <= static_cast<T>(kMaxValue)))
         return detail::fail_value(diag, std::isfinite(p[i]) ? Status::kModelValueOutOfRange : Status::kModelNonFinite, sid,
-                                  static_cast<int>(i), detail::section_name(sid), static_cast<double>(p[i]), -kMaxValue,
-                                  kMaxValue);
+                                  static_cast<int>(i), s.name, static_cast<double>(p[i]), -kMaxValue, kMaxValue);
   }
 
   // Counts within capacity.
@@ -413,7 +391,7 @@ Status load_model(const void* bytes, std::size_t size, Model<Cfg>* out, LoadDiag
                                   rec, onset, kMaxDuration);
     }
     const T* covl = sptr(SectionId::kGrpCovFactor);
-    for (int i = 0; i < NT; ++i)
+    for (int i = 0; i < Steps; ++i)
       if (!(covl[packed_index(i, i)] > T(0)))
         return detail::fail(diag, Status::kModelBadCholesky, static_cast<std::uint32_t>(SectionId::kGrpCovFactor), i);
   }
@@ -482,6 +460,9 @@ Status load_model(const void* bytes, std::size_t size, Model<Cfg>* out, LoadDiag
     m.predict_temp = static_cast<T>(params[kPredictTemp]);
     m.predict_shape = static_cast<T>(params[kPredictShape]);
   }
+#ifdef MF_MODEL_TEST_SECTION
+  m.test_section = sptr(SectionId::kTestSection);
+#endif
   return Status::kOk;
 }
 

@@ -1,9 +1,11 @@
-// The binary model file: layout constants shared by the writer (trainer) and the loader (core).
-// The full description is docs/model-format.md; keep the two in step.
+// The binary model file: its layout, described once. The writer (apps/train/model_writer.cpp)
+// and the loader (model.hpp) both walk kSections, the table of sections below; the full
+// description is docs/model-format.md; keep the two in step.
 //
 //   [0, 128)            header (little-endian)
 //   [128, 128 + 24 n)   section table: n entries {u32 id, u32 elem_bytes, u64 offset, u64 size}
-//   sections            each at an offset that is a multiple of 64, in increasing offset order
+//   sections            in the order of kSections, each at an offset that is a multiple of its
+//                       alignment (64), in increasing offset order
 //
 // Header fields (byte offset: type name):
 //   0: char[8] magic "MFLOWMDL"    8: u32 format_version      12: u32 scalar_bytes (4 | 8)
@@ -11,10 +13,24 @@
 //  32: u32 crc32 (IEEE, over the whole file with these 4 bytes read as zero)
 //  36: u32 flags (0)               40: u32 capacities[16] (Config::capacity order, rest 0)
 // 104: u64 model_id                112: 16 bytes zero
+//
+// Adding a section (one entry here; the compiler then names what else must follow):
+//   1. a SectionId and a kSections entry: name, element type, group, shape from the
+//      capacities (SectionDims), checks; the loader checks its presence, size and values and the
+//      writer lays it out from this entry alone;
+//   2. apps/train/model_writer.cpp, SectionWriter::write: a case that writes its values (-Wswitch
+//      names the missing case), from a TrainedModel field (model_writer.hpp);
+//   3. model.hpp: a Model field, bound at the end of load_model, and any check between its values
+//      and the rest of the model.
+// tests/core/test_model_section.cpp does exactly this with a dummy section in a test build
+// (MF_MODEL_TEST_SECTION). A new section changes every model file: kVersion and the fixtures
+// (bash toolchains/regenerate-fixtures.sh) follow.
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
+
+#include "motionflow/gp.hpp"
 
 namespace mf::format {
 
@@ -40,33 +56,7 @@ enum HeaderOffset : std::uint32_t {
   kOffModelId = 104,
 };
 
-/// Section ids. Element type: u32, f64 or S (the file's scalar type). Sizes in elements.
-enum class SectionId : std::uint32_t {
-  kCounts = 1,           ///< u32[kCountFields]
-  kParams = 2,           ///< f64[kParamFields]
-  kVelocityFir = 3,      ///< S[W * W]                 FIR table, row n-1 = n weights
-  kClusterSizes = 4,     ///< u32[K]                   points used per cluster model
-  kClusterGp = 5,        ///< S[K * gp_block_size(N)] (gp.hpp)
-  kDemoSizes = 6,        ///< u32[M]
-  kDemoGp = 7,           ///< S[M * gp_block_size(Nd)]
-  kDemoRobot = 8,        ///< S[M * (3 T + 6)]         robot path at T normalised times, final pos, final vel
-  kDemoCluster = 9,      ///< u32[M]                   cluster of each training demo
-  kClusterLabels = 10,   ///< u8[K * 32]               NUL-padded majority label per cluster (may be empty)
-  // Planning (optional as a group):
-  kRewardScale = 11,     ///< S[2 F]                   feature min[F], max[F]  (F = K + 3)
-  kRewardInducing = 12,  ///< S[NU * F]                scaled inducing features
-  kRewardAlpha = 13,     ///< S[NU]
-  kGrpMeanWeights = 14,  ///< S[T * 3]                 GRP posterior-mean weights on the 3 anchors
-  kGrpCovFactor = 15,    ///< S[T (T + 1) / 2]         packed lower Cholesky of the GRP covariance
-  kChainTypes = 16,      ///< u32[kFrames]             0 fixed, 1 revolute, 2 prismatic
-  kChainData = 17,       ///< S[kFrames * kChainStride]
-  kJointNames = 18,      ///< u8[kJoints * 32]         NUL-padded joint names (for the plan message)
-  // Partner prediction (planning group; predictor.hpp), each demo from its human onset to its end:
-  kDemoHumanMotion = 19, ///< S[M * 3 T]               human path at T normalised phases (data frame)
-  kDemoRobotMotion = 20, ///< S[M * 3 T]               robot path at the same phases (robot frame)
-  kDemoTiming = 21,      ///< S[M * 3]                 onset (s after the demo's first sample), motion duration (s), recording duration (s)
-};
-constexpr int kSectionIdMax = 21;
+
 
 /// Fields of the counts section (u32).
 enum CountField : int {
@@ -223,6 +213,152 @@ constexpr int kChainStride = 20;
 enum ChainField : int { kChainR = 0, kChainP = 9, kChainAxis = 12, kChainLower = 15, kChainUpper = 16, kChainRest = 17, kChainGain = 18 };
 
 constexpr int kLabelBytes = 32;
+
+/// Section ids (the kSections entry of each says its element type and size).
+enum class SectionId : std::uint32_t {
+  kCounts = 1,
+  kParams = 2,
+  kVelocityFir = 3,
+  kClusterSizes = 4,
+  kClusterGp = 5,
+  kDemoSizes = 6,
+  kDemoGp = 7,
+  kDemoRobot = 8,
+  kDemoCluster = 9,
+  kClusterLabels = 10,
+  // Planning (optional as a group):
+  kRewardScale = 11,
+  kRewardInducing = 12,
+  kRewardAlpha = 13,
+  kGrpMeanWeights = 14,
+  kGrpCovFactor = 15,
+  kChainTypes = 16,
+  kChainData = 17,
+  kJointNames = 18,
+  // Partner prediction (planning group; predictor.hpp), each demo from its human onset to its end:
+  kDemoHumanMotion = 19,
+  kDemoRobotMotion = 20,
+  kDemoTiming = 21,
+#ifdef MF_MODEL_TEST_SECTION
+  kTestSection = 22,  ///< test builds only (tests/core/test_model_section.cpp)
+#endif
+};
+
+/// Element type of a section: bytes per element, or the file's scalar (4: float, 8: double).
+enum class Elem : std::uint32_t { kU8 = 1, kU32 = 4, kF64 = 8, kScalar = 0 };
+constexpr std::uint32_t elem_bytes(Elem e, std::uint32_t scalar_bytes) noexcept {
+  return e == Elem::kScalar ? scalar_bytes : static_cast<std::uint32_t>(e);
+}
+
+/// The capacities (Config::capacity order) a section's shape is made of, by name.
+struct SectionDims {
+  std::uint64_t dim, clusters, cluster_points, demos, demo_points, vel_window, steps, joints, frames, inducing;
+  std::uint64_t features;  ///< reward features: clusters + 3 (Config::kFeatures)
+};
+constexpr SectionDims section_dims(const std::uint32_t* capacities) noexcept {
+  const std::uint32_t* c = capacities;
+  return SectionDims{c[0], c[2], c[3], c[4], c[5], c[6], c[7], c[9], c[10], c[11], std::uint64_t{c[2]} + 3};
+}
+/// Elements of one GP block of capacity n (gp.hpp).
+constexpr std::uint64_t gp_block(std::uint64_t n, std::uint64_t dim) noexcept {
+  return gp_block_size(static_cast<int>(n), static_cast<int>(dim));
+}
+
+/// Value checks of a section (besides its presence and size). kValues: every element, read as
+/// the file's scalar, finite and of magnitude at most kMaxValue; applied where the element size
+/// is the scalar size. So the u32 sections marked kValues are checked in float files only (as
+/// floats: a u32 at or above 0x7F800000 is refused there as non-finite), as the loader always
+/// has. params has ranges instead (kParamRanges), the u8 sections a NUL check (load_model).
+enum SectionCheck : std::uint32_t { kNoValueCheck = 0, kValues = 1 };
+
+/// One section of the file: everything the writer needs to lay it out and the loader needs to
+/// find it, size it and check its values. Sections beyond these checks (counts within
+/// capacity, Cholesky factors, chains, ...) are checked by load_model (model.hpp).
+struct SectionSpec {
+  SectionId id;
+  const char* name;  ///< for messages ("cluster_gp", ...)
+  Elem elem;
+  bool planning;     ///< planning group: required when counts[kHasPlanning] is 1 (else optional)
+  std::uint64_t (*count)(const SectionDims&);  ///< elements, from the capacities
+  std::uint32_t align;  ///< byte alignment of its offset in the file
+  std::uint32_t checks;  ///< SectionCheck
+};
+
+/// Every section, in file order (the writer's order; the loader's order of checks).
+// clang-format off
+constexpr SectionSpec kSections[] = {
+    {SectionId::kCounts, "counts", Elem::kU32, false,
+     [](const SectionDims&) -> std::uint64_t { return kCountFields; }, kAlign, kValues},          // CountField
+    {SectionId::kParams, "params", Elem::kF64, false,
+     [](const SectionDims&) -> std::uint64_t { return kParamFields; }, kAlign, kNoValueCheck},    // ParamField (kParamRanges)
+    {SectionId::kVelocityFir, "velocity_fir", Elem::kScalar, false,                                // FIR table, row n-1 = n weights
+     [](const SectionDims& d) { return d.vel_window * d.vel_window; }, kAlign, kValues},
+    {SectionId::kClusterSizes, "cluster_sizes", Elem::kU32, false,                                // points used per cluster model
+     [](const SectionDims& d) { return d.clusters; }, kAlign, kValues},
+    {SectionId::kClusterGp, "cluster_gp", Elem::kScalar, false,                                   // one GP block per cluster (gp.hpp)
+     [](const SectionDims& d) { return d.clusters * gp_block(d.cluster_points, d.dim); }, kAlign, kValues},
+    {SectionId::kDemoSizes, "demo_sizes", Elem::kU32, false,
+     [](const SectionDims& d) { return d.demos; }, kAlign, kValues},
+    {SectionId::kDemoGp, "demo_gp", Elem::kScalar, false,
+     [](const SectionDims& d) { return d.demos * gp_block(d.demo_points, d.dim); }, kAlign, kValues},
+    {SectionId::kDemoRobot, "demo_robot", Elem::kScalar, false,                                   // robot path at T normalised times, final pos, final vel
+     [](const SectionDims& d) { return d.demos * (3 * d.steps + 6); }, kAlign, kValues},
+    {SectionId::kDemoCluster, "demo_cluster", Elem::kU32, false,                                  // cluster of each training demo
+     [](const SectionDims& d) { return d.demos; }, kAlign, kValues},
+    {SectionId::kClusterLabels, "cluster_labels", Elem::kU8, false,                               // NUL-padded majority label per cluster (may be empty)
+     [](const SectionDims& d) { return d.clusters * kLabelBytes; }, kAlign, kNoValueCheck},
+    {SectionId::kRewardScale, "reward_scale", Elem::kScalar, true,                                // feature min[F], max[F]
+     [](const SectionDims& d) { return 2 * d.features; }, kAlign, kValues},
+    {SectionId::kRewardInducing, "reward_inducing", Elem::kScalar, true,                          // scaled inducing features
+     [](const SectionDims& d) { return d.inducing * d.features; }, kAlign, kValues},
+    {SectionId::kRewardAlpha, "reward_alpha", Elem::kScalar, true,
+     [](const SectionDims& d) { return d.inducing; }, kAlign, kValues},
+    {SectionId::kGrpMeanWeights, "grp_mean_weights", Elem::kScalar, true,                         // GRP posterior-mean weights on the 3 anchors
+     [](const SectionDims& d) { return d.steps * 3; }, kAlign, kValues},
+    {SectionId::kGrpCovFactor, "grp_cov_factor", Elem::kScalar, true,                             // packed lower Cholesky of the GRP covariance
+     [](const SectionDims& d) { return d.steps * (d.steps + 1) / 2; }, kAlign, kValues},
+    {SectionId::kChainTypes, "chain_types", Elem::kU32, true,                                     // FrameType per frame
+     [](const SectionDims& d) { return d.frames; }, kAlign, kValues},
+    {SectionId::kChainData, "chain_data", Elem::kScalar, true,                                    // ChainField per frame
+     [](const SectionDims& d) { return d.frames * kChainStride; }, kAlign, kValues},
+    {SectionId::kJointNames, "joint_names", Elem::kU8, true,                                      // NUL-padded joint names (for the plan message)
+     [](const SectionDims& d) { return d.joints * kLabelBytes; }, kAlign, kNoValueCheck},
+    {SectionId::kDemoHumanMotion, "demo_human_motion", Elem::kScalar, true,                       // human path at T normalised phases (data frame)
+     [](const SectionDims& d) { return d.demos * 3 * d.steps; }, kAlign, kValues},
+    {SectionId::kDemoRobotMotion, "demo_robot_motion", Elem::kScalar, true,                       // robot path at the same phases (robot frame)
+     [](const SectionDims& d) { return d.demos * 3 * d.steps; }, kAlign, kValues},
+    {SectionId::kDemoTiming, "demo_timing", Elem::kScalar, true,                                  // onset (s after the demo's first sample), motion duration, recording duration (s)
+     [](const SectionDims& d) { return d.demos * 3; }, kAlign, kValues},
+#ifdef MF_MODEL_TEST_SECTION
+    {SectionId::kTestSection, "test_section", Elem::kScalar, false,
+     [](const SectionDims& d) { return d.clusters * 2; }, kAlign, kValues},
+#endif
+};
+// clang-format on
+constexpr int kSectionCount = static_cast<int>(sizeof kSections / sizeof kSections[0]);
+
+constexpr int section_id_max() {
+  int m = 0;
+  for (const SectionSpec& s : kSections) m = static_cast<int>(s.id) > m ? static_cast<int>(s.id) : m;
+  return m;
+}
+/// The largest section id (ids are 1..kSectionIdMax, each once).
+constexpr int kSectionIdMax = section_id_max();
+constexpr bool sections_well_formed() {
+  for (int i = 0; i < kSectionCount; ++i) {
+    if (static_cast<int>(kSections[i].id) != i + 1 || kSections[i].align == 0 || kSections[i].align % 8 != 0 ||
+        kAlign % kSections[i].align != 0)
+      return false;
+  }
+  return kSectionCount <= static_cast<int>(kMaxSections);
+}
+static_assert(sections_well_formed(), "kSections: ids 1, 2, ... in order, alignments dividing kAlign");
+
+/// The entry of a section id (null for an id no section has).
+constexpr const SectionSpec* section_spec(std::uint32_t id) noexcept {
+  return id >= 1 && id <= static_cast<std::uint32_t>(kSectionIdMax) ? &kSections[id - 1] : nullptr;
+}
+constexpr const SectionSpec& section_spec(SectionId id) noexcept { return kSections[static_cast<std::uint32_t>(id) - 1]; }
 
 /// CRC-32 (IEEE 802.3, reflected, init and final xor 0xFFFFFFFF) of data, continuing from crc
 /// (pass 0 to start). Slicing-by-8, 8 KiB of constant tables (eight bytes per step).
