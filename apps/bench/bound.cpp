@@ -31,6 +31,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "common/error.hpp"
 #include "common/worst_case.hpp"
 
 namespace mf::bench {
@@ -58,7 +59,7 @@ class RegionCounter {
         std::remove(path.c_str());
         return std::stoull(line.substr(8));
       }
-    throw std::runtime_error("no instruction count in callgrind dump " + path +
+    throw apps::Error("no instruction count in callgrind dump " + path +
                              " (is this process running under valgrind --tool=callgrind?)");
   }
 

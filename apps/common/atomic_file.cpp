@@ -4,6 +4,7 @@
 
 #include <stdexcept>
 
+#include "common/error.hpp"
 #include "motionflow/port/output_file.hpp"
 
 namespace mf::apps {
@@ -34,7 +35,7 @@ std::FILE* open_stream_output(const std::string& path, std::string* error) {
 void AtomicTextFile::commit() {
   const std::string text = str();
   const std::string err = write_file_atomic(path_, text.data(), text.size());
-  if (!err.empty()) throw std::runtime_error(err);
+  if (!err.empty()) throw Error(err);
 }
 
 }  // namespace mf::apps

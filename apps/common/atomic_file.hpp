@@ -38,7 +38,7 @@ class AtomicTextFile : public std::ostringstream {
   AtomicTextFile() = default;
   explicit AtomicTextFile(std::string path) : path_(std::move(path)) {}
   const std::string& path() const { return path_; }
-  /// Writes the text; throws std::runtime_error with write_file_atomic's message on failure.
+  /// Writes the text; throws mf::apps::Error with write_file_atomic's message on failure.
   void commit();
 
  private:

@@ -11,11 +11,9 @@
 #include <string>
 #include <vector>
 
-namespace mf::apps {
+#include "common/error.hpp"
 
-struct DataError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+namespace mf::apps {
 
 struct Demo {
   std::string id;

@@ -5,11 +5,13 @@
 #include <map>
 #include <stdexcept>
 
+#include "common/error.hpp"
+
 namespace mf::apps {
 
 KMeansResult kmeans(const Eigen::MatrixXd& X, int k, SplitMix64& rng, const KMeansOptions& opt) {
   const int n = static_cast<int>(X.rows());
-  if (k < 1 || k > n) throw std::invalid_argument("kmeans: k must be in [1, n]");
+  if (k < 1 || k > n) throw Error("kmeans: k must be in [1, n]");
   std::vector<int> best;
   double best_inertia = std::numeric_limits<double>::infinity();
   for (int r = 0; r < opt.restarts; ++r) {

@@ -29,7 +29,7 @@ struct KMeansResult {
   double inertia = 0;           ///< sum of squared distances to the centres (+1e300 with an empty cluster)
 };
 
-/// k-means of the rows of X into k clusters (1 <= k <= rows; std::invalid_argument otherwise).
+/// k-means of the rows of X into k clusters (1 <= k <= rows; mf::apps::Error otherwise).
 KMeansResult kmeans(const Eigen::MatrixXd& X, int k, SplitMix64& rng, const KMeansOptions& opt = {});
 
 }  // namespace mf::apps

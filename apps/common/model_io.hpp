@@ -10,13 +10,10 @@
 #include <string>
 #include <vector>
 
+#include "common/error.hpp"
 #include "motionflow/config.hpp"
 
 namespace mf::apps {
-
-struct ModelError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
 
 /// Compile-time capacities of a preset, as runtime values (Config::capacity order).
 struct Capacities {

@@ -40,8 +40,8 @@ void shuffle(std::vector<std::size_t>& v, Rng& rng) {
 
 void run(const Args& a) {
   if (!(a.test_fraction > 0 && a.test_fraction < 1))
-    throw CLI::ValidationError("--test-fraction", "must lie strictly between 0 and 1");
-  if (a.max_train < 0) throw CLI::ValidationError("--max-train", "must not be negative");
+    throw OptionError("--test-fraction", "must lie strictly between 0 and 1");
+  if (a.max_train < 0) throw OptionError("--max-train", "must not be negative");
   const DemoSet in = read_demos_csv(a.in, ReadOptions{false, 2});
   if (in.demos.size() < 2) throw DataError(a.in + ": " + std::to_string(in.demos.size()) + " demo(s); a split needs two or more");
   // Groups in order of first appearance (labels, or one group).
@@ -72,7 +72,7 @@ void run(const Args& a) {
     // One train demo per group first, then the rest shared in proportion to the groups' train
     // sizes by largest remainder (ties to the group seen first).
     if (static_cast<std::size_t>(a.max_train) < order.size())
-      throw CLI::ValidationError("--max-train", std::to_string(a.max_train) + " is fewer than the " +
+      throw OptionError("--max-train", std::to_string(a.max_train) + " is fewer than the " +
                                                     std::to_string(order.size()) + " labels (one train demo each)");
     const std::size_t spare = static_cast<std::size_t>(a.max_train) - order.size();
     const double f = static_cast<double>(spare) / static_cast<double>(n_train - order.size());

@@ -30,19 +30,19 @@ Eigen::Matrix3d parse_frame(const std::string& spec) {
   int row = 0;
   bool used[3] = {false, false, false};
   while (std::getline(ss, tok, ',')) {
-    if (row >= 3) throw CLI::ValidationError("--frame", "expects three axes like x,z,-y");
+    if (row >= 3) throw OptionError("--frame", "expects three axes like x,z,-y");
     double sign = 1;
     if (!tok.empty() && (tok[0] == '-' || tok[0] == '+')) {
       sign = tok[0] == '-' ? -1 : 1;
       tok = tok.substr(1);
     }
-    if (tok.size() != 1 || tok[0] < 'x' || tok[0] > 'z') throw CLI::ValidationError("--frame", "axis '" + tok + "' is not x, y or z");
+    if (tok.size() != 1 || tok[0] < 'x' || tok[0] > 'z') throw OptionError("--frame", "axis '" + tok + "' is not x, y or z");
     const int c = tok[0] - 'x';
-    if (used[c]) throw CLI::ValidationError("--frame", "axis " + tok + " used twice");
+    if (used[c]) throw OptionError("--frame", "axis " + tok + " used twice");
     used[c] = true;
     R(row++, c) = sign;
   }
-  if (row != 3) throw CLI::ValidationError("--frame", "expects three axes like x,z,-y");
+  if (row != 3) throw OptionError("--frame", "expects three axes like x,z,-y");
   return R;
 }
 
@@ -56,10 +56,10 @@ Eigen::Vector3d lerp(const std::vector<double>& t, const std::vector<Eigen::Vect
 }
 
 void run(const Args& a) {
-  if (a.translate.size() != 3) throw CLI::ValidationError("--translate", "expects x,y,z");
+  if (a.translate.size() != 3) throw OptionError("--translate", "expects x,y,z");
   for (double s : a.time_scale)
-    if (!(s > 0)) throw CLI::ValidationError("--time-scale", "factors must be positive");
-  if (a.rate < 0 || a.rest < 0) throw CLI::ValidationError("--rate/--rest", "must not be negative");
+    if (!(s > 0)) throw OptionError("--time-scale", "factors must be positive");
+  if (a.rate < 0 || a.rest < 0) throw OptionError("--rate/--rest", "must not be negative");
   const Eigen::Matrix3d R = parse_frame(a.frame);
   const Eigen::Vector3d T(a.translate[0], a.translate[1], a.translate[2]);
   const DemoSet in = read_demos_csv(a.in, ReadOptions{false, 2});

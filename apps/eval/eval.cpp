@@ -14,6 +14,7 @@
 
 #include "common/atomic_file.hpp"
 #include "common/demos_csv.hpp"
+#include "common/error.hpp"
 #include "common/text.hpp"
 #include "eval/eval_internal.hpp"
 #include "eval/iaal.hpp"
@@ -112,7 +113,7 @@ void check_outputs(const EvalOptions& opt) {
                           "obstacle.gp", "obstacle.png", "intention_switch.gp", "intention_switch.png"})
       names.push_back(n);
   for (const std::string& n : names)
-    if (const std::string err = output_target_error(opt.out + "/" + n); !err.empty()) throw std::runtime_error(err);
+    if (const std::string err = output_target_error(opt.out + "/" + n); !err.empty()) throw Error(err);
 }
 
 }  // namespace
@@ -120,7 +121,7 @@ void check_outputs(const EvalOptions& opt) {
 EvalSummary run_eval(const EvalOptions& opt) {
   const auto t_start = std::chrono::steady_clock::now();
   EvalSummary sum;
-  if (opt.out.empty()) throw std::invalid_argument("--out is required");
+  if (opt.out.empty()) throw Error("--out is required");
   std::filesystem::create_directories(opt.out);
   check_outputs(opt);
   const DemoSet train = read_demos_csv(opt.train);
@@ -146,7 +147,7 @@ EvalSummary run_eval(const EvalOptions& opt) {
         << fmt("%.1f", sum.seconds) << " s)\n";
   const std::string text = table.str();
   if (const std::string err = write_file_atomic(opt.out + "/summary.txt", text.data(), text.size()); !err.empty())
-    throw std::runtime_error(err);
+    throw Error(err);
   std::fputs(text.c_str(), stdout);
   return sum;
 }

@@ -37,8 +37,8 @@ void register_eval_command(CLI::App& app) {
   c->add_flag("-q,--quiet", *quiet, "No progress lines");
   c->callback([o, quiet] {
     for (double r : o->ratios)
-      if (!(r > 0.0 && r <= 1.0)) throw CLI::ValidationError("--ratios", "every ratio must be in (0, 1]");
-    if (o->clusters < 1) throw CLI::ValidationError("--clusters", "must be at least 1");
+      if (!(r > 0.0 && r <= 1.0)) throw OptionError("--ratios", "every ratio must be in (0, 1]");
+    if (o->clusters < 1) throw OptionError("--clusters", "must be at least 1");
     if (!*quiet) o->log = [](const std::string& s) { std::printf("%s\n", s.c_str()), std::fflush(stdout); };
     run_eval(*o);
   });

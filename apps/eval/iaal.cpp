@@ -4,6 +4,7 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "common/error.hpp"
 #include "motionflow/model_format.hpp"
 
 namespace mf::apps {
@@ -20,12 +21,12 @@ Iaal::Iaal(const std::vector<unsigned char>& bytes)
   LoadDiagnostics d;
   const Status s = load_model<Cfg>(storage_.data(), bytes.size(), model_.get(), &d);
   if (s != Status::kOk)
-    throw std::runtime_error(std::string("model does not load as an sbc/double model: ") + status_name(s) + ": " +
+    throw Error(std::string("model does not load as an sbc/double model: ") + status_name(s) + ": " +
                              status_message(s));
-  if (rec_->bind(*model_) != Status::kOk) throw std::runtime_error("recognizer does not bind");
+  if (rec_->bind(*model_) != Status::kOk) throw Error("recognizer does not bind");
 
   if (planner_->bind(*model_) != Status::kOk || predictor_->bind(*model_) != Status::kOk)
-    throw std::runtime_error("model has no planning sections");
+    throw Error("model has no planning sections");
   scale_ = model_->param(format::kDataToRobotScale);
   for (int i = 0; i < 9; ++i) R_(i / 3, i % 3) = model_->param(format::kDataToRobotR + i);
   for (int i = 0; i < 3; ++i) t_(i) = model_->param(format::kDataToRobotT + i);
@@ -57,7 +58,7 @@ IaalPrediction Iaal::predict(const std::vector<double>& t, const std::vector<Eig
     const Eigen::Vector3d rs = to_robot(robot_start);
     for (int c = 0; c < 3; ++c) pq.partner_start[c] = rs[c];
     const Status ps = predictor_->predict(rec, pq, prediction_.get());
-    if (ps != Status::kOk) throw std::runtime_error(std::string("prediction failed: ") + status_message(ps));
+    if (ps != Status::kOk) throw Error(std::string("prediction failed: ") + status_message(ps));
     rq.prior_path = prediction_->path;
     rq.prior_velocity_end = prediction_->velocity_end;
     out.start_s = prediction_->start_s;

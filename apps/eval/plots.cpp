@@ -8,6 +8,7 @@
 
 #include "common/atomic_file.hpp"
 #include "common/demos_csv.hpp"
+#include "common/error.hpp"
 #include "common/text.hpp"
 #include "eval/eval_internal.hpp"
 #include "eval/iaal.hpp"
@@ -25,7 +26,7 @@ bool have_gnuplot() { return std::system("command -v gnuplot >/dev/null 2>&1") =
 void run_gnuplot(const std::string& script_path, const EvalOptions& opt) {
   // gnuplot opens the PNG itself (following links): refuse what write_file_atomic would refuse.
   if (const std::string err = output_target_error(script_path.substr(0, script_path.size() - 3) + ".png"); !err.empty())
-    throw std::runtime_error(err);
+    throw Error(err);
   const std::string cmd = "gnuplot '" + script_path + "' 2>&1";
   if (std::system(cmd.c_str()) != 0 && opt.log) opt.log("warning: gnuplot failed on " + script_path);
 }

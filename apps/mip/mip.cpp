@@ -15,6 +15,7 @@
 #include <stdexcept>
 #include <tuple>
 
+#include "common/error.hpp"
 #include "common/kmeans.hpp"
 #include "common/random.hpp"
 
@@ -26,7 +27,7 @@ constexpr double kLog2Pi = 1.8378770664093454835606594728112;
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
-[[noreturn]] void bad(const std::string& what) { throw std::invalid_argument("mip: " + what); }
+[[noreturn]] void bad(const std::string& what) { throw apps::Error("mip: " + what); }
 
 bool finite3(const Eigen::Vector3d& v) { return v.allFinite(); }
 
@@ -48,27 +49,44 @@ Eigen::LLT<MatrixXd> robust_llt(const MatrixXd& A, const char* what) {
     llt.compute(B);
     if (llt.info() == Eigen::Success) return llt;
   }
-  throw std::runtime_error(std::string("mip: Cholesky failed (") + what + ")");
+  throw apps::Error(std::string("mip: Cholesky failed (") + what + ")");
 }
 
 double llt_logdet(const Eigen::LLT<MatrixXd>& llt) {
   return 2.0 * llt.matrixLLT().diagonal().array().log().sum();
 }
 
+// Why these options cannot train a model ("" when they can).
+std::string options_problem(const MipOptions& o) {
+  if (o.n_basis < 1) return "n_basis must be >= 1";
+  if (!(o.basis_width > 0.0) || !std::isfinite(o.basis_width)) return "basis_width must be > 0";
+  if (!(o.ridge >= 0.0) || !std::isfinite(o.ridge)) return "ridge must be >= 0";
+  if (o.n_components < 1) return "n_components must be >= 1";
+  if (o.em_restarts < 1) return "em_restarts must be >= 1";
+  if (o.em_max_iter < 1) return "em_max_iter must be >= 1";
+  if (!(o.em_tol >= 0.0)) return "em_tol must be >= 0";
+  if (!(o.gmm_reg > 0.0) || !std::isfinite(o.gmm_reg)) return "gmm_reg must be > 0";
+  if (!(o.gmm_shrink >= 0.0 && o.gmm_shrink <= 1.0)) return "gmm_shrink must be in [0, 1]";
+  if (!(o.obs_noise > 0.0) || !std::isfinite(o.obs_noise)) return "obs_noise must be > 0";
+  if (!(o.robot_start_noise > 0.0) || !std::isfinite(o.robot_start_noise)) return "robot_start_noise must be > 0";
+  if (o.n_speed_candidates < 1) return "n_speed_candidates must be >= 1";
+  if (!(o.speed_range_widen >= 0.0) || !std::isfinite(o.speed_range_widen)) return "speed_range_widen must be >= 0";
+  return {};
+}
+
 void validate_options(const MipOptions& o) {
-  if (o.n_basis < 1) bad("n_basis must be >= 1");
-  if (!(o.basis_width > 0.0) || !std::isfinite(o.basis_width)) bad("basis_width must be > 0");
-  if (!(o.ridge >= 0.0) || !std::isfinite(o.ridge)) bad("ridge must be >= 0");
-  if (o.n_components < 1) bad("n_components must be >= 1");
-  if (o.em_restarts < 1) bad("em_restarts must be >= 1");
-  if (o.em_max_iter < 1) bad("em_max_iter must be >= 1");
-  if (!(o.em_tol >= 0.0)) bad("em_tol must be >= 0");
-  if (!(o.gmm_reg > 0.0) || !std::isfinite(o.gmm_reg)) bad("gmm_reg must be > 0");
-  if (!(o.gmm_shrink >= 0.0 && o.gmm_shrink <= 1.0)) bad("gmm_shrink must be in [0, 1]");
-  if (!(o.obs_noise > 0.0) || !std::isfinite(o.obs_noise)) bad("obs_noise must be > 0");
-  if (!(o.robot_start_noise > 0.0) || !std::isfinite(o.robot_start_noise)) bad("robot_start_noise must be > 0");
-  if (o.n_speed_candidates < 1) bad("n_speed_candidates must be >= 1");
-  if (!(o.speed_range_widen >= 0.0) || !std::isfinite(o.speed_range_widen)) bad("speed_range_widen must be >= 0");
+  if (const std::string p = options_problem(o); !p.empty()) bad(p);
+}
+
+// Why train_from_weights would refuse N demos with weights W and these options ("" when it
+// trains): what tune() checks before it fits a fold, so that a configuration a fold cannot train
+// is skipped without an exception.
+std::string fit_problem(std::size_t N, const MatrixXd& W, const MipOptions& o) {
+  if (std::string p = options_problem(o); !p.empty()) return p;
+  const auto K = static_cast<std::size_t>(o.n_components);
+  if (N < 2 * K || N < 2) return "too few demos (" + std::to_string(N) + ") for " + std::to_string(K) + " components";
+  if (!W.allFinite()) return "GMM: non-finite data";
+  return {};
 }
 
 void validate_demo(const apps::Demo& d, std::size_t i) {
@@ -487,7 +505,7 @@ Gmm fit_gmm(const MatrixXd& X, const GmmOptions& opt, const VectorXd& reg_scale_
     int it = 0;
     for (; it < opt.max_iter; ++it) {
       const double nll = e_step(X, g, resp, point_ll);
-      if (!std::isfinite(nll)) throw std::runtime_error("mip: GMM log-likelihood is not finite");
+      if (!std::isfinite(nll)) throw apps::Error("mip: GMM log-likelihood is not finite");
       const bool done = std::isfinite(ll) && std::abs(nll - ll) <= opt.tol * (1.0 + std::abs(nll));
       ll = nll;
       if (done) break;
@@ -714,12 +732,8 @@ TuneResult tune(const std::vector<apps::Demo>& demos, const MipOptions& base, co
           }
         MatrixXd W(static_cast<Eigen::Index>(rows.size()), Wall.cols());
         for (std::size_t r = 0; r < rows.size(); ++r) W.row(static_cast<Eigen::Index>(r)) = Wall.row(rows[r]);
-        std::shared_ptr<Model> m;
-        try {
-          m = std::make_shared<Model>(train_from_weights(tr, W, o));
-        } catch (const std::invalid_argument&) {
-          m = nullptr;  // e.g. too few demos in the fold for K
-        }
+        std::shared_ptr<Model> m;  // null: the fold cannot train this configuration (e.g. too few demos for K)
+        if (fit_problem(tr.size(), W, o).empty()) m = std::make_shared<Model>(train_from_weights(tr, W, o));
         mcache.emplace(mk, m);
       }
       const std::shared_ptr<Model>& m = mcache.at(mk);
@@ -788,7 +802,7 @@ TuneResult tune(const std::vector<apps::Demo>& demos, const MipOptions& base, co
       if (!changed) break;
     }
   }
-  if (!std::isfinite(cur_v)) throw std::runtime_error("mip: tune: no configuration could be trained on every fold");
+  if (!std::isfinite(cur_v)) throw apps::Error("mip: tune: no configuration could be trained on every fold");
   res.best = options_of(cur);
   res.best_rms = cur_v;
   res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();

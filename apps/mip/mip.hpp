@@ -10,8 +10,8 @@
 //    conditioning of every component on the human samples and on the robot start position,
 //    updated responsibilities, robot trajectory from the conditioned robot weights.
 //
-// Desktop evaluation code: allocates, throws std::invalid_argument for bad inputs and
-// std::runtime_error for numerical failures, always with a message.
+// Desktop evaluation code: allocates, throws mf::apps::Error (common/error.hpp) for bad inputs and
+// for numerical failures, always with a message.
 #pragma once
 
 #include "common/demos_csv.hpp"
@@ -75,7 +75,7 @@ struct GmmOptions {
 
 /// EM for a GMM over the rows of X (N x D), k-means++ initialisation. reg_scale (size D, > 0):
 /// the per-entry scale of the ridge added to every covariance (Sigma_k += reg * diag(reg_scale));
-/// empty = the mean per-column variance of X (1 if X is constant). Throws std::invalid_argument
+/// empty = the mean per-column variance of X (1 if X is constant). Throws mf::apps::Error
 /// when N < 2K.
 Gmm fit_gmm(const Eigen::MatrixXd& X, const GmmOptions& opt, const Eigen::VectorXd& reg_scale = {});
 
@@ -105,7 +105,7 @@ struct Model {
   std::vector<double> logdet, logdet_hh;
 };
 
-/// Trains the MIP on demos with robot data. Throws std::invalid_argument for fewer than
+/// Trains the MIP on demos with robot data. Throws mf::apps::Error for fewer than
 /// 2K demos, demos without robot samples, fewer than 2 samples, zero duration, non-finite values,
 /// or bad options.
 Model train(const std::vector<apps::Demo>& demos, const MipOptions& opt);
@@ -131,7 +131,7 @@ struct Prediction {
 
 /// Predicts the robot trajectory at output phases in [0, 1] (clamped): for evaluation, the caller
 /// passes (t_k - t_0) / duration of the test demo. known_duration > 0 skips the phase estimation
-/// and places the observed samples at (t - t0) / known_duration. Throws std::invalid_argument for
+/// and places the observed samples at (t - t0) / known_duration. Throws mf::apps::Error for
 /// an empty observation, mismatched sizes, non-increasing times or non-finite values.
 Prediction predict(const Model& model, const Observation& obs, const std::vector<double>& output_phase,
                    double known_duration = 0.0);

@@ -26,6 +26,8 @@
 namespace mf::apps {
 namespace {
 
+constexpr const char* kCommand = "plan";  // its refusals: "motionflow plan: error: ...", exit 2
+
 struct PlanArgs {
   std::string model, demos, out;
   double ratio = kPlanGoldenRatio;
@@ -34,21 +36,16 @@ struct PlanArgs {
   bool quiet = false;
 };
 
-[[noreturn]] void fail(const std::string& msg) {
-  std::fprintf(stderr, "motionflow plan: error: %s\n", msg.c_str());
-  throw CommandExit{2};
-}
-
 template <class Cfg>
 std::vector<PlanRow> run_model(const PlanArgs& a, const DemoSet& set, const char* preset, int* joints) {
   port::ModelFile file;
   auto model = std::make_unique<Model<Cfg>>();
   std::string err;
-  if (!port::load_model_file<Cfg>(a.model, &file, model.get(), &err)) fail(err);
+  if (!port::load_model_file<Cfg>(a.model, &file, model.get(), &err)) throw Error(err, 2, kCommand);
   if (!model->has_planning)
-    fail(a.model + ": the model has no planning sections (trained without planning): nothing to plan with");
+    throw Error(a.model + ": the model has no planning sections (trained without planning): nothing to plan with", 2, kCommand);
   PlanWorkspace<Cfg> w;
-  if (!w.bind(*model)) fail(a.model + ": the recognizer, predictor or planner refuses the model");
+  if (!w.bind(*model)) throw Error(a.model + ": the recognizer, predictor or planner refuses the model", 2, kCommand);
   *joints = w.planner->chain().joints();
   if (!a.quiet)
     std::fprintf(stderr, "motionflow plan: %s (preset %s, %s, %d joints, %d steps, id %016llx), %zu demos at ratio %g, seed %llu, "
@@ -67,12 +64,12 @@ void run(const PlanArgs& a) {
   if (!(a.ratio > 0.0 && a.ratio <= 1.0)) {
     char got[32];
     std::snprintf(got, sizeof got, "%g", a.ratio);
-    fail(std::string("--ratio: must be in (0, 1], got ") + got);
+    throw Error(std::string("--ratio: must be in (0, 1], got ") + got, 2, kCommand);
   }
   if (!(std::isfinite(a.reward_weight) && a.reward_weight <= 1.0)) {  // the planner's range
     char got[32];
     std::snprintf(got, sizeof got, "%g", a.reward_weight);
-    fail(std::string("--reward-weight: must be in [0, 1] (negative: the model's weight), got ") + got);
+    throw Error(std::string("--reward-weight: must be in [0, 1] (negative: the model's weight), got ") + got, 2, kCommand);
   }
   const DemoSet set = read_demos_csv(a.demos, ReadOptions{false, 1});
   std::vector<PlanRow> rows;

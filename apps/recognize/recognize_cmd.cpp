@@ -24,25 +24,22 @@
 namespace mf::apps {
 namespace {
 
+constexpr const char* kCommand = "recognize";  // its refusals: "motionflow recognize: error: ...", exit 2
+
 struct RecognizeArgs {
   std::string model, demos, out;
   std::vector<double> ratios = default_ratios();
   bool quiet = false;
 };
 
-[[noreturn]] void fail(const std::string& msg) {
-  std::fprintf(stderr, "motionflow recognize: error: %s\n", msg.c_str());
-  throw CommandExit{2};
-}
-
 template <class Cfg>
 std::vector<RecognitionRow> run_model(const RecognizeArgs& a, const DemoSet& set, const char* preset) {
   port::ModelFile file;
   auto model = std::make_unique<Model<Cfg>>();
   std::string err;
-  if (!port::load_model_file<Cfg>(a.model, &file, model.get(), &err)) fail(err);
+  if (!port::load_model_file<Cfg>(a.model, &file, model.get(), &err)) throw Error(err, 2, kCommand);
   auto rec = std::make_unique<Recognizer<Cfg>>();
-  if (rec->bind(*model) != Status::kOk) fail("cannot bind the model");
+  if (rec->bind(*model) != Status::kOk) throw Error("cannot bind the model", 2, kCommand);
   if (!a.quiet)
     std::fprintf(stderr, "motionflow recognize: %s (preset %s, %s, %d clusters, %d training demos, id %016llx), %zu demos\n",
                  a.model.c_str(), preset, sizeof(typename Cfg::Scalar) == 8 ? "double" : "float", model->num_clusters,
@@ -55,8 +52,8 @@ std::vector<RecognitionRow> run_model(const RecognizeArgs& a, const DemoSet& set
 
 void run(const RecognizeArgs& a) {
   for (double r : a.ratios)
-    if (!(r > 0.0 && r <= 1.0)) fail("--ratios: every ratio must be in (0, 1], got " + std::to_string(r));
-  if (a.ratios.empty()) fail("--ratios: give at least one ratio");
+    if (!(r > 0.0 && r <= 1.0)) throw Error("--ratios: every ratio must be in (0, 1], got " + std::to_string(r), 2, kCommand);
+  if (a.ratios.empty()) throw Error("--ratios: give at least one ratio", 2, kCommand);
   const DemoSet set = read_demos_csv(a.demos, ReadOptions{false, 1});
   std::vector<RecognitionRow> rows;
   int clusters = 0;

@@ -54,15 +54,10 @@ struct RecordArgs {
   std::string security;  // --security DIR ("" = none)
 };
 
-[[noreturn]] void fail(const std::string& msg, int code = 2) {
-  std::fprintf(stderr, "motionflow record: error: %s\n", msg.c_str());
-  throw CommandExit{code};
-}
-
 std::string dds_topic_name(const std::string& v, const char* what) {
   std::string out;
   const mfd::Result r = mfd::dds_topic_name(v, &out);
-  if (!r.ok()) fail(std::string(what) + " '" + v + "': " + r.message());
+  if (!r.ok()) throw Error(std::string(what) + " '" + v + "': " + r.message());
   return out;
 }
 
@@ -85,14 +80,14 @@ ModelInfo load_info(const std::string& path) {
         info.id = id;
       },
       &err);
-  if (!ok) fail(err);
+  if (!ok) throw Error(err);
   return info;
 }
 
 std::FILE* open_csv(const std::filesystem::path& p) {
   std::string err;
   std::FILE* f = open_stream_output(p.string(), &err);
-  if (!f) fail(err);
+  if (!f) throw Error(err);
   return f;
 }
 
@@ -110,15 +105,15 @@ void run(const RecordArgs& a) {
   if (!a.model.empty()) info = load_info(a.model);
   std::error_code ec;
   std::filesystem::create_directories(a.out, ec);
-  if (ec) fail("cannot create --out " + a.out + ": " + ec.message());
+  if (ec) throw Error("cannot create --out " + a.out + ": " + ec.message());
   // Every name checked before any is opened (and before DDS starts): a refused one leaves the
   // others as they were.
   for (const char* name : {"intentions.csv", "plans.csv", "status.csv"})
-    if (const std::string err = output_target_error((std::filesystem::path(a.out) / name).string()); !err.empty()) fail(err);
+    if (const std::string err = output_target_error((std::filesystem::path(a.out) / name).string()); !err.empty()) throw Error(err);
 
   mfd::Result ns_status;
   mfd::TopicNames topics = mfd::TopicNames::in_namespace(a.ns.c_str(), &ns_status);
-  if (!ns_status.ok()) fail("--namespace '" + a.ns + "': " + ns_status.message());
+  if (!ns_status.ok()) throw Error("--namespace '" + a.ns + "': " + ns_status.message());
   if (!a.intention_topic.empty()) topics.intention = dds_topic_name(a.intention_topic, "--intention-topic");
   if (!a.plan_topic.empty()) topics.plan = dds_topic_name(a.plan_topic, "--plan-topic");
   if (!a.status_topic.empty()) topics.status = dds_topic_name(a.status_topic, "--status-topic");
@@ -126,18 +121,18 @@ void run(const RecordArgs& a) {
   mfd::Participant p;  // CYCLONEDDS_URI kept, then loopback, then the secure profile
   std::string dds_error;
   if (const int code = mfd::open_tool_participant(a.domain, a.loopback, a.security.c_str(), &p, &dds_error))
-    fail(dds_error, code);
+    throw Error(dds_error, code);
   // Deep histories: the recorder must not lose what the node sends while it writes files.
   mfd::Reader<mfd::msg::Intention> ri(p, topics.intention.c_str(), mfd::QosProfile::reliable_latest(1000), 64);
   mfd::Reader<mfd::msg::JointTrajectory> rp(p, topics.plan.c_str(), mfd::QosProfile::reliable_latest(100), 8);
   mfd::QosProfile sq = mfd::status_qos();
   sq.depth = 64;
   mfd::Reader<mfd::msg::NodeStatus> rs(p, topics.status.c_str(), sq, 16);
-  if (!ri) fail("intention reader: " + std::string(ri.status().message()), 3);
-  if (!rp) fail("plan reader: " + std::string(rp.status().message()), 3);
-  if (!rs) fail("status reader: " + std::string(rs.status().message()), 3);
+  if (!ri) throw Error("intention reader: " + std::string(ri.status().message()), 3);
+  if (!rp) throw Error("plan reader: " + std::string(rp.status().message()), 3);
+  if (!rs) throw Error("status reader: " + std::string(rs.status().message()), 3);
   mfd::WaitSet ws;
-  if (!ws.attach(ri, 1).ok() || !ws.attach(rp, 2).ok() || !ws.attach(rs, 3).ok()) fail("waitset attach failed", 3);
+  if (!ws.attach(ri, 1).ok() || !ws.attach(rp, 2).ok() || !ws.attach(rs, 3).ok()) throw Error("waitset attach failed", 3);
 
   const std::filesystem::path dir(a.out);
   std::FILE* fi = open_csv(dir / "intentions.csv");
@@ -243,7 +238,7 @@ void run(const RecordArgs& a) {
   }
   bool write_ok = true;
   for (std::FILE* f : {fi, fp, fs}) write_ok = !std::ferror(f) && std::fclose(f) == 0 && write_ok;
-  if (!write_ok) fail("writing the CSV files in " + a.out + " failed (disk full?): the record is incomplete", 1);
+  if (!write_ok) throw Error("writing the CSV files in " + a.out + " failed (disk full?): the record is incomplete", 1);
   std::printf("motionflow record: %zu intentions, %zu plans, %zu status messages%s%s into %s\n", n_int, n_plan,
               n_status, n_invalid ? ", invalid skipped: " : "", n_invalid ? std::to_string(n_invalid).c_str() : "",
               a.out.c_str());
@@ -258,6 +253,7 @@ void register_record_command(CLI::App& app) {
       "record",
       "Record motionflow-node's intentions, plans and status from DDS into DIR/intentions.csv, DIR/plans.csv, "
       "DIR/status.csv (docs/node.md)");
+  name_errors(sub, 2);  // "motionflow <name>: error: ...", exit 2
   sub->add_option("-o,--out", a->out,
                   "output directory (created); intentions.csv, plans.csv and status.csv in it are overwritten if they "
                   "are regular files, refused (nothing written) if one is a symlink or any other kind of file")->required()->type_name("DIR");

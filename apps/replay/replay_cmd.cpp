@@ -62,15 +62,10 @@ struct Item {
   Kind kind = Kind::kGood;
 };
 
-[[noreturn]] void fail(const std::string& msg, int code = 2) {
-  std::fprintf(stderr, "motionflow replay: error: %s\n", msg.c_str());
-  throw CommandExit{code};
-}
-
 std::string dds_topic_name(const std::string& v) {
   std::string out;
   const mfd::Result r = mfd::dds_topic_name(v, &out);
-  if (!r.ok()) fail("--topic '" + v + "': " + r.message());
+  if (!r.ok()) throw Error("--topic '" + v + "': " + r.message());
   return out;
 }
 
@@ -88,16 +83,11 @@ bool sleep_until(std::int64_t t_ns) {
 }
 
 void run(const ReplayArgs& a) {
-  if (!(a.speed > 0) || !std::isfinite(a.speed)) fail("--speed must be positive");
-  if (a.all && !a.demos.empty()) fail("--all and --demo exclude each other");
+  if (!(a.speed > 0) || !std::isfinite(a.speed)) throw Error("--speed must be positive");
+  if (a.all && !a.demos.empty()) throw Error("--all and --demo exclude each other");
   ReadOptions ro;
   ro.require_robot = false;
-  DemoSet set;
-  try {
-    set = read_demos_csv(a.csv, ro);
-  } catch (const std::exception& e) {
-    fail(e.what());
-  }
+  const DemoSet set = read_demos_csv(a.csv, ro);
   std::vector<const Demo*> sel;
   if (a.demos.empty()) {
     for (const Demo& d : set.demos) sel.push_back(&d);
@@ -106,11 +96,11 @@ void run(const ReplayArgs& a) {
       const Demo* found = nullptr;
       for (const Demo& d : set.demos)
         if (d.id == id) found = &d;
-      if (!found) fail("no demo '" + id + "' in " + a.csv + " (" + std::to_string(set.demos.size()) + " demos there)");
+      if (!found) throw Error("no demo '" + id + "' in " + a.csv + " (" + std::to_string(set.demos.size()) + " demos there)");
       sel.push_back(found);
     }
   }
-  if (sel.empty()) fail(a.csv + " holds no demos");
+  if (sel.empty()) throw Error(a.csv + " holds no demos");
 
   // Schedule of one pass: good samples at their recorded times / speed, a gap between demos.
   // A pass is at most kMaxPassS of wall time: a far-off stamp (t = 1e300) or a tiny --speed
@@ -125,7 +115,7 @@ void run(const ReplayArgs& a) {
       char msg[256];
       std::snprintf(msg, sizeof msg, "demo '%s' spans %g s (at --speed %g: %g s of wall time): a pass longer than %g s is refused",
                     dm.id.c_str(), dm.t.back() - dm.t.front(), a.speed, span, kMaxPassS);
-      fail(a.csv + ": " + msg);
+      throw Error(a.csv + ": " + msg);
     }
     if (d > 0) base += a.gap_s;
     for (std::size_t k = 0; k < dm.t.size(); ++k)
@@ -159,7 +149,7 @@ void run(const ReplayArgs& a) {
   if (!a.log.empty()) {
     std::string err;
     log = open_stream_output(a.log, &err);
-    if (!log) fail("--log: " + err);
+    if (!log) throw Error("--log: " + err);
     std::setvbuf(log, nullptr, _IOLBF, 0);
     std::fprintf(log, "pass,kind,demo,label,index,stamp,x,y,z\n");
   }
@@ -168,9 +158,9 @@ void run(const ReplayArgs& a) {
   mfd::Participant p;  // CYCLONEDDS_URI kept, then loopback, then the secure profile
   std::string dds_error;
   if (const int code = mfd::open_tool_participant(a.domain, a.loopback, a.security.c_str(), &p, &dds_error))
-    fail(dds_error, code);
+    throw Error(dds_error, code);
   mfd::Writer<mfd::msg::PointStamped> w(p, topic.c_str(), mfd::hand_qos());
-  if (!w) fail("writer on '" + topic + "': " + w.status().message(), 3);
+  if (!w) throw Error("writer on '" + topic + "': " + w.status().message(), 3);
 
   mf::port::install_stop_signals();
 
@@ -210,7 +200,7 @@ void run(const ReplayArgs& a) {
       double stamp = now;
       if (it.kind == Kind::kBackwards) stamp = (std::isfinite(last_good) ? last_good : now) - 0.05;
       if (const mfd::Result r = buf.fill(stamp, h.x(), h.y(), h.z(), a.frame_id.c_str()); !r.ok())
-        fail(std::string("sample: ") + r.message());
+        throw Error(std::string("sample: ") + r.message());
       mfd::msg::PointStamped m = buf.msg();
       if (it.kind == Kind::kNan) m.point_.y_ = std::numeric_limits<double>::quiet_NaN();
       if (it.kind == Kind::kMalformed) m.header_.stamp_.nanosec_ = 1500000000u;  // not a valid ROS 2 time
@@ -248,6 +238,7 @@ void register_replay_command(CLI::App& app) {
       "Publish the human hand of demonstrations (demonstrations CSV) as geometry_msgs/PointStamped over DDS at "
       "their recorded rate, stamped with the wall clock: a motion-capture stand-in for motionflow-node "
       "(docs/node.md)");
+  name_errors(sub, 2);  // "motionflow <name>: error: ...", exit 2
   sub->add_option("demos", a->csv, "demonstrations CSV")->required()->type_name("DEMOS.csv");
   sub->add_option("--demo", a->demos, "demo id to play (repeatable, played in the given order; default: all)")
       ->type_name("ID");

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "common/error.hpp"
 #include "synth/synth.hpp"
 #include "synth/synth_internal.hpp"
 
@@ -439,7 +440,7 @@ const FamilySpec& find_family(const std::string& name) {
     if (name == f.name) return f;
   std::string names;
   for (const FamilySpec& f : all_families()) names += std::string(names.empty() ? "" : ", ") + f.name;
-  throw std::invalid_argument("--family must be one of default, " + names + " (or list), got '" + name + "'");
+  throw apps::Error("--family must be one of default, " + names + " (or list), got '" + name + "'");
 }
 
 // ---- motion ---------------------------------------------------------------------------------
@@ -768,13 +769,13 @@ Eigen::Vector3d to_partner_frame(const FamilyInfo& f, const Eigen::Vector3d& p) 
 void validate(const FamilyOptions& opt) {
   find_family(opt.family);
   if (opt.rate != 0 && (!(opt.rate >= 1.0 && opt.rate <= 1000.0)))
-    throw std::invalid_argument("--rate must be between 1 and 1000 Hz, got " + apps::fmt("%g", opt.rate));
+    throw apps::Error("--rate must be between 1 and 1000 Hz, got " + apps::fmt("%g", opt.rate));
   if (opt.per_mode < 0 || opt.per_mode > 1000)
-    throw std::invalid_argument("--per-mode must be between 1 and 1000, got " + std::to_string(opt.per_mode));
+    throw apps::Error("--per-mode must be between 1 and 1000, got " + std::to_string(opt.per_mode));
   if (opt.test_fraction > 1.0 || std::isnan(opt.test_fraction))
-    throw std::invalid_argument("--test-fraction must be in [0, 1], got " + apps::fmt("%g", opt.test_fraction));
+    throw apps::Error("--test-fraction must be in [0, 1], got " + apps::fmt("%g", opt.test_fraction));
   if (opt.noise_sd > 0.05 || std::isnan(opt.noise_sd))
-    throw std::invalid_argument("--noise must be in [0, 0.05] m, got " + apps::fmt("%g", opt.noise_sd));
+    throw apps::Error("--noise must be in [0, 0.05] m, got " + apps::fmt("%g", opt.noise_sd));
 }
 
 std::vector<int> family_counts(const FamilyOptions& opt) { return resolve(opt).counts; }

@@ -39,9 +39,9 @@ struct FamilyInfo {
 
 /// "interaction", "handover", "cooperation", "writing", "many".
 std::vector<std::string> family_names();
-/// Throws std::invalid_argument (naming --family and listing the names) for an unknown name.
+/// Throws mf::apps::Error (naming --family and listing the names) for an unknown name.
 FamilyInfo family_info(const std::string& name);
-/// Throws std::invalid_argument naming the option and the bad value.
+/// Throws mf::apps::Error naming the option and the bad value.
 void validate(const FamilyOptions& opt);
 
 /// Ground truth of one family demo. Times are file times (the first sample is at t = 0); points are

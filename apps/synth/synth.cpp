@@ -2,6 +2,7 @@
 // Compiled with -ffp-contract=off (apps/synth/CMakeLists.txt) and written with plain scalar
 // arithmetic so that the same seed gives the same bits everywhere; the output is rounded to 1e-6 m.
 #include "synth/synth.hpp"
+#include "common/error.hpp"
 #include "synth/synth_internal.hpp"
 
 #include <algorithm>
@@ -142,17 +143,17 @@ const char* mode_label(Mode m) { return kParams[static_cast<int>(m)].label; }
 
 void validate(const SynthOptions& opt) {
   if (!(opt.rate > 0.0) || !std::isfinite(opt.rate))
-    throw std::invalid_argument("--rate must be a positive sample rate in Hz, got " + apps::fmt("%g", opt.rate));
+    throw apps::Error("--rate must be a positive sample rate in Hz, got " + apps::fmt("%g", opt.rate));
   if (opt.rate < 1.0 || opt.rate > 1000.0)
-    throw std::invalid_argument("--rate must be between 1 and 1000 Hz, got " + apps::fmt("%g", opt.rate));
+    throw apps::Error("--rate must be between 1 and 1000 Hz, got " + apps::fmt("%g", opt.rate));
   if (opt.per_mode < 1)
-    throw std::invalid_argument("--per-mode must be at least 1, got " + std::to_string(opt.per_mode));
+    throw apps::Error("--per-mode must be at least 1, got " + std::to_string(opt.per_mode));
   if (opt.per_mode > 1000)
-    throw std::invalid_argument("--per-mode must be at most 1000, got " + std::to_string(opt.per_mode));
+    throw apps::Error("--per-mode must be at most 1000, got " + std::to_string(opt.per_mode));
   if (!(opt.test_fraction >= 0.0 && opt.test_fraction <= 1.0))
-    throw std::invalid_argument("--test-fraction must be in [0, 1], got " + apps::fmt("%g", opt.test_fraction));
+    throw apps::Error("--test-fraction must be in [0, 1], got " + apps::fmt("%g", opt.test_fraction));
   if (!(opt.noise_sd >= 0.0 && opt.noise_sd <= 0.05))
-    throw std::invalid_argument("--noise must be in [0, 0.05] m, got " + apps::fmt("%g", opt.noise_sd));
+    throw apps::Error("--noise must be in [0, 0.05] m, got " + apps::fmt("%g", opt.noise_sd));
 }
 
 std::string demo_id(Mode m, int index, int per_mode) { return padded_id(mode_label(m), index, per_mode); }

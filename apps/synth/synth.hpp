@@ -34,7 +34,7 @@ struct SynthOptions {
   double noise_sd = 0.0025;      ///< sensor noise, Gaussian sd per axis (m), 0..0.05
 };
 
-/// Throws std::invalid_argument naming the option (as on the command line) and the bad value.
+/// Throws mf::apps::Error naming the option (as on the command line) and the bad value.
 void validate(const SynthOptions& opt);
 
 // ---- scene geometry (Baxter base frame, m) ------------------------------------------------------

@@ -37,11 +37,6 @@ std::string family_list() {
   return s;
 }
 
-[[noreturn]] void fail(const std::string& msg) {
-  std::fprintf(stderr, "motionflow synth: error: %s\n", msg.c_str());
-  throw CommandExit{2};
-}
-
 // Accepts a non-negative decimal integer <= max (given as digits) and strips its leading zeros, so
 // that CLI11 never reads "010" as octal or "0x10" as hex.
 CLI::Validator decimal(const std::string& name, const std::string& max, const std::string& desc) {
@@ -70,15 +65,11 @@ void check_outputs(const SynthArgs& a) {
     for (const char* n : {"train.csv", "test.csv"}) paths.push_back((std::filesystem::path(a.out_dir) / n).string());
   if (!a.out_all.empty()) paths.push_back(a.out_all);
   for (const std::string& p : paths)
-    if (const std::string err = output_target_error(p); !err.empty()) fail(err);
+    if (const std::string err = output_target_error(p); !err.empty()) throw Error(err);
 }
 
 void write_file(const std::string& path, const std::vector<Demo>& demos) {
-  try {
-    write_demos_csv(path, demos);
-  } catch (const std::exception& e) {
-    fail(e.what());  // names the path and the reason (errno text, or what is in the way)
-  }
+  write_demos_csv(path, demos);  // a DataError names the path and the reason (errno text, or what is in the way)
   std::printf("wrote %s: %zu demos, %zu samples\n", path.c_str(), demos.size(), count_rows(demos));
 }
 
@@ -89,7 +80,7 @@ std::filesystem::path output_dir(const std::string& out_dir) {
   const fs::path dir(out_dir);
   if (!fs::is_directory(dir, ec)) {
     fs::create_directories(dir, ec);
-    if (ec || !fs::is_directory(dir)) fail("cannot create output directory '" + out_dir + "': " + ec.message());
+    if (ec || !fs::is_directory(dir)) throw Error("cannot create output directory '" + out_dir + "': " + ec.message());
   }
   return dir;
 }
@@ -103,20 +94,16 @@ void run_family(const SynthArgs& a) {
   if (a.per_mode_given) fo.per_mode = a.opt.per_mode;
   if (a.noise_given) fo.noise_sd = a.opt.noise_sd;
   if (a.fraction_given) fo.test_fraction = a.opt.test_fraction;
-  try {
-    validate(fo);
-    if (a.rate_given && !(a.opt.rate >= 1.0)) throw std::invalid_argument("--rate must be between 1 and 1000 Hz, got " + fmt("%g", a.opt.rate));
-    if (a.noise_given && a.opt.noise_sd < 0) throw std::invalid_argument("--noise must be in [0, 0.05] m, got " + fmt("%g", a.opt.noise_sd));
-    if (a.fraction_given && a.opt.test_fraction < 0)
-      throw std::invalid_argument("--test-fraction must be in [0, 1], got " + fmt("%g", a.opt.test_fraction));
-  } catch (const std::invalid_argument& e) {
-    fail(e.what());
-  }
+  validate(fo);
+  if (a.rate_given && !(a.opt.rate >= 1.0)) throw Error("--rate must be between 1 and 1000 Hz, got " + fmt("%g", a.opt.rate));
+  if (a.noise_given && a.opt.noise_sd < 0) throw Error("--noise must be in [0, 0.05] m, got " + fmt("%g", a.opt.noise_sd));
+  if (a.fraction_given && a.opt.test_fraction < 0)
+    throw Error("--test-fraction must be in [0, 1], got " + fmt("%g", a.opt.test_fraction));
   if (!a.out_dir.empty())
     for (int n : family_counts(fo)) {
       const int n_test = family_test_count(fo, n);
       if (n_test == 0 || n_test == n)
-        fail("--test-fraction with " + std::to_string(n) + " demos in a mode of family " + a.family + " leaves " +
+        throw Error("--test-fraction with " + std::to_string(n) + " demos in a mode of family " + a.family + " leaves " +
              (n_test == 0 ? "test.csv" : "train.csv") + " empty (it needs at least one demo per mode; use --out-all for a single file)");
     }
   check_outputs(a);
@@ -140,19 +127,15 @@ void run(const SynthArgs& a) {
     std::fputs(family_list().c_str(), stdout);
     return;
   }
-  if (a.out_dir.empty() && a.out_all.empty()) fail("nothing to write: give -o DIR and/or --out-all FILE");
+  if (a.out_dir.empty() && a.out_all.empty()) throw Error("nothing to write: give -o DIR and/or --out-all FILE");
   if (a.family != "default") {
     run_family(a);
     return;
   }
-  try {
-    validate(a.opt);
-  } catch (const std::invalid_argument& e) {
-    fail(e.what());
-  }
+  validate(a.opt);
   const int n_test = test_count(a.opt);
   if (!a.out_dir.empty() && (n_test == 0 || n_test == a.opt.per_mode))
-    fail("--test-fraction " + fmt("%g", a.opt.test_fraction) + " with --per-mode " +
+    throw Error("--test-fraction " + fmt("%g", a.opt.test_fraction) + " with --per-mode " +
          std::to_string(a.opt.per_mode) + " leaves " + (n_test == 0 ? "test.csv" : "train.csv") +
          " empty (it needs at least one demo per mode; use --out-all for a single file)");
 
@@ -184,6 +167,7 @@ void register_synth_command(CLI::App& app) {
       "base frame (x forward, y left, z up; m). Deterministic: the same options give byte-identical files. "
       "The generative model is documented in docs/synth.md. --family NAME generates a family that behaves like "
       "recorded human motion instead (--family list):\n" + family_list());
+  name_errors(sub, 2);  // "motionflow <name>: error: ...", exit 2
   sub->add_option("--family", args->family,
                   "default (the paper's four modes, as above) or a family: interaction, handover, cooperation, "
                   "writing, many; 'list' prints them. A family has its own rate, noise, demos per mode and test "

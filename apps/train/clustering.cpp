@@ -6,13 +6,14 @@
 #include <map>
 #include <stdexcept>
 
+#include "common/error.hpp"
 #include "common/kmeans.hpp"
 
 namespace mf::apps {
 
 SpectralResult spectral_cluster(const Eigen::MatrixXd& A, int k, std::uint64_t seed, int restarts) {
   const int n = static_cast<int>(A.rows());
-  if (k < 1 || k > n) throw std::invalid_argument("spectral clustering: need at least k items");
+  if (k < 1 || k > n) throw Error("spectral clustering: need at least k items");
   SpectralResult r;
   std::vector<double> off;
   for (int i = 0; i < n; ++i)
@@ -44,7 +45,7 @@ SpectralResult spectral_cluster(const Eigen::MatrixXd& A, int k, std::uint64_t s
 }
 
 double adjusted_rand_index(const std::vector<int>& a, const std::vector<int>& b) {
-  if (a.size() != b.size() || a.empty()) throw std::invalid_argument("ARI: labelings differ in size");
+  if (a.size() != b.size() || a.empty()) throw Error("ARI: labelings differ in size");
   std::map<std::pair<int, int>, long> nij;
   std::map<int, long> ai, bj;
   for (std::size_t i = 0; i < a.size(); ++i) {

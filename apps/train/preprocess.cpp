@@ -5,12 +5,13 @@
 #include <limits>
 #include <stdexcept>
 
+#include "common/error.hpp"
 #include "motionflow/motion_stream.hpp"
 
 namespace mf::apps {
 
 Eigen::MatrixXd resample(const std::vector<double>& t, const std::vector<Eigen::Vector3d>& p, double dt) {
-  if (t.size() != p.size() || t.empty()) throw std::invalid_argument("resample: empty or mismatched input");
+  if (t.size() != p.size() || t.empty()) throw Error("resample: empty or mismatched input");
   mf::GridResampler<double, 3> rs;
   rs.reset(dt);
   std::vector<Eigen::Vector3d> out;
@@ -104,7 +105,7 @@ VelocityHyper fit_velocity_hyper(const std::vector<Eigen::MatrixXd>& tracks, dou
       const double lml = -0.5 * (nobs * std::log(s2) + static_cast<double>(count) * logdet + nobs);
       if (lml > best.lml) best = VelocityHyper{len, r, lml};
     }
-  if (!(best.len > 0)) throw std::invalid_argument("no trajectory is long enough for the velocity window");
+  if (!(best.len > 0)) throw Error("no trajectory is long enough for the velocity window");
   return best;
 }
 

@@ -35,10 +35,7 @@ void print_model(const std::vector<unsigned char>& bytes, const std::string& pat
   auto m = std::make_unique<Model<Cfg>>();
   LoadDiagnostics d;
   const Status s = load_model<Cfg>(aligned.data(), bytes.size(), m.get(), &d);
-  if (s != Status::kOk) {
-    std::fprintf(stderr, "%s\n", port::describe_load_error(path + ": REJECTED", s, d).c_str());
-    throw CommandExit{2};
-  }
+  if (s != Status::kOk) throw Report(port::describe_load_error(path + ": REJECTED", s, d), 2);
   const auto* b = bytes.data();
   std::printf("%s: valid motionflow model\n", path.c_str());
   std::printf("  format version %u, %s, %zu bytes, CRC-32 %08x, model id %016llx\n", format::read_u32(b + format::kOffVersion),
@@ -145,11 +142,10 @@ void run_inspect(const std::string& path) {
   const std::vector<unsigned char> bytes = read_file(path);
   std::string preset;
   int sb = 0;
-  if (bytes.size() < format::kHeaderSize) {
-    std::fprintf(stderr, "%s: REJECTED: kModelTooSmall: %s (%zu bytes)\n", path.c_str(), status_message(Status::kModelTooSmall),
-                 bytes.size());
-    throw CommandExit{2};
-  }
+  if (bytes.size() < format::kHeaderSize)
+    throw Report(path + ": REJECTED: kModelTooSmall: " + status_message(Status::kModelTooSmall) + " (" +
+                     std::to_string(bytes.size()) + " bytes)",
+                 2);
   if (!header_preset(bytes, &preset, &sb) ||
       !with_model_config(preset, sb, [&](auto cfg) { print_model<decltype(cfg)>(bytes, path, preset.c_str()); })) {
     // Not one of this build's presets: validate against the default preset for the exact reason.

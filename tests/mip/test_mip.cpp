@@ -11,6 +11,7 @@
 #include <random>
 #include <vector>
 
+#include "common/error.hpp"
 #include "common/kmeans.hpp"
 #include "common/random.hpp"
 
@@ -359,9 +360,9 @@ TEST_CASE("(4) bad inputs give clear errors", "[mip]") {
   const Set s = make_set(2, 61);  // 6 demos
   MipOptions o;
   o.n_components = 4;  // needs 8 demos
-  REQUIRE_THROWS_AS(train(s.demos, o), std::invalid_argument);
+  REQUIRE_THROWS_AS(train(s.demos, o), mf::apps::Error);
   REQUIRE_THROWS_WITH(train(s.demos, o), Catch::Contains("too few demos"));
-  REQUIRE_THROWS_AS(train({}, opts3()), std::invalid_argument);
+  REQUIRE_THROWS_AS(train({}, opts3()), mf::apps::Error);
   o.n_components = 2;
   const Model m = train(s.demos, o);
   Observation empty;
@@ -371,14 +372,14 @@ TEST_CASE("(4) bad inputs give clear errors", "[mip]") {
   REQUIRE_THROWS_WITH(predict(m, nan, phases(5)), Catch::Contains("non-finite"));
   Observation r0 = observe_prefix(s.demos[0], 0.5);
   r0.robot_start.y() = std::numeric_limits<double>::infinity();
-  REQUIRE_THROWS_AS(predict(m, r0, phases(5)), std::invalid_argument);
+  REQUIRE_THROWS_AS(predict(m, r0, phases(5)), mf::apps::Error);
   Observation back = observe_prefix(s.demos[0], 0.5);
   back.t[2] = back.t[1];
   REQUIRE_THROWS_WITH(predict(m, back, phases(5)), Catch::Contains("strictly increasing"));
   Observation mism = observe_prefix(s.demos[0], 0.5);
   mism.h.pop_back();
-  REQUIRE_THROWS_AS(predict(m, mism, phases(5)), std::invalid_argument);
-  REQUIRE_THROWS_AS(predict(m, observe_prefix(s.demos[0], 0.5), {0.5, std::nan("")}), std::invalid_argument);
+  REQUIRE_THROWS_AS(predict(m, mism, phases(5)), mf::apps::Error);
+  REQUIRE_THROWS_AS(predict(m, observe_prefix(s.demos[0], 0.5), {0.5, std::nan("")}), mf::apps::Error);
   std::vector<Demo> bad = s.demos;
   bad[3].r[2].z() = std::numeric_limits<double>::quiet_NaN();
   REQUIRE_THROWS_WITH(train(bad, o), Catch::Contains("non-finite"));
@@ -389,17 +390,17 @@ TEST_CASE("(4) bad inputs give clear errors", "[mip]") {
   bad[2].t.resize(1);
   bad[2].h.resize(1);
   bad[2].r.resize(1);
-  REQUIRE_THROWS_AS(train(bad, o), std::invalid_argument);
+  REQUIRE_THROWS_AS(train(bad, o), mf::apps::Error);
   MipOptions neg = o;
   neg.gmm_reg = 0.0;
-  REQUIRE_THROWS_AS(train(s.demos, neg), std::invalid_argument);
+  REQUIRE_THROWS_AS(train(s.demos, neg), mf::apps::Error);
   neg = o;
   neg.obs_noise = -1.0;
-  REQUIRE_THROWS_AS(train(s.demos, neg), std::invalid_argument);
-  REQUIRE_THROWS_AS(observe_prefix(s.demos[0], 0.0), std::invalid_argument);
+  REQUIRE_THROWS_AS(train(s.demos, neg), mf::apps::Error);
+  REQUIRE_THROWS_AS(observe_prefix(s.demos[0], 0.0), mf::apps::Error);
   GmmOptions go;
   go.n_components = 3;
-  REQUIRE_THROWS_AS(fit_gmm(Eigen::MatrixXd::Random(5, 4), go), std::invalid_argument);
+  REQUIRE_THROWS_AS(fit_gmm(Eigen::MatrixXd::Random(5, 4), go), mf::apps::Error);
 }
 
 TEST_CASE("GMM EM recovers well separated clusters and is deterministic", "[mip]") {
@@ -502,6 +503,6 @@ TEST_CASE("k-means (apps/common/kmeans.hpp): separated blobs, numbered by first 
   REQUIRE(a.inertia == b.inertia);
   for (Eigen::Index i = 0; i < N; ++i) REQUIRE(a.assignment[static_cast<std::size_t>(i)] == static_cast<int>(i % 3));
   REQUIRE(a.inertia < 0.5 * static_cast<double>(N));  // E = 2 * 0.3^2 per point
-  REQUIRE_THROWS_AS(mf::apps::kmeans(X, 0, r1), std::invalid_argument);
-  REQUIRE_THROWS_AS(mf::apps::kmeans(X, static_cast<int>(N) + 1, r1), std::invalid_argument);
+  REQUIRE_THROWS_AS(mf::apps::kmeans(X, 0, r1), mf::apps::Error);
+  REQUIRE_THROWS_AS(mf::apps::kmeans(X, static_cast<int>(N) + 1, r1), mf::apps::Error);
 }

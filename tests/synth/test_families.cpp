@@ -142,7 +142,7 @@ TEST_CASE("families: counts, labels, ids, rates and lengths", "[synth][families]
   auto msg = [](FamilyOptions f) -> std::string {
     try {
       mf::synth::validate(f);
-    } catch (const std::invalid_argument& e) {
+    } catch (const mf::apps::Error& e) {
       return e.what();
     }
     return "";

@@ -407,7 +407,7 @@ TEST_CASE("synth: bad options are rejected with the option's name", "[synth]") {
   auto msg = [](SynthOptions o) -> std::string {
     try {
       mf::synth::validate(o);
-    } catch (const std::invalid_argument& e) {
+    } catch (const mf::apps::Error& e) {
       return e.what();
     }
     return "";
@@ -435,5 +435,5 @@ TEST_CASE("synth: bad options are rejected with the option's name", "[synth]") {
   CHECK(msg(o).find("--noise") != std::string::npos);
   o = defaults();
   o.per_mode = 0;
-  CHECK_THROWS_AS(mf::synth::synthesize(o), std::invalid_argument);
+  CHECK_THROWS_AS(mf::synth::synthesize(o), mf::apps::Error);
 }
