@@ -96,7 +96,7 @@ git -C "$ROOT" status --short fixtures/
 # ---- families (docs/synth.md, "Families"): one command per family, seed 1, every other option the
 # family's default. Byte-identical on every run (ctest synth_cli:family_<name>_{train,test}).
 echo "== families"
-for fam in interaction handover cooperation writing many; do
+for fam in interaction handover cooperation writing many handover_region; do
   "$MF" synth --family "$fam" -o "fixtures/families/$fam" --seed 1
 done
 for f in fixtures/families/*/train.csv fixtures/families/*/test.csv; do

@@ -92,6 +92,8 @@ struct FamilySpec {
   double p_dropout = 0;
   int dropout_len_lo = 2, dropout_len_hi = 5;
   bool partner_copy = false;      // writing: the partner is the human's hand in the partner frame
+  double partner_warp = 1;        // the partner's time-warp coefficients times this (0: a robot's minimum-jerk timing)
+  bool objects = false;           // the modes are objects handed over along one kind of motion (labels name objects)
   const ModeSpec* modes = nullptr;
   int n_modes = 0;
 };
@@ -154,6 +156,24 @@ const ModeSpec kHandover[] = {
      MF_ROBOT(0.62, -0.06, 1.47), {0.75, 0.60, 0.97}, 45, nullptr, 0, 0},
 };
 #undef MF_ROBOT
+
+// ---- handover_region (human to robot, objects anywhere in a region) ---------------------------
+// Like recorded hand-overs: the human offers the object anywhere in a region in front of the robot
+// (goals spread continuously, sd 5 / 8 / 12 cm forward / sideways / up, not a few places), reached
+// along one kind of motion from the rest; the labels name the object handed over (it changes only
+// where the gripper closes on it, a few cm), not the motion, so the motion's clusters do not follow
+// them; the robot ends where the hand offers (coupling 0.85 to 0.95 per axis).
+#define MF_REACH {{0.55, -0.08, 1.15}, {0.05, 0.08, 0.12}, kUp, {0.02, 0.06}, 0.7, 0, 0, kZ, kNone, kNone}
+#define MF_GRASP(dx, dz) \
+  {{0.55 + (dx), -0.08, 1.15 + (dz)}, {0.05, 0.08, 0.12}, kUp, {0.01, 0.04}, 1.1, 0.2, 0.4, kZ, kNone, kNone, {0.01, 0.06}}
+const ModeSpec kHandoverRegion[] = {
+    {"cup", MF_REACH, MF_GRASP(0.06, 0.03), {0.92, 0.94, 0.95}, 45, nullptr, 0, 0},
+    {"bottle", MF_REACH, MF_GRASP(0.06, 0.06), {0.90, 0.93, 0.95}, 45, nullptr, 0, 0},
+    {"book", MF_REACH, MF_GRASP(0.08, 0.00), {0.91, 0.95, 0.93}, 45, nullptr, 0, 0},
+    {"ball", MF_REACH, MF_GRASP(0.07, 0.02), {0.88, 0.92, 0.94}, 45, nullptr, 0, 0},
+};
+#undef MF_REACH
+#undef MF_GRASP
 
 // ---- cooperation (human-robot interactions) -------------------------------------------------
 // The human raises the arm to point left, right or high, or waves at the side; it lowers the arm
@@ -429,8 +449,25 @@ FamilySpec many() {
   return f;
 }
 
+FamilySpec handover_region() {
+  FamilySpec f = handover();
+  f.name = "handover_region";
+  f.summary = "human to robot hand-overs anywhere in a region; labels name the object (cup, bottle, book, ball); ~2 s, 30 Hz";
+  f.tag = 6;
+  f.test_fraction = 0.3;
+  f.partner_rest = {0.85, -0.06, 1.32};
+  f.objects = true;
+  f.partner_warp = 0;
+  f.p_cut_end = 0.55;
+  f.post_home = 0.1;
+  f.post_offset = {0.0, -0.03, -0.06};
+  f.post_phase = {0.2, 0.6};
+  set_modes(f, kHandoverRegion);
+  return f;
+}
+
 const std::vector<FamilySpec>& all_families() {
-  static const std::vector<FamilySpec> v = {interaction(), handover(), cooperation(), writing(), many()};
+  static const std::vector<FamilySpec> v = {interaction(), handover(), cooperation(), writing(), many(), handover_region()};
   return v;
 }
 
@@ -456,9 +493,9 @@ V3 via_offset(Rng& rng, V3 dir, Range mag, double via_sd, V3* second) {
   return a1 * dir + e1;
 }
 
-Timing warped(Rng& rng, double t0, double dur) {
-  const double c1 = rng.uniform(-kWarp1, kWarp1);
-  const double c2 = rng.uniform(-kWarp2, kWarp2);
+Timing warped(Rng& rng, double t0, double dur, double scale) {
+  const double c1 = scale * rng.uniform(-kWarp1, kWarp1);
+  const double c2 = scale * rng.uniform(-kWarp2, kWarp2);
   return Timing{t0, dur, c1, c2};
 }
 
@@ -484,11 +521,11 @@ struct Gesture {
 // Draws the out movement, the hold and the back movement of one agent (draw order: out via, out
 // warp, hold factor, oscillation amplitude and frequency, back rest jitter, back via, back warp).
 // Movements last base * move (f^move_exp times g), holds base * hold (f times g).
-void draw_gesture(Rng& rng, const FamilySpec& f, const AgentSpec& a, double t0, double move, double hold, Gesture* g) {
+void draw_gesture(Rng& rng, const FamilySpec& f, const AgentSpec& a, double t0, double move, double hold, double warp, Gesture* g) {
   V3 u2;
   const V3 u1 = via_offset(rng, a.via_dir, a.via, f.via_sd, &u2);
   g->out = make_path(g->rest, g->goal, u1, u2);
-  g->t_out = warped(rng, t0, a.out_t * move);
+  g->t_out = warped(rng, t0, a.out_t * move, warp);
   g->hold0 = t0 + a.out_t * move;
   g->hold_t = a.hold_t * hold * kHoldJitter.draw(rng);
   g->osc_amp = a.osc_amp.draw(rng);
@@ -501,7 +538,7 @@ void draw_gesture(Rng& rng, const FamilySpec& f, const AgentSpec& a, double t0, 
   const bool own = a.back_dir.x != 0 || a.back_dir.y != 0 || a.back_dir.z != 0;
   const V3 v1 = via_offset(rng, own ? a.back_dir : a.via_dir, own ? a.back_via : a.via, f.via_sd, &u2);
   g->back = make_path(g->goal, home, frac * v1, frac * u2);
-  g->t_back = warped(rng, g->hold0 + g->hold_t, a.back_t * move);
+  g->t_back = warped(rng, g->hold0 + g->hold_t, a.back_t * move, warp);
 }
 
 // Plateau speed profile for strokes: smooth ramps over the first and last quarter, constant speed
@@ -616,7 +653,7 @@ FamilyDemo make_family_demo(const Resolved& rs, std::uint64_t seed, int m, int i
     zh = truncated_normal3(rng, 1.0);
     h.rest = rest;
     h.goal = ms.human.goal + scale3(ms.human.goal_sd, zh);
-    draw_gesture(rng, f, ms.human, 0.0, move, tempo, &h);
+    draw_gesture(rng, f, ms.human, 0.0, move, tempo, 1.0, &h);
     first_t = ms.human.out_t * move;
   }
   const double human_end = ms.shape ? stroke.dur : h.end();
@@ -635,7 +672,7 @@ FamilyDemo make_family_demo(const Resolved& rs, std::uint64_t seed, int m, int i
                                   sd.y * (b.y * zh.y + std::sqrt(1.0 - b.y * b.y) * zp.y),
                                   sd.z * (b.z * zh.z + std::sqrt(1.0 - b.z * b.z) * zp.z)};
     // 7. its gesture, starting d after its cue (the human's onset or arrival), durations times f g
-    draw_gesture(rng, f, ms.partner, (f.cue_arrival ? first_t : 0.0) + d, move * g, tempo * g, &p);
+    draw_gesture(rng, f, ms.partner, (f.cue_arrival ? first_t : 0.0) + d, move * g, tempo * g, f.partner_warp, &p);
     // the partner starts back no earlier than d_back after the human does
     if (h.returns && p.returns && h.t_back.t0 + d_back > p.t_back.t0) {
       p.hold_t += h.t_back.t0 + d_back - p.t_back.t0;
@@ -749,6 +786,7 @@ FamilyInfo family_info(const std::string& name) {
   i.test_fraction = f.test_fraction;
   i.rate_jitter = f.rate_jitter;
   i.partner_copy = f.partner_copy;
+  i.objects = f.objects;
   i.frame_translation = to_eigen(f.frame);
   i.human_shoulder = to_eigen(f.human_shoulder);
   i.partner_shoulder = to_eigen(f.partner_shoulder);

@@ -33,6 +33,7 @@ struct FamilyInfo {
   std::vector<Eigen::Vector3d> coupling;     ///< per mode: the coupling coefficient per axis (x, y, z)
   std::vector<bool> partner_returns;         ///< per mode: the partner comes back to its rest
   bool partner_copy = false;                 ///< the partner is the human's hand in another frame
+  bool objects = false;                      ///< the modes are objects handed over along one kind of motion: labels name objects, not motions
   Eigen::Vector3d frame_translation = Eigen::Vector3d::Zero();  ///< partner frame origin (human frame)
   Eigen::Vector3d human_shoulder, partner_shoulder;             ///< human frame; reach is checked from these
 };

@@ -34,8 +34,8 @@ message(STATUS "exit ${rc}: ${err}")
   # Families: regenerate each bundled split with its documented command and compare byte for byte.
   add_test(NAME synth_cli:family_list COMMAND ${_mf} synth --family list)
   set_tests_properties(synth_cli:family_list PROPERTIES PASS_REGULAR_EXPRESSION
-                       "interaction.*handover.*cooperation.*writing.*many")
-  foreach(fam interaction handover cooperation writing many)
+                       "interaction.*handover.*cooperation.*writing.*many.*handover_region")
+  foreach(fam interaction handover cooperation writing many handover_region)
     add_test(NAME synth_cli:family_${fam}_generate COMMAND ${_mf} synth --family ${fam} -o ${_out}/families/${fam} --seed 1)
     set_tests_properties(synth_cli:family_${fam}_generate PROPERTIES FIXTURES_SETUP synth_family_${fam})
     foreach(f train test)

@@ -195,7 +195,7 @@ TEST_CASE("families: modes are far apart compared with their within-mode spread"
   // (the partner's coupling to it must matter). Measured on 200 demos a mode.
   for (const std::string& name : mf::synth::family_names()) {
     const mf::synth::FamilyInfo info = mf::synth::family_info(name);
-    if (info.partner_copy) continue;
+    if (info.partner_copy || info.objects) continue;  // objects: one kind of motion (below)
     const std::size_t M = info.labels.size();
     std::vector<Eigen::Vector3d> mean(M, Eigen::Vector3d::Zero()), sd(M, Eigen::Vector3d::Zero());
     std::vector<double> count(M, 0);
@@ -271,11 +271,53 @@ TEST_CASE("families: modes are far apart compared with their within-mode spread"
   CHECK(between >= 3.0 * within);
 }
 
+TEST_CASE("families: hand-overs anywhere in a region, labels that name objects", "[synth][families]") {
+  // handover_region (recorded hand-overs, recorded-motion.md): the partner's end points spread
+  // continuously (sd about 5 / 8 / 12 cm per axis, range over 4 sd), every object is handed over
+  // along the same motion (the objects' mean human goals within 3 cm, the sampling error of 200
+  // demos: labels do not name motions), and human and partner final positions correlate 0.85 to 0.95 per axis over all demos.
+  const mf::synth::FamilyInfo info = mf::synth::family_info("handover_region");
+  CHECK(info.objects);
+  const auto& v = cached("handover_region", kBig);
+  std::map<int, Eigen::Vector3d> goal_sum;
+  std::map<int, double> count;
+  std::vector<std::vector<double>> hf(3), rf(3);
+  for (const FamilyDemo& d : v) {
+    goal_sum.emplace(d.truth.mode, Eigen::Vector3d::Zero()).first->second += d.truth.human_goal;
+    count[d.truth.mode] += 1;
+    for (int a = 0; a < 3; ++a) {
+      hf[static_cast<std::size_t>(a)].push_back(d.demo.h.back()[a]);
+      rf[static_cast<std::size_t>(a)].push_back(d.demo.r.back()[a]);
+    }
+  }
+  std::vector<Eigen::Vector3d> means;
+  for (const auto& [m, s] : goal_sum) means.push_back(s / count[m]);
+  for (std::size_t a = 0; a < means.size(); ++a)
+    for (std::size_t b = a + 1; b < means.size(); ++b) CHECK((means[a] - means[b]).norm() < 0.03);
+  const double want_sd[3] = {0.05, 0.08, 0.12};
+  for (int a = 0; a < 3; ++a) {
+    const auto& r = rf[static_cast<std::size_t>(a)];
+    double m = 0, s = 0, lo = 1e9, hi = -1e9;
+    for (double x : r) m += x / static_cast<double>(r.size());
+    for (double x : r) {
+      s += (x - m) * (x - m) / static_cast<double>(r.size());
+      lo = std::min(lo, x);
+      hi = std::max(hi, x);
+    }
+    const double c = corr(hf[static_cast<std::size_t>(a)], r);
+    INFO("axis " << a << ": partner end sd " << std::sqrt(s) << ", range " << hi - lo << ", final corr " << c);
+    CHECK(std::abs(std::sqrt(s) - want_sd[a]) < 0.3 * want_sd[a]);
+    CHECK(hi - lo > 4 * std::sqrt(s));
+    CHECK(c > 0.8);
+    CHECK(c < 0.97);
+  }
+}
+
 TEST_CASE("families: coupling is visible in the data (farthest points) within each family's range", "[synth][families]") {
   // Median over modes and axes of |corr| of the farthest-from-start points (what describe reports).
   const std::map<std::string, std::pair<double, double>> range = {
       {"interaction", {0.2, 0.6}}, {"handover", {0.45, 0.9}}, {"cooperation", {0.25, 0.6}},
-      {"writing", {0.99, 1.0}}, {"many", {0.3, 0.8}}};
+      {"writing", {0.99, 1.0}}, {"many", {0.3, 0.8}}, {"handover_region", {0.85, 0.95}}};
   for (const std::string& name : mf::synth::family_names()) {
     const std::vector<double> c = mf::apps::coupling_values(demos_of(cached(name, kBig)));
     const double med = mf::apps::percentile(c, 0.5);
@@ -315,7 +357,8 @@ TEST_CASE("families: onsets vary, some demos are cut at the start or the end", "
                                                                  {"handover", {0.11, 0.58}},
                                                                  {"cooperation", {1.0, 1.0}},
                                                                  {"writing", {0.75, 0.66}},
-                                                                 {"many", {0.70, 0.80}}};
+                                                                 {"many", {0.70, 0.80}},
+                                                                 {"handover_region", {0.11, 0.58}}};
   for (const std::string& name : mf::synth::family_names()) {
     const auto& v = cached(name, kBig);
     const mf::apps::Description d = describe_all(v);
@@ -353,7 +396,8 @@ TEST_CASE("families: onsets vary, some demos are cut at the start or the end", "
 
 TEST_CASE("families: tracker jumps, dropouts and noise where the family has them", "[synth][families]") {
   const std::map<std::string, double> jumps = {
-      {"interaction", 0.08}, {"handover", 0.20}, {"cooperation", 0.0}, {"writing", 0.0}, {"many", 0.10}};
+      {"interaction", 0.08}, {"handover", 0.20}, {"cooperation", 0.0}, {"writing", 0.0}, {"many", 0.10},
+      {"handover_region", 0.20}};
   for (const std::string& name : mf::synth::family_names()) {
     const auto& v = cached(name, kBig);
     const mf::apps::Description d = describe_all(v);
@@ -434,6 +478,7 @@ TEST_CASE("families: describe figures resemble the recorded sets they stand for"
   // recorded-motion.md medians; each family within a factor of 1.5 (ratios: on the same side of 0.5).
   const std::map<std::string, Want> want = {{"interaction", {8.89, 1.29, 0.875, 0.048}},
                                             {"handover", {2.17, 1.56, 0.277, 0.968}},
+                                            {"handover_region", {2.17, 1.56, 0.277, 0.968}},
                                             {"cooperation", {13.0, 0.768, 0.885, 0.058}},
                                             {"writing", {4.73, 0.37, 0.586, 0.694}}};
   for (const auto& [name, w] : want) {
