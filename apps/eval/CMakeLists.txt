@@ -2,7 +2,7 @@
 if(NOT TARGET motionflow_robots OR NOT TARGET motionflow_mip)
   return()
 endif()
-add_library(motionflow_eval STATIC iaal.cpp eval.cpp scoring.cpp tables.cpp obstacle.cpp intention_switch.cpp plots.cpp)
+add_library(motionflow_eval STATIC iaal.cpp eval.cpp scoring.cpp tables.cpp obstacle.cpp intention_switch.cpp hull.cpp plots.cpp)
 target_include_directories(motionflow_eval PUBLIC ${PROJECT_SOURCE_DIR}/apps)
 target_link_libraries(motionflow_eval PUBLIC motionflow_train motionflow_robots motionflow_mip)
 target_link_libraries(motionflow_eval PRIVATE motionflow_build_options)

@@ -105,7 +105,8 @@ mip::Model train_mip(const EvalOptions& opt, const DemoSet& train) {
 // before the work starts so that a refused one costs no run and leaves every file as it was.
 void check_outputs(const EvalOptions& opt) {
   std::vector<std::string> names = {"rms.csv",       "recognition.csv", "ablation.csv",    "obstacle.csv",
-                                    "intention_switch.csv", "flow_field.csv", "predictions.csv", "summary.txt"};
+                                    "intention_switch.csv", "flow_field.csv", "predictions.csv", "summary.txt",
+                                    "hull.csv"};
   if (opt.model.empty()) names.push_back("model.mfm");
   if (opt.plots)
     for (const char* n : {"rms_vs_ratio.dat", "rms_vs_ratio.gp", "rms_vs_ratio.png", "flow_fields.gp", "flow_fields.png",
@@ -132,13 +133,14 @@ EvalSummary run_eval(const EvalOptions& opt) {
   TestResults res = evaluate_test_demos(opt, train, test, iaal, mipm);
   std::ostringstream table;
   print_tables(table, opt, test, iaal.steps(), res, sum);
+  run_hull_experiment(table, opt, train, test, res);
   run_obstacle_experiment(table, opt, test, iaal, sum);
   const int switch_cases = run_intention_switch(table, opt, test, iaal, sum);
   write_flow_field(opt, train, iaal.model());
   write_predictions(opt, test, iaal.model(), iaal.steps(), res.kept);
   if (opt.plots) write_plots(opt, iaal.model(), res.rms, switch_cases);
   sum.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
-  table << "\nOutputs in " << opt.out << ": rms.csv, recognition.csv, ablation.csv, obstacle.csv, intention_switch.csv"
+  table << "\nOutputs in " << opt.out << ": rms.csv, recognition.csv, ablation.csv, hull.csv, obstacle.csv, intention_switch.csv"
         << (opt.plots ? std::string(", rms_vs_ratio.png, flow_fields.png, obstacle.png") +
                             (switch_cases > 0 ? ", intention_switch.png" : "")
                       : std::string())

@@ -4,6 +4,7 @@
 //   tables.cpp            the RMS, ablation and recognition tables of summary.txt
 //   obstacle.cpp          the obstacle experiment (obstacle.csv, its plot)
 //   intention_switch.cpp  the intention-switch experiment (intention_switch.csv, its plot)
+//   hull.cpp              targets outside the training demonstrations' hull (hull.csv, its table)
 //   plots.cpp             the flow-field and prediction files, the RMS and flow-field plots, gnuplot
 // Internal to apps/eval. Desktop code: allocates, throws with clear messages.
 #pragma once
@@ -77,6 +78,14 @@ void plot_obstacle(const EvalOptions& opt);
 int run_intention_switch(std::ostringstream& table, const EvalOptions& opt, const DemoSet& test, Iaal& iaal,
                          EvalSummary& sum);
 void plot_intention_switch(const EvalOptions& opt, const Model<Iaal::Cfg>& model, int switch_cases);
+
+// ---- hull.cpp
+/// Distance from x to the convex hull of pts (0 inside; infinity for no points).
+double hull_distance(const std::vector<Eigen::Vector3d>& pts, const Eigen::Vector3d& x);
+/// hull.csv (each test demo's partner end point: distance outside the hull of the training end
+/// points, to the nearest one) and the table of the default's and MIP's RMS against it.
+void run_hull_experiment(std::ostringstream& table, const EvalOptions& opt, const DemoSet& train, const DemoSet& test,
+                         TestResults& res);
 
 // ---- plots.cpp
 /// Each cluster's GP mean direction and variance on a grid over the training hand positions (flow_field.csv).
