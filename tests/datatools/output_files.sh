@@ -3,7 +3,7 @@
 # (port/os/include/motionflow/port/output_file.hpp): a symlink at the old fixed temporary name
 # PATH.tmp is not touched; a symlink, FIFO, directory or /dev/full at an output name is refused
 # with the path and the reason, and stays what it was. transform, train, synth, recognize, plan, eval,
-# record and replay --log. As root (CI) the device is a copy of /dev/full made with mknod.
+# record and replay --log. Under a file-size limit the write fails with EFBIG and is reported. As root (CI) the device is a copy of /dev/full made with mknod.
 # Usage: output_files.sh MOTIONFLOW DEMOS_DIR WORK_DIR
 # record and replay refuse before they start DDS; a build that did not (the old code) would run
 # on loopback domains 211 / 212 for a second.
@@ -74,6 +74,24 @@ no_temp_left "$W/synth"
 echo old >"$W/again.csv"
 expect_written "transform over an existing regular file" "$W/again.csv" "$MF" transform "$FX/test.csv" -o "$W/again.csv"
 [ "$(head -c 4 "$W/again.csv")" = demo ] || { echo "FAIL: again.csv not replaced"; fail=1; }
+
+# --- a file-size limit (ulimit -f, in KiB): the write fails with EFBIG, reported like any write
+# error (exit 1, "File too large"), not SIGXFSZ (exit 153); the temporary file is removed and an
+# existing output left as it was. transform (a CSV) and train (a model file: 4 demos, fuzz preset).
+fsize_limited() {  # what limit_kib file command...
+  local what="$1" lim="$2" file="$3"; shift 3
+  local out rc
+  echo old >"$file"
+  out=$( (ulimit -f "$lim"; exec timeout 60 "$@") 2>&1 </dev/null); rc=$?
+  if [ $rc -ne 1 ] || ! grep -qF "File too large" <<<"$out"; then
+    echo "FAIL: $what under ulimit -f $lim: exit $rc (153 = SIGXFSZ), expected 1 with 'File too large': $out"; fail=1
+  elif [ "$(cat "$file")" != old ]; then echo "FAIL: $what under ulimit -f $lim: $file changed"; fail=1
+  else echo "ok: $what under ulimit -f $lim: $(grep -F "File too large" <<<"$out" | head -n1)"; fi
+}
+fsize_limited "transform" 16 "$W/big.csv" "$MF" transform "$FX/test.csv" -o "$W/big.csv"
+awk -F, 'NR == 1 || $1 ~ /_0[12]$/ && ($2 == "left_swipe" || $2 == "right_swipe")' "$FX/train.csv" >"$W/four.csv"
+fsize_limited "train" 2 "$W/big.mfm" "$MF" train "$W/four.csv" --preset fuzz -k 2 -q -o "$W/big.mfm"
+no_temp_left "$W"
 
 # --- a device, a FIFO, a directory at the output name: refused, left as they were.
 # As root, a copy of /dev/full (the same device, 1:7) in W: a build that replaced it (the old

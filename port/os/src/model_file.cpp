@@ -52,20 +52,49 @@ bool ModelFile::open(const std::string& path, std::string* error) {
     return false;
   }
   const auto size = static_cast<std::size_t>(st.st_size);
-  if (size == 0) {
-    if (error) *error = path + ": model file is empty";
+  if (size == 0 || size > kMaxModelFileBytes) {
+    if (error)
+      *error = path + (size == 0 ? ": model file is empty"
+                                 : ": model file of " + std::to_string(size) + " bytes, more than the " +
+                                       std::to_string(kMaxModelFileBytes) + " a model may have");
     ::close(fd);
     return false;
   }
-  void* p = mmap(nullptr, size, PROT_READ, MAP_PRIVATE, fd, 0);
-  const int err = errno;
-  ::close(fd);
+  // A private copy, not a mapping of the file: a mapped file that is truncated while in use
+  // faults (SIGBUS) and one rewritten in place changes under the validated views. The copy is
+  // read into anonymous pages and then made read-only, so the bytes validated are the bytes used.
+  void* p = mmap(nullptr, size, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
   if (p == MAP_FAILED) {
-    if (error) *error = path + ": cannot map model file: " + std::strerror(err);
+    if (error) *error = path + ": cannot allocate " + std::to_string(size) + " bytes for the model: " + std::strerror(errno);
+    ::close(fd);
+    return false;
+  }
+  auto* dst = static_cast<unsigned char*>(p);
+  std::size_t got = 0;
+  int err = 0;
+  while (got < size) {
+    const ssize_t n = ::pread(fd, dst + got, size - got, static_cast<off_t>(got));
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      err = n < 0 ? errno : 0;
+      break;
+    }
+    got += static_cast<std::size_t>(n);
+  }
+  unsigned char extra = 0;
+  const bool grew = got == size && ::pread(fd, &extra, 1, static_cast<off_t>(size)) > 0;
+  ::close(fd);
+  if (got != size || grew || mprotect(p, size, PROT_READ) != 0) {
+    if (error)
+      *error = path + (err ? ": cannot read model file: " + std::string(std::strerror(err))
+                           : got != size || grew ? ": model file changed size while it was read (" + std::to_string(size) +
+                                                       " bytes at the start)"
+                                                 : ": cannot protect the model's copy: " + std::string(std::strerror(errno)));
+    munmap(p, size);
     return false;
   }
   release();
-  data_ = static_cast<unsigned char*>(p);
+  data_ = dst;
   size_ = size;
   path_ = path;
   return true;

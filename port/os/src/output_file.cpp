@@ -1,6 +1,7 @@
 #include "motionflow/port/output_file.hpp"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/random.h>
 #include <sys/stat.h>
 #include <time.h>
@@ -69,6 +70,15 @@ bool write_all(int fd, const unsigned char* p, std::size_t n, int* err) {
 
 }  // namespace
 
+void ignore_file_size_signal() noexcept {
+  struct sigaction old{};
+  if (::sigaction(SIGXFSZ, nullptr, &old) != 0 || (old.sa_flags & SA_SIGINFO) != 0 || old.sa_handler != SIG_DFL) return;
+  struct sigaction ign{};
+  ign.sa_handler = SIG_IGN;
+  sigemptyset(&ign.sa_mask);
+  (void)::sigaction(SIGXFSZ, &ign, nullptr);
+}
+
 bool output_target_ok(const std::string& path, std::string* error) {
   struct stat st;
   if (::lstat(path.c_str(), &st) != 0) {
@@ -82,6 +92,7 @@ bool output_target_ok(const std::string& path, std::string* error) {
 }
 
 bool replace_file(const std::string& path, const void* data, std::size_t size, std::string* error) {
+  ignore_file_size_signal();
   if (path.empty()) {
     *error = "empty output path";
     return false;
@@ -128,6 +139,7 @@ bool replace_file(const std::string& path, const void* data, std::size_t size, s
 }
 
 int open_stream_output(const std::string& path, std::string* error) {
+  ignore_file_size_signal();
   if (path.empty()) {
     *error = "empty output path";
     return -1;

@@ -21,6 +21,12 @@
 // anything is truncated); an existing regular file is truncated and written from the start (as
 // fopen(path, "w") does). Created with mode 0666 minus the umask.
 //
+// A file-size limit (RLIMIT_FSIZE, `ulimit -f`) is an error like any other: both functions set
+// SIGXFSZ to be ignored (unless the process installed its own handler), so a write past the
+// limit fails with EFBIG ("File too large") instead of killing the process, replace_file removes
+// its temporary file and reports it, and a stream's later writes fail (ferror) and are reported
+// by its tool.
+//
 // Cost: replace_file is one lstat, a getrandom, an open, write calls for size bytes, two fsyncs
 // (milliseconds on a disk, microseconds on tmpfs), a rename; open_stream_output an lstat, an
 // open, an fstat, an ftruncate. Both allocate only the message strings. Errors: false / -1 with
@@ -35,6 +41,10 @@ namespace mf::port {
 /// What kind of file st_mode describes: "a regular file", "a directory", "a symbolic link", "a
 /// FIFO", "a character device", "a block device", "a socket" or "a special file".
 const char* file_type_name(unsigned mode) noexcept;
+
+/// Sets SIGXFSZ to SIG_IGN if its disposition is the default (idempotent; replace_file and
+/// open_stream_output call it): exceeding RLIMIT_FSIZE then fails the write with EFBIG.
+void ignore_file_size_signal() noexcept;
 
 /// True when path is absent or a regular file (lstat: a symlink is not followed). False with
 /// *error naming path and what is there ("is a FIFO, not a regular file: refused ...") or the
