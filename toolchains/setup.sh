@@ -4,7 +4,7 @@ set -euo pipefail
 PKGS=(
   build-essential cmake ninja-build pkg-config git
   libeigen3-dev catch2 libcli11-dev liburdfdom-dev liburdfdom-headers-dev
-  cyclonedds-dev cyclonedds-tools openssl
+  cyclonedds-dev cyclonedds-tools openssl libssl-dev
   g++-aarch64-linux-gnu g++-arm-linux-gnueabihf
   gcc-arm-none-eabi libstdc++-arm-none-eabi-newlib libnewlib-arm-none-eabi
   qemu-user

@@ -73,8 +73,10 @@ int run(const Args& a, const mf::Model<Cfg>& model) {
   opt.plan_frame_id = a.plan_frame.c_str();
   opt.wait_timeout_ns = static_cast<std::int64_t>(a.wait_ms * 1e6);
 
-  std::string dds_cfg;  // CYCLONEDDS_URI kept, then loopback, then the secure profile
-  if (const mf::dds::Result r = mf::dds::tool_config(a.domain, a.loopback, a.security.c_str(), &dds_cfg); !r.ok()) {
+  std::string dds_cfg, dds_warnings;  // CYCLONEDDS_URI kept, then loopback, then the secure profile
+  const mf::dds::Result dds_r = mf::dds::tool_config(a.domain, a.loopback, a.security.c_str(), &dds_cfg, &dds_warnings);
+  std::fputs(mf::dds::warning_lines(kProg, dds_warnings).c_str(), stderr);
+  if (const mf::dds::Result& r = dds_r; !r.ok()) {
     std::fprintf(stderr, "%s: error: DDS configuration: %s\n", kProg, r.message());
     return 1;
   }
@@ -133,8 +135,19 @@ int run(const Args& a, const mf::Model<Cfg>& model) {
   const std::int64_t t_end = a.duration_s > 0 ? t_start + static_cast<std::int64_t>(a.duration_s * 1e9) : 0;
   NodeState last = node->state();
   std::uint64_t plans_seen = 0;
+  int others_seen = 0;
   while (!mf::port::stop_requested()) {
     node->step();
+    if (const int others = transport->other_writers(); others != others_seen) {  // a second node (docs/node.md)
+      if (others > 0)
+        std::fprintf(stderr,
+                     "%s: warning: %d writer%s of another participant on this node's output topics (e.g. '%s'): a second "
+                     "node on the same topics? Subscribers would mix its intentions and plans with these\n",
+                     kProg, others, others == 1 ? "" : "s", transport->other_writer_topic());
+      else
+        std::fprintf(stderr, "%s: no writer of another participant on this node's output topics any more\n", kProg);
+      others_seen = others;
+    }
     if (a.verbose) {
       if (node->state() != last) {
         std::fprintf(stderr, "%s: state %s -> %s\n", kProg, mf::dds::to_string(last), mf::dds::to_string(node->state()));

@@ -124,9 +124,10 @@ void run(const RecordArgs& a) {
   if (!a.status_topic.empty()) topics.status = dds_topic_name(a.status_topic, "--status-topic");
 
   mfd::Participant p;  // CYCLONEDDS_URI kept, then loopback, then the secure profile
-  std::string dds_error;
-  if (const int code = mfd::open_tool_participant(a.domain, a.loopback, a.security.c_str(), &p, &dds_error))
-    fail(dds_error, code);
+  std::string dds_error, dds_warnings;
+  const int dds_code = mfd::open_tool_participant(a.domain, a.loopback, a.security.c_str(), &p, &dds_error, &dds_warnings);
+  std::fputs(mf::dds::warning_lines("motionflow record", dds_warnings).c_str(), stderr);
+  if (dds_code) fail(dds_error, dds_code);
   // Deep histories: the recorder must not lose what the node sends while it writes files.
   mfd::Reader<mfd::msg::Intention> ri(p, topics.intention.c_str(), mfd::QosProfile::reliable_latest(1000), 64);
   mfd::Reader<mfd::msg::JointTrajectory> rp(p, topics.plan.c_str(), mfd::QosProfile::reliable_latest(100), 8);

@@ -166,9 +166,10 @@ void run(const ReplayArgs& a) {
 
   // DDS.
   mfd::Participant p;  // CYCLONEDDS_URI kept, then loopback, then the secure profile
-  std::string dds_error;
-  if (const int code = mfd::open_tool_participant(a.domain, a.loopback, a.security.c_str(), &p, &dds_error))
-    fail(dds_error, code);
+  std::string dds_error, dds_warnings;
+  const int dds_code = mfd::open_tool_participant(a.domain, a.loopback, a.security.c_str(), &p, &dds_error, &dds_warnings);
+  std::fputs(mf::dds::warning_lines("motionflow replay", dds_warnings).c_str(), stderr);
+  if (dds_code) fail(dds_error, dds_code);
   mfd::Writer<mfd::msg::PointStamped> w(p, topic.c_str(), mfd::hand_qos());
   if (!w) fail("writer on '" + topic + "': " + w.status().message(), 3);
 

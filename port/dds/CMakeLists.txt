@@ -39,6 +39,11 @@ if(TARGET CycloneDDS::dds_security_auth AND TARGET CycloneDDS::dds_security_ac A
     MF_DDS_SECURITY_AC_LIB="$<TARGET_FILE:CycloneDDS::dds_security_ac>"
     MF_DDS_SECURITY_CRYPTO_LIB="$<TARGET_FILE:CycloneDDS::dds_security_crypto>")
   set(MF_DDS_HAS_SECURITY ON CACHE INTERNAL "")
+  # The identity certificate and its private key are checked against each other before DDS
+  # starts, with the OpenSSL the security plugins use (security.cpp).
+  find_package(OpenSSL REQUIRED COMPONENTS Crypto)
+  target_link_libraries(motionflow_dds PRIVATE OpenSSL::Crypto)
+  target_compile_definitions(motionflow_dds PRIVATE MF_DDS_HAS_OPENSSL=1)
 else()
   set(MF_DDS_HAS_SECURITY OFF CACHE INTERNAL "")
 endif()

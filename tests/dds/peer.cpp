@@ -12,6 +12,7 @@
 //       linger_ms (default 0) before it ends. (Discovery is not symmetric: samples written before
 //       the reader's side has matched this writer are not delivered, and samples still on their
 //       way when a writer is deleted may be discarded; settle and linger keep a count exact.)
+//   publish-hand-now ...: the same, stamped with CLOCK_REALTIME when written (fresh samples).
 //   publish-plans <domain> <topic> <count>
 //       Publishes count 7x50 JointTrajectory messages back to back (reliable, keep last 64),
 //       header.stamp.sec = 0..count-1, then waits for the acknowledgements.
@@ -34,6 +35,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <memory>
 #include <string>
 
@@ -80,7 +82,7 @@ int echo(const mfd::Participant& p, const std::string& type, std::int64_t timeou
 }
 
 int publish_hand(const mfd::Participant& p, const char* topic, const std::string& qos, int count, int first,
-                 int period_us, int linger_ms, int settle_ms) {
+                 int period_us, int linger_ms, int settle_ms, bool stamp_now = false) {
   const mfd::QosProfile q = qos == "reliable" ? mfd::QosProfile::reliable_latest(64) : mfd::QosProfile::sensor_data();
   mfd::Writer<mfd::msg::PointStamped> w(p, topic, q);
   if (!w) return fail("publish-hand writer", w.status());
@@ -90,7 +92,10 @@ int publish_hand(const mfd::Participant& p, const char* topic, const std::string
   mfd::PointStampedBuffer b;
   for (int i = 0; i < count; ++i) {
     const int seq = first + i;
-    if (mfd::Result r = b.fill(seq + 0.25, 0.001 * seq, -0.5, 1.25, "hand_frame"); !r) return fail("fill", r);
+    timespec ts{};
+    if (stamp_now) clock_gettime(CLOCK_REALTIME, &ts);
+    const double stamp = stamp_now ? static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec) : seq + 0.25;
+    if (mfd::Result r = b.fill(stamp, 0.001 * seq, -0.5, 1.25, "hand_frame"); !r) return fail("fill", r);
     if (mfd::Result r = w.write(b.msg()); !r) return fail("publish-hand write", r);
     if (period_us > 0) usleep(static_cast<useconds_t>(period_us));
   }
@@ -249,9 +254,9 @@ int main(int argc, char** argv) {
     if (type == "status") return echo<mfd::msg::NodeStatus>(p, type, timeout_ns);
     return usage();
   }
-  if (mode == "publish-hand" && argc >= 8 && argc <= 10)
+  if ((mode == "publish-hand" || mode == "publish-hand-now") && argc >= 8 && argc <= 10)
     return publish_hand(p, argv[3], argv[4], std::atoi(argv[5]), std::atoi(argv[6]), std::atoi(argv[7]),
-                        argc >= 9 ? std::atoi(argv[8]) : 0, argc == 10 ? std::atoi(argv[9]) : 0);
+                        argc >= 9 ? std::atoi(argv[8]) : 0, argc == 10 ? std::atoi(argv[9]) : 0, mode == "publish-hand-now");
   if (mode == "flood-hand" && argc == 6) return flood_hand(p, argv[3], std::atoi(argv[4]), std::atoi(argv[5]));
   if (mode == "publish-plans" && argc == 5) return publish_plans(p, argv[3], std::atoi(argv[4]));
   if (mode == "publish-status" && argc == 5) return publish_status(p, argv[3], std::atoi(argv[4]));

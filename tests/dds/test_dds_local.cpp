@@ -690,3 +690,47 @@ TEST_CASE("bytes on the wire are XCDR1 little-endian, laid out as ROS 2's CDR", 
   }
   dds_delete_qos(q);
 }
+
+TEST_CASE("RemoteWriters: writers of other participants on the watched topics, from discovery (D14)", "[dds][discovery]") {
+  constexpr int kDomain = 107;
+  REQUIRE(mfd::set_loopback_env(kDomain));
+  const std::string cfg = mfd::loopback_config(kDomain);
+  mfd::Participant mine(kDomain, cfg.c_str()), other(kDomain, cfg.c_str());
+  REQUIRE(mine.valid());
+  REQUIRE(other.valid());
+  const char* topics[2] = {"rt/d14/intention", "rt/d14/status"};
+  mfd::RemoteWriters rw(mine, topics, 2);
+  INFO(rw.status().message());
+  REQUIRE(rw.valid());
+  const auto settles_at = [&](int n) {
+    for (int i = 0; i < 200; ++i) {
+      rw.refresh();
+      if (rw.count() == n) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    return false;
+  };
+  // Our own writers, a reader of the other participant and its writer on an unwatched topic:
+  // none of them counts.
+  mfd::Writer<mfd::msg::Intention> own(mine, topics[0], mfd::intention_qos());
+  mfd::Reader<mfd::msg::Intention> their_reader(other, topics[0], mfd::intention_qos());
+  mfd::Writer<mfd::msg::Intention> unwatched(other, "rt/d14/plan_elsewhere", mfd::intention_qos());
+  REQUIRE(own.valid());
+  REQUIRE(unwatched.valid());
+  REQUIRE(own.wait_for_readers(1, 10 * kSecond).ok());  // the two participants discovered each other
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  rw.refresh();
+  CHECK(rw.count() == 0);
+  {
+    // The other participant writes on a watched topic: counted, with its topic; gone when deleted.
+    mfd::Writer<mfd::msg::NodeStatus> theirs(other, topics[1], mfd::status_qos());
+    REQUIRE(theirs.valid());
+    CHECK(settles_at(1));
+    CHECK(std::string(rw.topic()) == topics[1]);
+    mfd::Writer<mfd::msg::Intention> second(other, topics[0], mfd::intention_qos());
+    CHECK(settles_at(2));
+  }
+  CHECK(settles_at(0));
+  const char* too_many[5] = {"a", "b", "c", "d", "e"};
+  CHECK_FALSE(mfd::RemoteWriters(mine, too_many, 5).valid());
+}

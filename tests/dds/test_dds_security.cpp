@@ -15,6 +15,7 @@
 // Domain ids 171..179 (one per test case).
 #include <catch2/catch.hpp>
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -250,13 +251,40 @@ TEST_CASE("security: bad security files are a clear error, never an insecure sta
     CHECK(std::string(r.message()) == "security directory " + bad + "/nope: No such file or directory");
     CHECK(out.empty());
   }
-  SECTION("a certificate that is PEM but not valid: the participant is not created") {
+  SECTION("a certificate that is PEM but not valid: refused before DDS, naming it") {
     std::ofstream(bad + "/identity.pem") << "-----BEGIN CERTIFICATE-----\nAAAA\n-----END CERTIFICATE-----\n";
-    REQUIRE(mfd::security_files_in(bad.c_str(), &files).ok());
-    std::string sec;
-    REQUIRE(mfd::security_config(files, &sec).ok());
-    mfd::Participant p(177, (mfd::loopback_config(177) + "," + sec).c_str());
-    CHECK_FALSE(p.valid());
+    const mfd::Result r = mfd::security_files_in(bad.c_str(), &files);
+    CHECK(std::string(r.message()).rfind("security identity certificate " + bad + "/identity.pem: not a valid X.509 certificate", 0) == 0);
+  }
+  SECTION("its own certificate with another identity's private key: refused, naming both (D13)") {
+    REQUIRE(std::system(("cp '" + identity("replay") + "/identity_key.pem' '" + bad + "/'").c_str()) == 0);
+    const mfd::Result r = mfd::security_files_in(bad.c_str(), &files);
+    CHECK(std::string(r.message()) ==
+          "security private key " + bad + "/identity_key.pem is not the key of identity.pem (another identity's?)");
+    std::string out;
+    CHECK_FALSE(mfd::tool_config(177, true, bad.c_str(), &out).ok());
+    CHECK(out.empty());
+  }
+  SECTION("two certificates in one file: refused (Cyclone would use the first) (D13)") {
+    REQUIRE(std::system(("cat '" + identity("replay") + "/identity.pem' >> '" + bad + "/identity.pem'").c_str()) == 0);
+    const mfd::Result r = mfd::security_files_in(bad.c_str(), &files);
+    CHECK(std::string(r.message()) ==
+          "security identity certificate " + bad + "/identity.pem: 2 certificates, one expected (Cyclone uses only the first)");
+    REQUIRE(std::system(("cp '" + identity("node") + "/identity.pem' '" + bad + "/' && cat '" + bad + "/identity_ca.pem' >> '" +
+                         bad + "/permissions_ca.pem'")
+                            .c_str()) == 0);
+    const std::string ca = mfd::security_files_in(bad.c_str(), &files).message();
+    CHECK(ca.rfind("security permissions CA " + bad + "/permissions_ca.pem: 2 certificates", 0) == 0);
+  }
+  SECTION("a private key readable by others: a warning, not an error (D13)") {
+    std::string warnings;
+    REQUIRE(mfd::security_files_in(bad.c_str(), &files, &warnings).ok());
+    CHECK(warnings.empty());
+    REQUIRE(::chmod((bad + "/identity_key.pem").c_str(), 0644) == 0);
+    REQUIRE(mfd::security_files_in(bad.c_str(), &files, &warnings).ok());
+    CHECK(warnings == "security private key " + bad + "/identity_key.pem is readable by others (mode 0644): anyone on "
+                                                      "this machine can act as this identity; chmod 600 it\n");
+    CHECK(mfd::warning_lines("motionflow-node", warnings) == "motionflow-node: warning: " + warnings);
   }
   SECTION("a certificate of another CA: the participant is not created") {
     const std::string other = make_security(std::string(MF_TEST_TMP_DIR) + "/security-other");

@@ -1,5 +1,5 @@
 # End-to-end tests (label e2e): motionflow-node, `motionflow record` and `motionflow replay` as
-# separate processes over Cyclone DDS on loopback only. Domain ids 150-159, one per test case.
+# separate processes over Cyclone DDS on loopback only. Domain ids 150-159 and 180, one per test case.
 # Every process gets CYCLONEDDS_URI: from ctest (port/dds/cyclonedds-loopback.xml), overridden by
 # the driver with the loopback XML of the test's domain, plus --loopback on every command line.
 if(NOT MF_BUILD_APPS OR NOT TARGET motionflow-node OR NOT TARGET motionflow OR NOT TARGET mf_cmd_replay

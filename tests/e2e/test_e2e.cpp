@@ -1,5 +1,5 @@
 // End to end over a real Cyclone DDS on loopback only: motionflow-node, `motionflow record` and
-// `motionflow replay` as separate processes, one DDS domain per test case (150-159; the secure
+// `motionflow replay` as separate processes, one DDS domain per test case (150-159, 180; the secure
 // profile's cases 154-156, the burst 157, two writers 158), every
 // process with CYCLONEDDS_URI = the loopback-only configuration of its domain (and --loopback).
 //
@@ -483,18 +483,20 @@ TEST_CASE("e2e: a burst at a known count is accounted for exactly - sent = accep
 }
 
 TEST_CASE("e2e: one hand writer at a time - a second writer's samples are refused and counted", "[e2e]") {
-  Session s(158);
+  // Fresh stamps and no workspace rule (the peer's points lie outside the model's workspace), so
+  // that writer A's samples are accepted: a writer whose samples are all rejected never locks.
+  Session s(158, {"--workspace-margin", "-1", "--stale", "60"});  // not stale on a loaded machine either
   // Writer A: 500 samples 10 ms apart (5 s). Once the node has taken A's first samples (its
   // status counts them), writer B sends 100 samples 5 ms apart while A is still going. Each
   // writer starts 1 s after its match (the node's side has matched it by then).
-  Proc a({MF_DDS_PEER_EXE, "publish-hand", "158", "rt/motionflow/hand", "best_effort", "500", "0", "10000", "2000", "1000"},
+  Proc a({MF_DDS_PEER_EXE, "publish-hand-now", "158", "rt/motionflow/hand", "best_effort", "500", "0", "10000", "2000", "1000"},
          s.path("peer_a.log"));
   const bool locked = wait_for([&] {
     const auto st = s.last_status();
     return st.size() > 5 && std::stoull(st[5]) > 0;
   }, 30);
   REQUIRE(locked);
-  Proc b({MF_DDS_PEER_EXE, "publish-hand", "158", "rt/motionflow/hand", "best_effort", "100", "100000", "5000",
+  Proc b({MF_DDS_PEER_EXE, "publish-hand-now", "158", "rt/motionflow/hand", "best_effort", "100", "100000", "5000",
           "2000", "1000"},
          s.path("peer_b.log"));
   CHECK(b.wait(60) == 0);
@@ -505,7 +507,26 @@ TEST_CASE("e2e: one hand writer at a time - a second writer's samples are refuse
   const SampleCounts c = summary_counts(log);
   CHECK(c.other_source == 100);
   CHECK(c.accepted + c.rejected + c.dropped == 600);
-  CHECK(c.rejected == c.other_source + c.outside);  // the peer's points lie outside the model's workspace
+  CHECK(c.rejected == c.other_source);
+  CHECK(c.outside == 0);
+}
+
+TEST_CASE("e2e: a second node on the same topics is detected - in the status and on stderr (D14)", "[e2e]") {
+  Session s(180);
+  Proc second({MF_NODE_EXE, "--model", fixture_model_path(), "--domain", "180", "--loopback", "--duration", "30"},
+              s.path("second.log"));
+  // Each node sees the other's three writers (intention, plan, status) through discovery.
+  CHECK(wait_for([&] { return second.log().find("3 writers of another participant") != std::string::npos; }, 30));
+  CHECK(wait_for([&] { return s.node().log().find("3 writers of another participant") != std::string::npos; }, 30));
+  CHECK(wait_for([&] {
+    std::ifstream f(s.status_csv());
+    const std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    return text.find("SECOND NODE: 3 writers of another participant") != std::string::npos;
+  }, 30));
+  CHECK(second.stop(SIGINT, 60) == 0);
+  // The second node's writers go with it (deleted at exit): the first says so.
+  CHECK(wait_for([&] { return s.node().log().find("no writer of another participant") != std::string::npos; }, 30));
+  s.finish();
 }
 
 TEST_CASE("e2e: boot failures give one clear line and exit code 2 - --duration ends cleanly", "[e2e]") {
@@ -593,6 +614,19 @@ TEST_CASE("e2e security: only a permitted replay drives a secure node", "[e2e][s
     const std::string log = p.log();
     INFO(log);
     CHECK(log.find("private key " + sec + "/broken/identity_key.pem: No such file or directory") != std::string::npos);
+    CHECK(log.find("ready") == std::string::npos);
+  }
+  {  // Its own certificate with another identity's private key (D13): refused before DDS, naming
+     // both (it used to print "ready" and hear nothing).
+    REQUIRE(std::system(("cp -r '" + sec + "/node' '" + sec + "/mixed' && cp '" + sec + "/replay/identity_key.pem' '" + sec +
+                         "/mixed/'")
+                            .c_str()) == 0);
+    Proc p({MF_NODE_EXE, "--model", fixture_model_path(), "--domain", "154", "--loopback", "--security", sec + "/mixed"},
+           sec + "/mixed.log");
+    CHECK(p.wait(60) == 1);
+    const std::string log = p.log();
+    INFO(log);
+    CHECK(log.find("private key " + sec + "/mixed/identity_key.pem is not the key of identity.pem") != std::string::npos);
     CHECK(log.find("ready") == std::string::npos);
   }
   const std::vector<Pick> picks = pick_demos(4);

@@ -168,6 +168,8 @@ class FakeTransport final : public Transport {
   }
 
   int publishers() noexcept override { return 1; }
+  int other_writers() noexcept override { return others; }
+  const char* other_writer_topic() noexcept override { return others ? "rt/motionflow/intention" : ""; }
   static mf::dds::Result refused() noexcept { return mf::dds::Result::error(mf::dds::Errc::kDdsError, "fake: refused"); }
   void wake() noexcept override { woken_.store(true); }
 
@@ -175,6 +177,7 @@ class FakeTransport final : public Transport {
   std::vector<RecPlan> plans;
   std::vector<RecStatus> statuses;
   bool fail_publish = false;
+  int others = 0;  ///< what other_writers() reports (a second node)
   /// Called for each recorded plan (fills what only the node knows: seed, cluster).
   std::function<void(RecPlan&)> plan_info;
 

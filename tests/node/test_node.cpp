@@ -340,6 +340,47 @@ TEST_CASE("node: one hand writer at a time - another is taken once the first has
   CHECK(found);
 }
 
+TEST_CASE("node: a writer whose samples are all rejected never takes the one-writer lock (D8)", "[node]") {
+  const mf::apps::Demo& d = demo("left_swipe_12");
+  Rig r;
+  std::int64_t at = 2 * kS;
+  // A rogue (writer 5) sends 1e300 at 50 Hz from before the tracker's first sample on; the real
+  // tracker (writer 7) sends the demo. Before the fix the rogue's first sample took the lock and
+  // every one of the tracker's was other_source.
+  int rogue = 0;
+  for (int i = 0; i < 5; ++i, at += 20 * kMs, ++rogue) r.tr.add_point(at, 1e300, 1e300, 1e300).source = 5;
+  const std::size_t n = std::min<std::size_t>(d.t.size(), 60);
+  for (std::size_t k = 0; k < n; ++k, at += 20 * kMs) {
+    r.tr.add_point(at, d.h[k].x(), d.h[k].y(), d.h[k].z()).source = 7;
+    r.tr.add_point(at + 10 * kMs, 1e300, 1e300, 1e300).source = 5;
+    ++rogue;
+  }
+  r.run_until(at + 10 * kMs);
+  const Counters& c = r.node->counters();
+  CHECK(c.accepted == n);
+  CHECK(r.tr.intentions.size() == n);
+  CHECK(c.rejected[int(Reject::kOutsideWorkspace)] == 5);                              // before the tracker locked
+  CHECK(c.rejected[int(Reject::kOtherSource)] == static_cast<std::uint64_t>(rogue - 5));  // after
+  CHECK(c.source_switches == 0);
+  CHECK(c.motions == 1);
+}
+
+TEST_CASE("node: the checks run in the documented order - stale and future before outside_workspace (D15)", "[node]") {
+  Rig r;
+  const mf::apps::Demo& d = demo("left_swipe_12");
+  std::int64_t at = 2 * kS;
+  for (int k = 0; k < 5; ++k, at += 10 * kMs) r.tr.add_point(at, d.h[k].x(), d.h[k].y(), d.h[k].z());
+  r.tr.add_point(at, 1e300, 0, 0, 2.0);   // stale and far off: stale
+  r.tr.add_point(at, 1e300, 0, 0, -2.0);  // from the future and far off: future
+  r.tr.add_point(at, 1e300, 0, 0);        // only far off
+  r.run_until(at + 10 * kMs);
+  const Counters& c = r.node->counters();
+  CHECK(c.rejected[int(Reject::kStale)] == 1);
+  CHECK(c.rejected[int(Reject::kFuture)] == 1);
+  CHECK(c.rejected[int(Reject::kOutsideWorkspace)] == 1);
+  CHECK(c.accepted == 5);
+}
+
 TEST_CASE("node: samples far outside the training positions are rejected - the margin is an option", "[node]") {
   const mf::apps::Demo& d = demo("left_swipe_12");
   Options wide = sync_options();
@@ -623,6 +664,24 @@ TEST_CASE("node: status at 1 Hz and on every state change, with the counters and
   CHECK(std::strstr(last.message, "publishers=1") != nullptr);
   CHECK(std::strstr(last.message, "; test note") != nullptr);
   CHECK(std::strlen(last.message) < 256);
+}
+
+TEST_CASE("node: another participant writing on the output topics is reported first in the status (D14)", "[node]") {
+  Rig r;
+  r.node->publish_status();
+  CHECK(std::strstr(r.tr.statuses.back().message, "SECOND NODE") == nullptr);
+  r.tr.others = 2;
+  r.node->publish_status();
+  const std::string m = r.tr.statuses.back().message;
+  CHECK(m.rfind("SECOND NODE: 2 writers of another participant on 'rt/motionflow/intention'; ", 0) == 0);
+  std::FILE* f = std::tmpfile();
+  REQUIRE(f != nullptr);
+  r.node->print_summary(f);
+  std::rewind(f);
+  char buf[4096] = {};
+  const std::size_t n = std::fread(buf, 1, sizeof buf - 1, f);
+  std::fclose(f);
+  CHECK(std::strstr(std::string(buf, n).c_str(), "SECOND NODE: 2 writers") != nullptr);
 }
 
 TEST_CASE("node: cycles over their deadline are counted", "[node]") {

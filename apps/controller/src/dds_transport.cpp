@@ -1,5 +1,7 @@
 #include "motionflow/controller/dds_transport.hpp"
 
+#include <array>
+
 #include "motionflow/port/clock.hpp"
 
 namespace mfd = mf::dds;
@@ -21,6 +23,10 @@ DdsTransport::DdsTransport(const DdsTransportConfig& cfg)
       intention_(participant_, cfg.topics.intention.c_str(), mfd::intention_qos()),
       plan_(participant_, cfg.topics.plan.c_str(), mfd::plan_qos()),
       status_(participant_, cfg.topics.status.c_str(), mfd::status_qos()),
+      others_(participant_,
+              std::array<const char*, 3>{cfg.topics.intention.c_str(), cfg.topics.plan.c_str(), cfg.topics.status.c_str()}
+                  .data(),
+              3),
       plan_buf_(std::make_unique<mfd::JointTrajectoryBuffer>()) {
   auto check = [this](const char* what, const std::string& topic, const mfd::Result& r) {
     if (error_.empty() && !r.ok()) error_ = std::string(what) + (topic.empty() ? "" : " '" + topic + "'") + ": " + r.message();
@@ -31,6 +37,7 @@ DdsTransport::DdsTransport(const DdsTransportConfig& cfg)
   check("plan writer", cfg.topics.plan, plan_.status());
   check("status writer", cfg.topics.status, status_.status());
   check("waitset", "", waitset_.status());
+  check("discovery reader", "", others_.status());
   if (error_.empty()) check("waitset attach", "", waitset_.attach(hand_, 1));
   if (error_.empty() && kernel_.refresh()) kernel_seen_ = kernel_.drops();  // what others' traffic caused before
 }
@@ -65,9 +72,10 @@ PollResult DdsTransport::poll(std::int64_t timeout_ns, SampleQueue& queue) noexc
   out.lost = since(hand_.lost_samples(), lost_seen_);
   out.refused = since(hand_.rejected_samples(), refused_seen_);
   const std::int64_t now = mf::port::monotonic_ns();
-  if ((timeout_ns == 0 || now >= kernel_next_ns_) && kernel_.refresh()) {
+  if (timeout_ns == 0 || now >= kernel_next_ns_) {
     kernel_next_ns_ = now + 100'000'000;
-    out.kernel_drops = since(kernel_.drops(), kernel_seen_);
+    if (kernel_.refresh()) out.kernel_drops = since(kernel_.drops(), kernel_seen_);
+    (void)others_.refresh();  // a second node on the output topics (other_writers())
   }
   return out;
 }

@@ -120,23 +120,17 @@ void Node<Cfg>::step_with(std::int64_t timeout_ns) noexcept {
 }
 
 template <class Cfg>
-bool Node<Cfg>::from_locked_source(const HandSample& s, std::int64_t now) noexcept {
-  if (have_source_ && s.source != source_ && now - source_last_ns_ <= source_timeout_ns_) return false;
-  if (have_source_ && s.source != source_) {
-    ++c_.source_switches;
-    source_switched_ = true;  // another writer's motion: its stamps owe nothing to the last one's
-    have_last_ = false;
-  }
-  have_source_ = true;
-  source_ = s.source;
-  source_last_ns_ = now;
-  return true;
-}
-
-template <class Cfg>
-bool Node<Cfg>::classify(const HandSample& s, double recv_wall, std::int64_t now, Reject* why, bool* restart) noexcept {
+bool Node<Cfg>::classify(const HandSample& s, double recv_wall, std::int64_t now, Reject* why, bool* restart,
+                         bool* new_source) noexcept {
   *restart = false;
-  if (!from_locked_source(s, now)) {
+  // One writer at a time. The locked writer keeps the lock with any sample (accepted or not);
+  // another is refused while the locked one is not silent, and takes the lock only with a
+  // sample that passes every check below (handle(), after the push): a writer whose samples
+  // are all rejected never locks the real tracker out.
+  *new_source = !have_source_ || s.source != source_;
+  if (!*new_source) {
+    source_last_ns_ = now;
+  } else if (have_source_ && now - source_last_ns_ <= source_timeout_ns_) {
     *why = Reject::kOtherSource;
     return false;
   }
@@ -148,11 +142,6 @@ bool Node<Cfg>::classify(const HandSample& s, double recv_wall, std::int64_t now
     *why = Reject::kMalformed;
     return false;
   }
-  if (workspace_on_ && (s.x < workspace_lo_[0] || s.x > workspace_hi_[0] || s.y < workspace_lo_[1] ||
-                        s.y > workspace_hi_[1] || s.z < workspace_lo_[2] || s.z > workspace_hi_[2])) {
-    *why = Reject::kOutsideWorkspace;
-    return false;
-  }
   if (s.t < recv_wall - opt_.stale_s) {
     *why = Reject::kStale;
     return false;
@@ -161,7 +150,13 @@ bool Node<Cfg>::classify(const HandSample& s, double recv_wall, std::int64_t now
     *why = Reject::kFuture;
     return false;
   }
-  if (have_last_ && state_ == NodeState::kRunning && !(s.t > last_t_)) {
+  if (workspace_on_ && (s.x < workspace_lo_[0] || s.x > workspace_hi_[0] || s.y < workspace_lo_[1] ||
+                        s.y > workspace_hi_[1] || s.z < workspace_lo_[2] || s.z > workspace_hi_[2])) {
+    *why = Reject::kOutsideWorkspace;
+    return false;
+  }
+  // Another writer's stamps owe nothing to the last one's: no backwards check across a switch.
+  if (!*new_source && have_last_ && state_ == NodeState::kRunning && !(s.t > last_t_)) {
     if (++backwards_run_ >= opt_.restart_after_backwards) {
       *restart = true;  // the publisher restarted with an earlier clock: accept, new motion
       return true;
@@ -196,14 +191,14 @@ template <class Cfg>
 void Node<Cfg>::handle(const HandSample& s, double recv_wall) noexcept {
   const std::int64_t t0 = clock_.mono_ns();
   Reject why = Reject::kCount;
-  bool restart = false;
-  if (!classify(s, recv_wall, t0, &why, &restart)) {
+  bool restart = false, new_source = false;
+  if (!classify(s, recv_wall, t0, &why, &restart, &new_source)) {
     ++c_.rejected[static_cast<int>(why)];
     return;
   }
   if (restart) ++c_.restarts;
-  if (state_ != NodeState::kRunning || restart || source_switched_) start_motion(t0);
-  source_switched_ = false;
+  const bool switched = new_source && have_source_;  // another writer's motion
+  if (state_ != NodeState::kRunning || restart || switched) start_motion(t0);
   Scalar x[3] = {static_cast<Scalar>(s.x), static_cast<Scalar>(s.y), static_cast<Scalar>(s.z)};
   const Status st = rec_.push(s.t, x);
   if (st != Status::kOk) {  // the core's own checks (state untouched); should not happen after classify
@@ -211,6 +206,12 @@ void Node<Cfg>::handle(const HandSample& s, double recv_wall) noexcept {
                                                                                       : Reject::kBackwards;
     ++c_.rejected[static_cast<int>(r)];
     return;
+  }
+  if (new_source) {  // the lock, on this writer's first accepted sample
+    if (switched) ++c_.source_switches;
+    have_source_ = true;
+    source_ = s.source;
+    source_last_ns_ = t0;
   }
   have_last_ = true;
   last_t_ = s.t;

@@ -21,6 +21,10 @@ const char* Node<Cfg>::status_message(const char* note) noexcept {
     left -= adv;
   };
   *m = '\0';
+  // First, so that it is never cut off: another participant writes on this node's output topics.
+  if (const int others = tr_.other_writers(); others > 0)
+    put(std::snprintf(m, left, "SECOND NODE: %d writer%s of another participant on '%.60s'; ", others,
+                      others == 1 ? "" : "s", tr_.other_writer_topic()));
   if (state_ == NodeState::kHolding) {
     const double idle = static_cast<double>(clock_.mono_ns() - last_accept_ns_) / kNsPerS;
     put(std::snprintf(m, left, "no hand sample for %.1f s; ", idle));
@@ -105,6 +109,9 @@ void Node<Cfg>::print_summary(std::FILE* f) noexcept {
                "publisher restarts %llu; errors: publish %llu, transport %llu\n",
                u(c.intentions), u(c.plans), u(c.plan_failures), u(c.plans_superseded), u(c.motions), u(c.holds), u(c.restarts),
                u(c.publish_errors), u(c.transport_errors));
+  if (const int others = tr_.other_writers(); others > 0)
+    std::fprintf(f, "  SECOND NODE: %d writer%s of another participant on the output topics (e.g. '%s')\n", others,
+                 others == 1 ? "" : "s", tr_.other_writer_topic());
   std::fprintf(f, "  cycle times over the run (us):\n");
   std::fprintf(f, "    %-10s %8s %10s %10s %10s %10s %10s %8s\n", "cycle", "count", "median", "p99", "max", "mean",
                "deadline", "misses");

@@ -9,12 +9,20 @@
 
 #include <cctype>
 #include <cerrno>
+#include <cstdio>
 #include <climits>
 #include <cstdlib>
 #include <cstring>
 #include <memory>
 
 #include "motionflow/dds/loopback.hpp"
+
+#if MF_DDS_HAS_OPENSSL
+#include <openssl/err.h>
+#include <openssl/evp.h>
+#include <openssl/pem.h>
+#include <openssl/x509.h>
+#endif
 
 namespace mf::dds {
 
@@ -38,12 +46,11 @@ constexpr FileRole kRoles[] = {
     {"permissions", "permissions.p7s", &SecurityFiles::permissions, Kind::kSmime},
 };
 
-// Reads the whole file (bounded) and checks its kind; the message names role and path.
-Result check_file(const FileRole& role, const std::string& path) {
+// Reads the whole file (bounded) into *text and checks its kind; the message names role and path.
+Result check_file(const FileRole& role, const std::string& path, std::string* text) {
   if (path.empty()) return Result::error(Errc::kBadParameter, "security %s: no file given", role.what);
-  std::string text;
   using F = mf::port::ReadFailure;
-  const F rf = mf::port::read_regular_file(path, kMaxSecurityFileBytes, &text);
+  const F rf = mf::port::read_regular_file(path, kMaxSecurityFileBytes, text);
   if (rf.kind == F::kOpen || rf.kind == F::kStat || rf.kind == F::kRead)
     return Result::error(Errc::kBadParameter, "security %s %s: %s", role.what, path.c_str(), std::strerror(rf.err));
   if (rf.kind == F::kNotRegular)
@@ -51,17 +58,84 @@ Result check_file(const FileRole& role, const std::string& path) {
   if (rf.kind == F::kTooLarge)
     return Result::error(Errc::kCapacityExceeded, "security %s %s: %llu bytes, more than the %zu accepted", role.what,
                          path.c_str(), rf.size, kMaxSecurityFileBytes);
-  if (text.empty()) return Result::error(Errc::kBadParameter, "security %s %s: file is empty", role.what, path.c_str());
-  const std::size_t got = text.size();
-  if (std::strlen(text.c_str()) != got)
+  if (text->empty()) return Result::error(Errc::kBadParameter, "security %s %s: file is empty", role.what, path.c_str());
+  const std::size_t got = text->size();
+  if (std::strlen(text->c_str()) != got)
     return Result::error(Errc::kBadParameter, "security %s %s: binary file (DER?), PEM or S/MIME text expected", role.what,
                          path.c_str());
-  const bool looks_right = role.kind == Kind::kPem ? std::strstr(text.c_str(), "-----BEGIN ") != nullptr
-                                                   : std::strstr(text.c_str(), "multipart/signed") != nullptr;
+  const bool looks_right = role.kind == Kind::kPem ? std::strstr(text->c_str(), "-----BEGIN ") != nullptr
+                                                   : std::strstr(text->c_str(), "multipart/signed") != nullptr;
   if (!looks_right)
     return Result::error(Errc::kBadParameter, "security %s %s: not %s", role.what, path.c_str(),
                          role.kind == Kind::kPem ? "a PEM file (no '-----BEGIN ')"
                                                  : "an S/MIME signed document (openssl smime -sign -text)");
+  return Result();
+}
+
+std::size_t count_of(const std::string& text, const char* what) {
+  std::size_t n = 0;
+  for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+#if MF_DDS_HAS_OPENSSL
+// OpenSSL's reason for the last failure, for a message ("" when it gave none).
+std::string openssl_reason() {
+  const unsigned long e = ERR_get_error();
+  ERR_clear_error();
+  if (e == 0) return std::string();
+  char buf[160];
+  ERR_error_string_n(e, buf, sizeof buf);
+  return std::string(" (OpenSSL: ") + buf + ")";
+}
+int no_password(char*, int, int, void*) { return -1; }  // an encrypted key is refused, never prompted for
+#endif
+
+// What Cyclone's authentication plugin reads: the first certificate of each certificate file (a
+// second one is ignored without a word: refused here), and the identity's private key, which
+// must be the certificate's (with another identity's key the node starts and hears nothing).
+// Checked with the OpenSSL the plugin uses, before any participant exists.
+Result check_identity(const SecurityFiles& f, const std::string texts[], std::string* warnings) {
+  for (int i : {0, 1, 3}) {  // identity CA, identity certificate, permissions CA
+    const FileRole& role = kRoles[i];
+    const std::size_t n = count_of(texts[i], "-----BEGIN CERTIFICATE-----");
+    if (n != 1)
+      return Result::error(Errc::kBadParameter, "security %s %s: %zu certificates, one expected%s", role.what,
+                           (f.*role.member).c_str(), n, n > 1 ? " (Cyclone uses only the first)" : "");
+  }
+  const std::string& key_path = f.private_key;
+  struct stat st{};
+  if (warnings != nullptr && ::stat(key_path.c_str(), &st) == 0 && (st.st_mode & (S_IRWXG | S_IRWXO)) != 0) {
+    char w[64];
+    std::snprintf(w, sizeof w, "%04o", static_cast<unsigned>(st.st_mode & 07777));
+    *warnings += "security private key " + key_path + " is readable by others (mode " + w +
+                 "): anyone on this machine can act as this identity; chmod 600 it\n";
+  }
+#if MF_DDS_HAS_OPENSSL
+  const std::string& cert_path = f.identity_certificate;
+  ERR_clear_error();
+  BIO* cb = BIO_new_mem_buf(texts[1].data(), static_cast<int>(texts[1].size()));
+  X509* cert = cb ? PEM_read_bio_X509(cb, nullptr, nullptr, nullptr) : nullptr;
+  BIO_free(cb);
+  if (cert == nullptr)
+    return Result::error(Errc::kBadParameter, "security identity certificate %s: not a valid X.509 certificate%s",
+                         cert_path.c_str(), openssl_reason().c_str());
+  BIO* kb = BIO_new_mem_buf(texts[2].data(), static_cast<int>(texts[2].size()));
+  EVP_PKEY* key = kb ? PEM_read_bio_PrivateKey(kb, nullptr, no_password, nullptr) : nullptr;
+  BIO_free(kb);
+  if (key == nullptr) {
+    X509_free(cert);
+    return Result::error(Errc::kBadParameter, "security private key %s: not an unencrypted PEM private key%s",
+                         key_path.c_str(), openssl_reason().c_str());
+  }
+  const bool match = X509_check_private_key(cert, key) == 1;
+  ERR_clear_error();
+  EVP_PKEY_free(key);
+  X509_free(cert);
+  if (!match)
+    return Result::error(Errc::kBadParameter, "security private key %s is not the key of %s (another identity's?)",
+                         key_path.c_str(), cert_path.substr(cert_path.rfind('/') + 1).c_str());
+#endif
   return Result();
 }
 
@@ -87,13 +161,14 @@ std::string xml_file_uri(const std::string& path) {
 
 }  // namespace
 
-Result check_security_files(const SecurityFiles& files) {
-  for (const FileRole& role : kRoles)
-    if (Result r = check_file(role, files.*role.member); !r) return r;
-  return Result();
+Result check_security_files(const SecurityFiles& files, std::string* warnings) {
+  std::string texts[sizeof kRoles / sizeof kRoles[0]];
+  for (std::size_t i = 0; i < sizeof kRoles / sizeof kRoles[0]; ++i)
+    if (Result r = check_file(kRoles[i], files.*kRoles[i].member, &texts[i]); !r) return r;
+  return check_identity(files, texts, warnings);
 }
 
-Result security_files_in(const char* dir, SecurityFiles* out) {
+Result security_files_in(const char* dir, SecurityFiles* out, std::string* warnings) {
   if (dir == nullptr || dir[0] == '\0' || out == nullptr)
     return Result::error(Errc::kBadParameter, "security: no directory given");
   struct stat st{};
@@ -101,7 +176,7 @@ Result security_files_in(const char* dir, SecurityFiles* out) {
   if (!S_ISDIR(st.st_mode)) return Result::error(Errc::kBadParameter, "security directory %s: not a directory", dir);
   SecurityFiles f;
   for (const FileRole& role : kRoles) f.*role.member = std::string(dir) + "/" + role.name;
-  if (Result r = check_security_files(f); !r) return r;
+  if (Result r = check_security_files(f, warnings); !r) return r;
   *out = std::move(f);
   return Result();
 }
@@ -225,7 +300,7 @@ std::string first_remote_peer(const std::string& text) {
 
 }  // namespace
 
-Result tool_config(int domain_id, bool loopback, const char* security_dir, std::string* out) {
+Result tool_config(int domain_id, bool loopback, const char* security_dir, std::string* out, std::string* warnings) {
   if (out == nullptr) return Result::error(Errc::kBadParameter, "tool_config: no output");
   out->clear();
   const bool secure = security_dir != nullptr && security_dir[0] != '\0';
@@ -255,7 +330,7 @@ Result tool_config(int domain_id, bool loopback, const char* security_dir, std::
   }
   if (secure) {
     SecurityFiles files;
-    if (Result r = security_files_in(security_dir, &files); !r) return r;
+    if (Result r = security_files_in(security_dir, &files, warnings); !r) return r;
     std::string sec;
     if (Result r = security_config(files, &sec); !r) return r;
     cfg += (cfg.empty() ? "" : ",") + sec;
@@ -266,10 +341,21 @@ Result tool_config(int domain_id, bool loopback, const char* security_dir, std::
   return Result();
 }
 
+std::string warning_lines(const char* prog, const std::string& warnings) {
+  std::string out;
+  for (std::size_t at = 0; at < warnings.size();) {
+    std::size_t nl = warnings.find('\n', at);
+    if (nl == std::string::npos) nl = warnings.size();
+    out += std::string(prog) + ": warning: " + warnings.substr(at, nl - at) + "\n";
+    at = nl + 1;
+  }
+  return out;
+}
+
 int open_tool_participant(int domain_id, bool loopback, const char* security_dir, Participant* out,
-                          std::string* error) {
+                          std::string* error, std::string* warnings) {
   std::string cfg;
-  if (const Result r = tool_config(domain_id, loopback, security_dir, &cfg); !r.ok()) {
+  if (const Result r = tool_config(domain_id, loopback, security_dir, &cfg, warnings); !r.ok()) {
     *error = std::string("DDS configuration: ") + r.message();
     return 2;
   }

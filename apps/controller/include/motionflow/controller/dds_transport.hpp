@@ -11,6 +11,9 @@
 // and at every poll with timeout 0: Node::drain() gets the final counts).
 // Not countable: samples written before this reader matched their writer (discovery) and
 // samples still in flight when their writer is deleted (docs/node.md, "Counting").
+// Writers of other participants on the three output topics (a second node on the same topics)
+// are watched through discovery (mf::dds::RemoteWriters, refreshed with the kernel counts) and
+// reported by other_writers().
 // No allocation in poll() / publish_*() on our side after the first messages of each shape
 // (docs/transport.md).
 #pragma once
@@ -44,6 +47,8 @@ class DdsTransport final : public Transport {
   mf::dds::Result publish_plan(double stamp_s, const char* frame_id, const mf::dds::PlanView& m) noexcept override;
   mf::dds::Result publish_status(const mf::dds::NodeStatusView& m) noexcept override;
   int publishers() noexcept override;
+  int other_writers() noexcept override { return others_.count(); }
+  const char* other_writer_topic() noexcept override { return others_.topic(); }
   void wake() noexcept override { waitset_.interrupt(); }
 
   /// Before exit: wait (bounded) until the reliable readers acknowledged everything.
@@ -57,6 +62,7 @@ class DdsTransport final : public Transport {
   mf::dds::Writer<mf::dds::msg::JointTrajectory> plan_;
   mf::dds::Writer<mf::dds::msg::NodeStatus> status_;
   mf::dds::WaitSet waitset_;
+  mf::dds::RemoteWriters others_;
   mf::dds::IntentionBuffer intention_buf_;
   std::unique_ptr<mf::dds::JointTrajectoryBuffer> plan_buf_;
   mf::dds::NodeStatusBuffer status_buf_;

@@ -50,9 +50,10 @@ struct Options {
   int hysteresis_samples = 3;
   double hysteresis_margin = 0.1;
   int restart_after_backwards = 5;  ///< this many consecutive backwards stamps = publisher restart
-  /// One hand writer at a time: the node locks onto the writer of the first sample and counts
-  /// every other writer's samples as Reject::kOtherSource until the locked one has sent nothing
-  /// for this long; the next sample's writer is then locked (a new motion). docs/node.md.
+  /// One hand writer at a time: the node locks onto the writer of the first accepted sample and
+  /// counts every other writer's samples as Reject::kOtherSource until the locked one has sent
+  /// nothing for this long; the writer of the next accepted sample is then locked (a new
+  /// motion). A writer whose samples are all rejected never takes the lock. docs/node.md.
   double source_timeout_s = 1.0;
   /// Workspace rule: a sample farther outside the box of the model's training positions (every
   /// demo's points) than workspace_margin x the box's diagonal, on any axis, is rejected as
@@ -135,8 +136,9 @@ class Node {
 
  private:
   void handle(const HandSample& s, double recv_wall) noexcept;
-  bool classify(const HandSample& s, double recv_wall, std::int64_t now, Reject* why, bool* restart) noexcept;
-  bool from_locked_source(const HandSample& s, std::int64_t now) noexcept;
+  // Validation in the documented order (docs/node.md); *new_source: from a writer not locked on.
+  bool classify(const HandSample& s, double recv_wall, std::int64_t now, Reject* why, bool* restart,
+                bool* new_source) noexcept;
   void step_with(std::int64_t timeout_ns) noexcept;
   void start_motion(std::int64_t now) noexcept;
   void set_workspace(const Model<Cfg>& model) noexcept;
@@ -179,7 +181,6 @@ class Node {
   bool have_source_ = false;     // locked onto source_ (Options::source_timeout_s)
   std::uint64_t source_ = 0;
   std::int64_t source_last_ns_ = 0;
-  bool source_switched_ = false;  // the next accepted sample starts a new motion
   bool workspace_on_ = false;
   double workspace_lo_[3] = {}, workspace_hi_[3] = {};  // the training box grown by the margin
   std::uint32_t sequence_ = 0;

@@ -38,6 +38,11 @@ class Transport {
   virtual mf::dds::Result publish_status(const mf::dds::NodeStatusView& m) noexcept = 0;
   /// Hand publishers currently matched; -1 if unknown.
   virtual int publishers() noexcept { return -1; }
+  /// Writers of other participants on the node's own output topics (intention, plan, status):
+  /// a second node on the same topics, whose messages a subscriber would mix with this one's.
+  /// 0 if none (or unknown); other_writer_topic() names the topic of one of them.
+  virtual int other_writers() noexcept { return 0; }
+  virtual const char* other_writer_topic() noexcept { return ""; }
   /// Makes a current or the next poll() return early (thread-safe; called by the plan worker).
   virtual void wake() noexcept {}
 };

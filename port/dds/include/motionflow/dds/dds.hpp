@@ -3,6 +3,7 @@
 #pragma once
 
 #include "motionflow/dds/convert.hpp"
+#include "motionflow/dds/discovery.hpp"
 #include "motionflow/dds/entities.hpp"
 #include "motionflow/dds/loopback.hpp"
 #include "motionflow/dds/qos.hpp"

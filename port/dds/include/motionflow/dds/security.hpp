@@ -6,9 +6,14 @@
 // allocate a few kilobytes of strings, and never throw except std::bad_alloc. They return an
 // error Result (never a silent insecure configuration) when a file is missing, unreadable, not
 // a regular file, empty, too large or not of its kind (PEM / S/MIME), naming the file and the
-// errno text. Cyclone checks the contents (signatures, CA chain, validity, subject names) when
-// the participant is created; a failure there makes the Participant !valid() and Cyclone logs
-// its reason to stderr.
+// errno text; when a certificate file (identity CA, identity certificate, permissions CA) holds
+// more or fewer than one certificate (Cyclone would silently use the first); and when the
+// identity certificate is not a valid X.509 certificate, the private key not an unencrypted PEM
+// key, or the key not the certificate's (OpenSSL's X509_check_private_key: with another
+// identity's key a node would start and hear nothing). A private key readable by group or
+// others is a warning (one line in *warnings), not an error. Cyclone checks the rest
+// (signatures, CA chain, validity, subject names) when the participant is created; a failure
+// there makes the Participant !valid() and Cyclone logs its reason to stderr.
 #pragma once
 
 #include <cstddef>
@@ -39,11 +44,13 @@ struct SecurityFiles {
 /// The files of directory dir under the names toolchains/make-security.sh writes:
 /// identity_ca.pem, identity.pem, identity_key.pem, permissions_ca.pem, governance.p7s,
 /// permissions.p7s. Checks them as check_security_files() does.
-Result security_files_in(const char* dir, SecurityFiles* out);
+Result security_files_in(const char* dir, SecurityFiles* out, std::string* warnings = nullptr);
 
 /// Checks that each file is a readable, non-empty regular file of at most kMaxSecurityFileBytes
-/// that looks like its kind (a PEM block; an S/MIME signed message).
-Result check_security_files(const SecurityFiles& files);
+/// that looks like its kind (a PEM block; an S/MIME signed message), one certificate a
+/// certificate file, and the private key the identity certificate's (see the file comment).
+/// Warnings (a private key readable by others), one line each, are appended to *warnings.
+Result check_security_files(const SecurityFiles& files, std::string* warnings = nullptr);
 
 /// Cyclone DDS XML (`<CycloneDDS><Domain Id="any"><Security>...`) loading the three plugins of
 /// the Cyclone DDS this was built against with these files (absolute file: URIs). Checks the
@@ -67,13 +74,18 @@ Result security_config(const SecurityFiles& files, std::string* xml);
 /// environment it then replaces).
 /// Without loopback and security_dir, out is empty and the environment untouched (the tool then
 /// uses Cyclone's own configuration, i.e. CYCLONEDDS_URI).
-Result tool_config(int domain_id, bool loopback, const char* security_dir, std::string* out);
+/// The security files' warnings go to *warnings (when given): the tool prints them.
+Result tool_config(int domain_id, bool loopback, const char* security_dir, std::string* out,
+                   std::string* warnings = nullptr);
+
+/// warnings (lines ending in '\n', as the calls above append them) as "prog: warning: line\n".
+std::string warning_lines(const char* prog, const std::string& warnings);
 
 class Participant;
 /// tool_config(), then the participant in *out (the command-line tools' DDS start). 0 on success;
 /// else *error says what failed (with kSecurityFailureHint when security_dir was given) and the
 /// result is the exit code the tools use for it: 2 the configuration, 3 the participant.
 int open_tool_participant(int domain_id, bool loopback, const char* security_dir, Participant* out,
-                          std::string* error);
+                          std::string* error, std::string* warnings = nullptr);
 
 }  // namespace mf::dds
