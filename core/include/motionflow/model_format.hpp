@@ -22,7 +22,7 @@
 //      names the missing case), from a TrainedModel field (model_writer.hpp);
 //   3. model.hpp: a Model field, bound at the end of load_model, and any check between its values
 //      and the rest of the model.
-// tests/core/test_model_section.cpp does exactly this with a dummy section in a test build
+// tests/model_format/test_model_section.cpp does exactly this with a dummy section in a test build
 // (MF_MODEL_TEST_SECTION). A new section changes every model file: kVersion and the fixtures
 // (bash toolchains/regenerate-fixtures.sh) follow.
 #pragma once
@@ -240,7 +240,7 @@ enum class SectionId : std::uint32_t {
   kDemoRobotMotion = 20,
   kDemoTiming = 21,
 #ifdef MF_MODEL_TEST_SECTION
-  kTestSection = 22,  ///< test builds only (tests/core/test_model_section.cpp)
+  kTestSection = 22,  ///< test builds only (tests/model_format/test_model_section.cpp)
 #endif
 };
 

@@ -2,7 +2,7 @@
 // a dummy section the way a new section is added (MF_MODEL_TEST_SECTION: a SectionId and a
 // kSections entry, the writer's case, a Model field) and round-trips it through the writer and
 // the loader, whose presence, size and value checks come from the table alone. The binary is
-// built from its own copies of the loader and the writer (tests/core/CMakeLists.txt), so no
+// built from its own copies of the loader and the writer (tests/model_format/CMakeLists.txt), so no
 // other target sees the extra section.
 #include <catch2/catch.hpp>
 
@@ -15,7 +15,7 @@
 #include "support/synthetic_model.hpp"
 
 #ifndef MF_MODEL_TEST_SECTION
-#error "test_model_section.cpp is built with MF_MODEL_TEST_SECTION (tests/core/CMakeLists.txt)"
+#error "test_model_section.cpp is built with MF_MODEL_TEST_SECTION (tests/model_format/CMakeLists.txt)"
 #endif
 
 namespace {
